@@ -1,0 +1,219 @@
+"""The lumped-mass model of the elastic coupler: its equation of motion, in one place.
+
+Çömen (2011), Sections 2.2-2.4, eqs. 2.65-2.85, with the corrections of
+``shared/CONVENTIONS.md``; the derivation is in ``docs/model.md``.
+
+n equal masses m = M3/n sit at x_i = (2i-1) l, l = L3/(2n) (2.66, 2.67); v_i is the
+deflection along the coupler's j axis. With the local accelerations (2.69, 2.70)
+
+    a_xi = aA_x - omega3^2 x_i - alpha3 v_i - 2 omega3 dv_i
+    a_yi = aA_y + alpha3 x_i - omega3^2 v_i + ddv_i
+
+the D'Alembert forces D = -m a (2.71, 2.72), the joint forces (2.73-2.77, corrected),
+the bending moment of the left part (2.78) and the difference operator (2.82, 2.83),
+the beam equation EI (d2v/dx2)_i = M_i becomes, with w_i = a_yi (transverse
+acceleration of mass i),
+
+    m (G + c v x^T) w = EI K v - N(v, dv),           c = tan(theta3)/L3,
+
+where G_ij = x_<(L3 - x_>)/L3 is the Green's matrix of the pinned beam, K the
+difference operator of 2.82 and N collects the axial (D_x) terms and the slider force.
+G^-1 = T is tridiagonal (the linear-element stiffness matrix on the stations 0, x_1 ..
+x_n, L3, for which K = -W^-1 T with W_i the half-sum of the two adjacent spacings), and
+x^T T = (L3/l) e_n^T, so the Sherman-Morrison formula gives w in O(n) without any
+linear solve. The linearised variant drops every product of v with v, dv or ddv.
+
+The model constants travel as one float64 array ``p`` (see ``model_constants``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .kinematics import coupler_angle
+from .parameters import Mechanism
+
+# Layout of the constants array p.
+P_L2, P_L3, P_OMEGA2, P_M, P_M4, P_EI, P_L = range(7)
+N_CONSTANTS = 7
+
+
+def model_constants(mech: Mechanism) -> np.ndarray:
+    """The float64 array of constants the kernels read (layout: the P_* indices)."""
+    n = mech.n_masses
+    return np.array(
+        [mech.L2, mech.L3, mech.omega2, mech.M3 / n, mech.M4, mech.EI, mech.L3 / (2 * n)],
+        dtype=np.float64,
+    )
+
+
+def stations(n: int, L3: float) -> np.ndarray:
+    """x_i = (2i - 1) l, i = 1..n, l = L3/(2n) (2.66, 2.67) [m]."""
+    return (2.0 * np.arange(1, n + 1) - 1.0) * (L3 / (2.0 * n))
+
+
+@njit(cache=True)
+def apply_T(v, l, out):
+    """out = T v, T = G^-1: the tridiagonal stiffness of linear elements on the stations.
+
+    Spacings: l from the pin A to x_1, 2l between masses, l from x_n to the pin B.
+    """
+    n = v.shape[0]
+    if n == 1:
+        out[0] = 2.0 * v[0] / l
+        return
+    inv2l = 0.5 / l
+    out[0] = 3.0 * inv2l * v[0] - inv2l * v[1]
+    for i in range(1, n - 1):
+        out[i] = inv2l * (2.0 * v[i] - v[i - 1] - v[i + 1])
+    out[n - 1] = 3.0 * inv2l * v[n - 1] - inv2l * v[n - 2]
+
+
+@njit(cache=True)
+def station_weight(i, n, l):
+    """W_i = half the sum of the spacings either side of station i (0-based) [m]."""
+    if n == 1:
+        return l
+    if i == 0 or i == n - 1:
+        return 1.5 * l
+    return 2.0 * l
+
+
+@njit(cache=True)
+def coupler_dynamics(theta2, v, vd, p, nonlinear, vdd, work):
+    """Accelerations ddv_i of the lumped coupler, and the joint forces, at crank angle theta2.
+
+    Inputs: v, vd [m, m/s] (length n), constants p, ``nonlinear`` (False: linearised).
+    Writes ddv into ``vdd`` [m/s^2]; ``work`` is scratch of shape (4, n). Returns the
+    joint forces on the coupler in its own frame (F23_x, F23_y, F43_x, F43_y) [N]:
+    F23 by the crank at A, F43 by the slider at B (x along A->B).
+    """
+    n = v.shape[0]
+    L2 = p[P_L2]
+    L3 = p[P_L3]
+    om2 = p[P_OMEGA2]
+    m = p[P_M]
+    M4 = p[P_M4]
+    EI = p[P_EI]
+    l = p[P_L]
+
+    th3, om3, al3 = coupler_angle(theta2, L2 / L3, om2)
+    c2 = math.cos(theta2)
+    s2 = math.sin(theta2)
+    c3 = math.cos(th3)
+    s3 = math.sin(th3)
+    w22 = om2 * om2
+    w33 = om3 * om3
+    # Crank-pin acceleration in the coupler frame (first terms of 2.69 and 2.70).
+    aAx = -L2 * w22 * (c2 * c3 + s2 * s3)
+    aAy = L2 * w22 * (c2 * s3 - s2 * c3)
+    # Slider force on the coupler, global X: F43_X = -M4 dds4 (2.77 corrected).
+    FX = M4 * (L2 * w22 * c2 + L3 * w33 * c3 + L3 * al3 * s3)
+    tan3 = s3 / c3
+    sec3 = 1.0 / c3
+    cc = tan3 / L3
+
+    Dx = work[0]
+    z = work[1]
+    r = work[2]
+    u = work[3]
+
+    # Axial D'Alembert forces D_xj = -m a_xj (2.69, 2.71). Where they multiply v (in P
+    # and N) the linearised model keeps only their rigid part.
+    Dx_sum = 0.0
+    P = 0.0
+    for j in range(n):
+        xj = (2.0 * j + 1.0) * l
+        rigid = -m * (aAx - w33 * xj)
+        elastic = m * (al3 * v[j] + 2.0 * om3 * vd[j])
+        Dx_sum += rigid + elastic
+        Dx[j] = rigid + elastic if nonlinear else rigid
+        P += v[j] * Dx[j]
+    Dx_v_sum = 0.0
+    for j in range(n):
+        Dx_v_sum += Dx[j]
+
+    # N_i: the axial terms of the moment (2.78 with 2.73-2.76 substituted; the corrected
+    # 2.79): v_i FX sec + sum_{j<=i} v_j Dx_j - (x_i/L3) P + v_i sum_{j>i} Dx_j + c v_i P.
+    apply_T(v, l, z)
+    prefix_vD = 0.0
+    prefix_D = 0.0
+    for i in range(n):
+        xi = (2.0 * i + 1.0) * l
+        prefix_vD += v[i] * Dx[i]
+        prefix_D += Dx[i]
+        Ni = v[i] * FX * sec3 + prefix_vD - xi / L3 * P + v[i] * (Dx_v_sum - prefix_D)
+        if nonlinear:
+            Ni += cc * v[i] * P
+        # r = EI K v - N, with K = -W^-1 T (2.82, 2.83).
+        r[i] = -EI * z[i] / station_weight(i, n, l) - Ni
+    apply_T(r, l, u)
+
+    if nonlinear:
+        # Sherman-Morrison on m (G + c v x^T) w = r, with x^T T = (L3/l) e_n^T.
+        k = cc * L3 / l
+        gain = k * r[n - 1] / (1.0 + k * v[n - 1])
+        for i in range(n):
+            u[i] = (u[i] - gain * z[i]) / m
+    else:
+        S0 = 0.0
+        for j in range(n):
+            xj = (2.0 * j + 1.0) * l
+            S0 += xj * (aAy + al3 * xj)
+        for i in range(n):
+            u[i] = u[i] / m - cc * z[i] * S0
+
+    sum_w = 0.0
+    sum_xw = 0.0
+    for i in range(n):
+        xi = (2.0 * i + 1.0) * l
+        wi = u[i]
+        vdd[i] = wi - (aAy + al3 * xi - w33 * v[i])
+        sum_w += wi
+        sum_xw += xi * wi
+
+    # Joint forces, with D_yj = -m w_j: 2.73, 2.74, 2.75 (corrected), 2.76.
+    F43y = (m * sum_xw + P) / L3
+    F23y = -F43y + m * sum_w
+    F43x = FX * sec3 + F43y * tan3
+    F23x = -F43x - Dx_sum
+    return F23x, F23y, F43x, F43y
+
+
+@njit(cache=True)
+def bending_moments(v, p, out):
+    """M_i = EI (d2v/dx2)_i with the difference operator of 2.82 [N m] (sagging positive)."""
+    n = v.shape[0]
+    l = p[P_L]
+    apply_T(v, l, out)
+    for i in range(n):
+        out[i] = -p[P_EI] * out[i] / station_weight(i, n, l)
+
+
+@njit(cache=True)
+def response_histories(theta, V, VD, p, nonlinear, forces, moments):
+    """Joint forces (k, 4) [N] and bending moments (k, n) [N m] along a stored history."""
+    n = V.shape[1]
+    vdd = np.empty(n)
+    work = np.empty((4, n))
+    for k in range(theta.shape[0]):
+        f = coupler_dynamics(theta[k], V[k], VD[k], p, nonlinear, vdd, work)
+        for c in range(4):
+            forces[k, c] = f[c]
+        bending_moments(V[k], p, moments[k])
+
+
+def stiffness_operator(n: int, l: float) -> np.ndarray:
+    """Dense T W^-1 T [1/m^3]: at rest, m ddv = -EI (T W^-1 T) v (symmetric, positive)."""
+    T = np.zeros((n, n))
+    col = np.empty(n)
+    for k in range(n):
+        e = np.zeros(n)
+        e[k] = 1.0
+        apply_T(e, l, col)
+        T[:, k] = col
+    W = np.array([station_weight(i, n, l) for i in range(n)])
+    return T @ (T / W[:, None])

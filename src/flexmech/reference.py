@@ -1,0 +1,117 @@
+"""A second, independent implementation of the lumped model in plain dense numpy.
+
+It follows the thesis's own route literally and shares no code with ``lumped``: the
+acceleration of each mass from the vector formula 2.41 in global coordinates, the
+D'Alembert forces 2.71/2.72, the joint forces 2.73-2.77 (as corrected in CONVENTIONS),
+the bending moment 2.78 as explicit sums, and the difference matrix 2.82 built from the
+node spacings. The moment is affine in the unknown accelerations, so its matrix is
+assembled column by column and solved densely (O(n^3)). The linearised model replaces,
+wherever a force multiplies a deflection, that force by its rigid-body value (v, dv,
+ddv = 0): exactly "products of v with v, dv, ddv dropped".
+
+Slow by design: it checks the fast kernel and is the baseline of the benchmarks.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .parameters import Mechanism
+
+
+def difference_matrix(n: int, L3: float) -> np.ndarray:
+    """(d2v/dx2)_i on the nodes 0, x_1..x_n, L3 (2.82) with v = 0 at both pins [1/m^2]."""
+    nodes = np.concatenate([[0.0], (2.0 * np.arange(1, n + 1) - 1.0) * L3 / (2 * n), [L3]])
+    K = np.zeros((n, n))
+    for i in range(1, n + 1):
+        dl = nodes[i] - nodes[i - 1]
+        dr = nodes[i + 1] - nodes[i]
+        den = dl * dr * (dl + dr)
+        if i - 1 >= 1:
+            K[i - 1, i - 2] = 2.0 * dr / den
+        K[i - 1, i - 1] = -2.0 * (dl + dr) / den
+        if i + 1 <= n:
+            K[i - 1, i] = 2.0 * dl / den
+    return K
+
+
+def _rigid_state(mech: Mechanism, theta2: float):
+    L2, L3, w = mech.L2, mech.L3, mech.omega2
+    # Position loop (2.12, 2.13) and its time derivatives, solved as linear systems.
+    th3 = np.arcsin(-L2 * np.sin(theta2) / L3)
+    # d/dt of (2.13): L2 w cos th2 + L3 om3 cos th3 = 0
+    om3 = -L2 * w * np.cos(theta2) / (L3 * np.cos(th3))
+    # d2/dt2 of (2.13): -L2 w^2 sin th2 + L3 al3 cos th3 - L3 om3^2 sin th3 = 0
+    al3 = (L2 * w**2 * np.sin(theta2) + L3 * om3**2 * np.sin(th3)) / (L3 * np.cos(th3))
+    aA = -L2 * w**2 * np.array([np.cos(theta2), np.sin(theta2)])
+    ex = np.array([np.cos(th3), np.sin(th3)])
+    ey = np.array([-np.sin(th3), np.cos(th3)])
+    # Slider: d2/dt2 of (2.12).
+    dds4 = -L2 * w**2 * np.cos(theta2) - L3 * al3 * np.sin(th3) - L3 * om3**2 * np.cos(th3)
+    return th3, om3, al3, aA, ex, ey, dds4
+
+
+def _moment_residual(mech: Mechanism, theta2, v, vd, vdd, linear=False):
+    """EI K v - M(v, dv, ddv) and the joint forces (F23x, F23y, F43x, F43y), local frame."""
+    n, L3 = mech.n_masses, mech.L3
+    m = mech.M3 / n
+    x = (2.0 * np.arange(1, n + 1) - 1.0) * L3 / (2 * n)
+    th3, om3, al3, aA, ex, ey, dds4 = _rigid_state(mech, theta2)
+    # 2.41 with s = x i, u = v j: a = aA + alpha k x (s+u) - om^2 (s+u) + 2 om k x (dv j) + ddv j
+    # k x i = j, k x j = -i; project on the coupler frame.
+    aAx = aA @ ex
+    aAy = aA @ ey
+
+    def forces(v, vd, vdd):
+        ax = aAx + al3 * (-v) - om3**2 * x + 2.0 * om3 * (-vd)
+        ay = aAy + al3 * x - om3**2 * v + vdd
+        return -m * ax, -m * ay  # 2.71, 2.72
+
+    Dx, Dy = forces(v, vd, vdd)
+    # The forces that multiply a deflection: the full ones, or their rigid part.
+    Dx_v, Dy_v = forces(0.0 * v, 0.0 * vd, 0.0 * vdd) if linear else (Dx, Dy)
+
+    def joint_forces(v, Dx, Dy, Dx_v):
+        F43y = -np.sum(x * Dy) / L3 + np.sum(v * Dx_v) / L3  # 2.73
+        F23y = -F43y - np.sum(Dy)  # 2.74
+        F43X = -mech.M4 * dds4  # 2.77, force on the coupler
+        F43x = F43X / np.cos(th3) + F43y * np.tan(th3)  # 2.75, corrected
+        F23x = -F43x - np.sum(Dx)  # 2.76
+        return F23x, F23y, F43x, F43y
+
+    F23x, F23y, F43x, F43y = joint_forces(v, Dx, Dy, Dx_v)
+    F23x_v = joint_forces(0.0 * v, Dx_v, Dy_v, Dx_v)[0] if linear else F23x
+    M = np.empty(n, dtype=np.result_type(v, vd, vdd))
+    for i in range(n):
+        s = F23y * x[i] - F23x_v * v[i]
+        for j in range(i + 1):
+            s = s + (x[i] - x[j]) * Dy[j] - (v[i] - v[j]) * Dx_v[j]  # 2.78
+        M[i] = s
+    residual = mech.EI * (difference_matrix(n, L3) @ v) - M
+    return residual, (F23x, F23y, F43x, F43y)
+
+
+def accelerations(mech: Mechanism, theta2: float, v, vd, linear: bool = False):
+    """ddv of the lumped model, and the joint forces, by a dense solve."""
+    n = mech.n_masses
+    zero = np.zeros(n)
+    r0, _ = _moment_residual(mech, theta2, v, vd, zero, linear)
+    A = np.empty((n, n))
+    for k in range(n):
+        e = zero.copy()
+        e[k] = 1.0
+        A[:, k] = _moment_residual(mech, theta2, v, vd, e, linear)[0] - r0
+    vdd = np.linalg.solve(A, -r0)
+    return vdd, _moment_residual(mech, theta2, v, vd, vdd, linear)[1]
+
+
+def first_order_rhs(mech: Mechanism, nonlinear: bool = True):
+    """f(t, y) for y = (v, dv), for scipy.integrate.solve_ivp."""
+    n = mech.n_masses
+
+    def f(t, y):
+        v, vd = y[:n], y[n:]
+        vdd, _ = accelerations(mech, mech.omega2 * t, v, vd, linear=not nonlinear)
+        return np.concatenate([vd, vdd])
+
+    return f
