@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .lumped import P_OMEGA2, coupler_dynamics
+from .lumped import P_L2, P_OMEGA2, coupler_dynamics
 
 OK, NONFINITE, NEWTON_FAILED = 0, 1, 2
 
@@ -98,7 +98,9 @@ def generalized_alpha(
     solved for ddv_{k+1} by Newton iterations with the constant iteration matrix
     ``J_inv`` = (I + beta' S)^-1 (S: the bending stiffness per mass, beta' = dt^2 beta
     (1-af)/(1-am)); the other terms of the Jacobian are small at the steps that resolve
-    the physical band, and convergence is tested on the increment (``tol`` relative).
+    the physical band. Convergence is tested on the increment, relative to the larger of
+    |ddv| and the crank-pin acceleration L2 omega2^2: near the rigid limit ddv is a small
+    difference of rigid-body accelerations, whose rounding sets the floor.
     """
     am = coeffs[0]
     af = coeffs[1]
@@ -138,7 +140,7 @@ def generalized_alpha(
                 vt[i] = vhat[i] + bp * x[i]
                 vdt[i] = vdhat[i] + gp * x[i]
             coupler_dynamics(om2 * t1, vt, vdt, p, nonlinear, f, work)
-            scale = 0.0
+            scale = p[P_L2] * om2 * om2
             for i in range(n):
                 res[i] = x[i] - f[i]
                 scale = max(scale, abs(f[i]))

@@ -1,0 +1,63 @@
+"""NetCDF-4 files that appear complete or not at all, and that say what they are."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import xarray as xr
+
+#: Global attribute that marks a file as written by flexmech.
+MARK = "flexmech_version"
+
+
+class DatasetError(ValueError):
+    """A file that is missing, unreadable or not a flexmech dataset."""
+
+
+def encoding_for(ds: xr.Dataset, case_dims: tuple[str, ...] = ()) -> dict:
+    """zlib on every data variable, chunked one case at a time; no _FillValue on coordinates."""
+    enc = {}
+    for name, var in ds.data_vars.items():
+        e = {"zlib": True, "complevel": 4, "shuffle": True}
+        if var.ndim:
+            e["chunksizes"] = tuple(1 if d in case_dims else s for d, s in zip(var.dims, var.shape))
+        enc[name] = e
+    for name in ds.coords:
+        enc[name] = {"_FillValue": None}
+    return enc
+
+
+def write_dataset(ds: xr.Dataset, path, case_dims: tuple[str, ...] = ()) -> Path:
+    """Write ``ds`` to ``path`` via a temporary file in the same folder, then rename."""
+    path = Path(path)
+    folder = path.parent if str(path.parent) else Path(".")
+    if not folder.is_dir():
+        raise DatasetError(f"cannot write {path}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise DatasetError(f"cannot write {path}: folder {folder} is not writable")
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=folder)
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, format="NETCDF4", engine="netcdf4", encoding=encoding_for(ds, case_dims))
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def read_dataset(path) -> xr.Dataset:
+    """Open a flexmech dataset, loaded into memory; a clear DatasetError otherwise."""
+    path = Path(path)
+    if not path.is_file():
+        raise DatasetError(f"{path}: no such file")
+    try:
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            ds = ds.load()
+    except Exception as exc:  # netCDF4 raises OSError, ValueError, RuntimeError alike
+        raise DatasetError(f"{path}: not a readable NetCDF file ({exc.__class__.__name__}: {exc})") from None
+    if MARK not in ds.attrs:
+        raise DatasetError(f"{path}: not a flexmech dataset (no '{MARK}' global attribute)")
+    return ds

@@ -1,0 +1,98 @@
+"""Rigid slider-crank (Section 2.1) against finite differences and the loop equations."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from flexmech.kinematics import coupler_angle, coupler_centre_acceleration, rigid_joint_forces, slider_motion
+
+angles = st.floats(0.0, 2 * math.pi)
+ratios = st.floats(0.05, 0.9)
+
+
+def _positions(t, L2, L3, w):
+    th2 = w * t
+    th3 = math.asin(-L2 / L3 * math.sin(th2))
+    return th3, L2 * math.cos(th2) + L3 * math.cos(th3)
+
+
+@settings(max_examples=60, deadline=None)
+@given(theta2=angles, lam=ratios)
+def test_rates_match_central_differences_of_positions(theta2, lam):
+    L3, w = 0.3048, 50.0
+    L2 = lam * L3
+    t, h = theta2 / w, 1e-5 / w
+    th3, om3, al3 = coupler_angle(theta2, lam, w)
+    s4, ds4, dds4 = slider_motion(theta2, L2, L3, w)
+    (a, sa), (b, sb), (c, sc) = (_positions(t + k * h, L2, L3, w) for k in (-1, 0, 1))
+    assert th3 == pytest.approx(b, abs=1e-14) and s4 == pytest.approx(sb, abs=1e-14)
+    # Central differences: O(h^2) truncation; second differences carry rounding ~ eps/h^2.
+    assert om3 == pytest.approx((c - a) / (2 * h), rel=1e-6, abs=1e-6 * w)
+    assert ds4 == pytest.approx((sc - sa) / (2 * h), rel=1e-6, abs=1e-6 * L2 * w)
+    assert al3 == pytest.approx((c - 2 * b + a) / h**2, rel=1e-3, abs=1e-3 * w * w)
+    assert dds4 == pytest.approx((sc - 2 * sb + sa) / h**2, rel=1e-3, abs=1e-3 * L2 * w * w)
+
+
+@settings(max_examples=60, deadline=None)
+@given(theta2=angles, lam=ratios)
+def test_loop_closure_and_its_derivatives(theta2, lam):
+    L3, w = 0.3048, 40.0
+    L2 = lam * L3
+    th3, om3, al3 = coupler_angle(theta2, lam, w)
+    s4, ds4, dds4 = slider_motion(theta2, L2, L3, w)
+    c2, s2, c3, s3 = math.cos(theta2), math.sin(theta2), math.cos(th3), math.sin(th3)
+    tol = 1e-12 * L3 * w * w
+    assert L2 * c2 + L3 * c3 - s4 == pytest.approx(0, abs=tol)  # 2.12
+    assert L2 * s2 + L3 * s3 == pytest.approx(0, abs=tol)  # 2.13
+    assert -L2 * w * s2 - L3 * om3 * s3 - ds4 == pytest.approx(0, abs=tol)  # 2.15
+    assert L2 * w * c2 + L3 * om3 * c3 == pytest.approx(0, abs=tol)  # 2.16 as corrected
+    assert -L2 * w * w * c2 - L3 * al3 * s3 - L3 * om3**2 * c3 - dds4 == pytest.approx(0, abs=tol)  # 2.21
+    assert -L2 * w * w * s2 + L3 * al3 * c3 - L3 * om3**2 * s3 == pytest.approx(0, abs=tol)  # 2.22
+
+
+def test_slider_moves_toward_the_pivot_at_90_degrees():
+    # CONVENTIONS (2.20): at theta2 = 90 deg, ds4 = -L2 omega2 (theta3 = -asin(lam) makes it exact).
+    _, ds4, _ = slider_motion(math.pi / 2, 0.1524, 0.3048, 50.0)
+    assert ds4 == pytest.approx(-0.1524 * 50.0)
+
+
+def test_centre_acceleration_matches_second_difference_of_position():
+    L2, L3, w, g3, theta2 = 0.1524, 0.3048, 50.0, 0.1524, 0.7
+    h = 1e-4 / w
+
+    def pos(t):
+        th2 = w * t
+        th3 = math.asin(-L2 / L3 * math.sin(th2))
+        return np.array([L2 * math.cos(th2) + g3 * math.cos(th3), L2 * math.sin(th2) + g3 * math.sin(th3)])
+
+    t = theta2 / w
+    fd = (pos(t + h) - 2 * pos(t) + pos(t - h)) / h**2
+    assert np.allclose(coupler_centre_acceleration(theta2, L2, L3, w, g3), fd, rtol=1e-5, atol=1e-4)
+
+
+def test_rigid_joint_forces_balance_the_coupler_and_the_slider():
+    # Newton's second law for coupler and slider, checked in global coordinates.
+    L2, L3, w, M3, M4, IG, theta2 = 0.1524, 0.3048, 50.0, 0.0442, 0.011, 3.4e-4, 2.2
+    f23x, f23y, f43x, f43y = rigid_joint_forces(theta2, L2, L3, w, M3, M4, IG)
+    th3, _, al3 = coupler_angle(theta2, L2 / L3, w)
+    R = np.array([[math.cos(th3), -math.sin(th3)], [math.sin(th3), math.cos(th3)]])
+    F23, F43 = R @ [f23x, f23y], R @ [f43x, f43y]
+    aG = np.array(coupler_centre_acceleration(theta2, L2, L3, w, L3 / 2))
+    assert np.allclose(F23 + F43, M3 * aG, atol=1e-12)
+    assert -F43[0] == pytest.approx(M4 * slider_motion(theta2, L2, L3, w)[2])
+    d = 0.5 * L3 * np.array([math.cos(th3), math.sin(th3)])
+    moment = (-d[0] * F23[1] + d[1] * F23[0]) + (d[0] * F43[1] - d[1] * F43[0])
+    assert moment == pytest.approx(IG * al3)
+
+
+def test_tension_at_theta2_zero_by_hand():
+    # theta2 = 0: aA = -L2 w^2 = -381 m/s^2, dds4 = -L2 w^2 - L3 (lam w)^2 = -571.5 m/s^2,
+    # so F43_X = M4 * 571.5 and the crank pulls with F23_x = M3 (aA + dds4)/2 - F43_X.
+    L2, L3, w, M3, M4 = 0.1524, 0.3048, 50.0, 0.0441769, 0.25 * 0.0441769
+    f23x, f23y, f43x, f43y = rigid_joint_forces(0.0, L2, L3, w, M3, M4, M3 * L3**2 / 12)
+    assert f43x == pytest.approx(M4 * 571.5, rel=1e-12)
+    assert f23x == pytest.approx(M3 * (-381.0 - 571.5) / 2 - M4 * 571.5, rel=1e-12)
+    assert f23y == pytest.approx(0.0, abs=1e-12) and f43y == pytest.approx(0.0, abs=1e-12)

@@ -1,0 +1,123 @@
+"""The O(n) lumped model against its dense reference, the Green's matrix and the beam."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from flexmech import Mechanism
+from flexmech import reference
+from flexmech.kinematics import rigid_joint_forces
+from flexmech.lumped import apply_T, bending_moments, coupler_dynamics, model_constants, stations
+from flexmech.modes import highest_frequency, lumped_frequencies, pinned_beam_frequencies
+
+
+def kernel(mech, theta2, v, vd, nonlinear=True):
+    n = mech.n_masses
+    out, work = np.empty(n), np.empty((4, n))
+    forces = coupler_dynamics(theta2, v, vd, model_constants(mech), nonlinear, out, work)
+    return out, np.array(forces)
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    n=st.integers(1, 24),
+    theta2=st.floats(0.0, 2 * math.pi),
+    lam=st.floats(0.05, 0.9),
+    mu=st.floats(0.01, 2.0),
+    omega2=st.floats(1.0, 200.0),
+    nonlinear=st.booleans(),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_fast_kernel_equals_dense_reference(n, theta2, lam, mu, omega2, nonlinear, seed):
+    """Two implementations of 2.65-2.85 agree to rounding: 1e-11 of the largest term in the
+    balance (the bending acceleration omega_max^2 |v| or the rigid-body L omega2^2), i.e.
+    ~5e4 ulps, which the dense solve's condition number (omega_max/omega_1)^2 ~ n^4/10
+    and the sums of 2.78 amplify."""
+    mech = Mechanism(n_masses=n, length_ratio=lam, mass_ratio=mu, omega2=omega2)
+    rng = np.random.default_rng(seed)
+    # Physical states: the first three beam modes with random amplitudes up to 1 % of L3,
+    # plus a little of every mode (1e-4), so no station is left out.
+    shapes = np.sin(np.outer(stations(n, mech.L3) / mech.L3, np.pi * np.arange(1, 4)))
+    v = 0.01 * mech.L3 * (shapes @ rng.uniform(-1, 1, 3) + 1e-4 * rng.normal(size=n))
+    vd = 0.01 * mech.L3 * omega2 * (shapes @ rng.uniform(-1, 1, 3) + 1e-4 * rng.normal(size=n))
+    a_ref, f_ref = reference.accelerations(mech, theta2, v, vd, linear=not nonlinear)
+    a, f = kernel(mech, theta2, v, vd, nonlinear)
+    acc_scale = highest_frequency(mech) ** 2 * np.max(np.abs(v)) + (mech.L2 + mech.L3) * omega2**2
+    assert np.max(np.abs(a - a_ref)) <= 1e-11 * acc_scale
+    assert np.max(np.abs(f - np.array(f_ref))) <= 1e-11 * (mech.M3 + mech.M4) * acc_scale
+
+
+def test_T_inverts_the_greens_matrix_of_the_pinned_beam():
+    # G_ij = x_<(L3 - x_>)/L3 solves -w'' = delta with w(0) = w(L3) = 0 (docs/model.md).
+    n, L3 = 7, 0.3048
+    x = stations(n, L3)
+    G = np.minimum.outer(x, x) * (L3 - np.maximum.outer(x, x)) / L3
+    TG = np.empty_like(G)
+    for k in range(n):
+        apply_T(G[:, k].copy(), L3 / (2 * n), TG[:, k])
+    assert np.allclose(TG, np.eye(n), atol=1e-12)
+    # x^T T = (L3/l) e_n^T: T applied to the linear function x leaves only the last row.
+    Tx = np.empty(n)
+    apply_T(x, L3 / (2 * n), Tx)
+    assert np.allclose(Tx, np.r_[np.zeros(n - 1), 2 * n], atol=1e-9)
+
+
+def test_difference_operator_is_exact_on_parabolas():
+    # 2.82 is exact for quadratics: v = x (L3 - x) has v'' = -2 everywhere, and v = 0 at the pins.
+    n, L3 = 9, 0.3048
+    mech = Mechanism(n_masses=n, L3=L3)
+    x = stations(n, L3)
+    out = np.empty(n)
+    bending_moments(x * (L3 - x), model_constants(mech), out)
+    assert np.allclose(out, -2.0 * mech.EI, rtol=1e-12)
+
+
+def test_printed_interior_row_2_83_with_the_corrected_coefficient():
+    # CONVENTIONS: EI/(4 l^2) (v_{i-1} - 2 v_i + v_{i+1}), end rows EI/l^2 (-v_1 + v_2/3).
+    n = 6
+    mech = Mechanism(n_masses=n)
+    l = mech.L3 / (2 * n)
+    v = np.arange(1.0, n + 1) ** 2
+    out = np.empty(n)
+    bending_moments(v, model_constants(mech), out)
+    EI = mech.EI
+    assert out[0] == pytest.approx(EI / l**2 * (-v[0] + v[1] / 3))
+    assert out[3] == pytest.approx(EI / (4 * l**2) * (v[2] - 2 * v[3] + v[4]))
+    assert out[-1] == pytest.approx(EI / l**2 * (v[-2] / 3 - v[-1]))
+
+
+@pytest.mark.parametrize("mode", [1, 2, 3])
+def test_natural_frequencies_converge_to_the_pinned_beam_at_order_2(mode):
+    ns = [8, 16, 32, 64]
+    err = []
+    for n in ns:
+        mech = Mechanism(n_masses=n)
+        err.append(abs(lumped_frequencies(mech)[mode - 1] / pinned_beam_frequencies(mech, mode)[-1] - 1))
+    orders = np.log2(np.array(err[:-1]) / np.array(err[1:]))
+    assert np.all(np.diff(err) < 0)
+    # Observed order on the finest pair: second-order difference operator (2.82).
+    assert orders[-1] == pytest.approx(2.0, abs=0.05)
+
+
+def test_first_frequency_of_the_thesis_coupler():
+    # omega1 = pi^2 sqrt(EI/(rho A L3^4)) = 315.31 rad/s; n = 64 is within 0.02 %.
+    mech = Mechanism(n_masses=64)
+    assert lumped_frequencies(mech)[0] == pytest.approx(315.305, rel=2e-4)
+
+
+@pytest.mark.parametrize("n", [1, 4, 9])
+@pytest.mark.parametrize("theta2", [0.0, 0.9, 2.5, 4.0])
+def test_rigid_state_forces_equal_newton_euler(n, theta2):
+    """With v = dv = ddv = 0 the lumped balances 2.73-2.77 give the rigid-bar joint forces of
+    Section 2.1.3, with the lumped bar's centroidal inertia sum m (x_j - L3/2)^2
+    = M3 L3^2 (1 - 1/n^2)/12. (The flexible model itself is checked against these in the
+    stiff limit, tests/test_limits.py.)"""
+    mech = Mechanism(n_masses=n)
+    zero = np.zeros(n)
+    f = reference.joint_forces(mech, theta2, zero, zero, zero)
+    IG = mech.M3 * mech.L3**2 * (1 - 1 / n**2) / 12
+    rigid = rigid_joint_forces(theta2, mech.L2, mech.L3, mech.omega2, mech.M3, mech.M4, IG)
+    assert np.allclose(f, rigid, rtol=1e-12, atol=1e-12 * np.max(np.abs(rigid)))
