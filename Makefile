@@ -1,0 +1,42 @@
+# flexmech: `make figures` regenerates Chapter 3; `make test` runs the test suite.
+# Both create .venv from requirements.lock first (Python 3.11 and pip are all they need).
+
+PYTHON ?= $(shell command -v python3.11 || command -v python3)
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+CORES  ?= all
+
+.PHONY: venv test figures report lint bench lock clean
+
+$(STAMP): requirements.lock pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -r requirements.lock
+	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
+	touch $(STAMP)
+
+venv: $(STAMP)
+
+test: venv
+	$(BIN)/python -m pytest
+
+figures: venv
+	$(BIN)/snakemake --cores $(CORES)
+
+report: figures
+	$(BIN)/snakemake --cores $(CORES) --report results/report.html
+
+lint: venv
+	$(BIN)/snakemake --lint
+
+bench: venv
+	$(BIN)/python benchmarks/run.py
+
+lock: venv
+	$(BIN)/python -m pip freeze --all --exclude-editable | grep -v "^pip==" | grep -v '^flexmech' > requirements.lock.new
+	sed -i '1i # Pinned environment of flexmech (Python 3.11, Linux x86_64): make venv installs exactly this.\n# Regenerate with: make lock' requirements.lock.new
+	mv requirements.lock.new requirements.lock
+
+clean:
+	rm -rf results/cases results/datasets results/figures results/report.html .snakemake
