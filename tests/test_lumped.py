@@ -32,10 +32,9 @@ def kernel(mech, theta2, v, vd, nonlinear=True):
     seed=st.integers(0, 2**32 - 1),
 )
 def test_fast_kernel_equals_dense_reference(n, theta2, lam, mu, omega2, nonlinear, seed):
-    """Two implementations of 2.65-2.85 agree to rounding: 1e-11 of the largest term in the
-    balance (the bending acceleration omega_max^2 |v| or the rigid-body L omega2^2), i.e.
-    ~5e4 ulps, which the dense solve's condition number (omega_max/omega_1)^2 ~ n^4/10
-    and the sums of 2.78 amplify."""
+    """Two implementations of 2.65-2.85 agree to rounding: 1e-12 (~5000 ulps) of the largest
+    term in the balance, the bending acceleration omega_max^2 |v| or the rigid-body
+    L omega2^2 (observed: below 1e-13 over many hypothesis seeds)."""
     mech = Mechanism(n_masses=n, length_ratio=lam, mass_ratio=mu, omega2=omega2)
     rng = np.random.default_rng(seed)
     # Physical states: the first three beam modes with random amplitudes up to 1 % of L3,
@@ -46,8 +45,8 @@ def test_fast_kernel_equals_dense_reference(n, theta2, lam, mu, omega2, nonlinea
     a_ref, f_ref = reference.accelerations(mech, theta2, v, vd, linear=not nonlinear)
     a, f = kernel(mech, theta2, v, vd, nonlinear)
     acc_scale = highest_frequency(mech) ** 2 * np.max(np.abs(v)) + (mech.L2 + mech.L3) * omega2**2
-    assert np.max(np.abs(a - a_ref)) <= 1e-11 * acc_scale
-    assert np.max(np.abs(f - np.array(f_ref))) <= 1e-11 * (mech.M3 + mech.M4) * acc_scale
+    assert np.max(np.abs(a - a_ref)) <= 1e-12 * acc_scale
+    assert np.max(np.abs(f - np.array(f_ref))) <= 1e-12 * (mech.M3 + mech.M4) * acc_scale
 
 
 def test_T_inverts_the_greens_matrix_of_the_pinned_beam():

@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .lumped import P_L2, P_OMEGA2, coupler_dynamics
+from .lumped import N_RIGID, P_L2, P_OMEGA2, coupler_dynamics, coupler_response, rigid_table, rigid_terms
 
 OK, NONFINITE, NEWTON_FAILED = 0, 1, 2
 
@@ -30,10 +30,18 @@ def _finite(v, vd):
 
 
 @njit(cache=True)
-def rk4(p, nonlinear, v0, vd0, theta0, dt, n_steps, stride, V, VD):
-    """Classical fourth-order Runge-Kutta on (v, dv); stores rows 0..n_steps//stride."""
+def rk4(p, nonlinear, v0, vd0, theta0, dt, n_steps, stride, period_steps, V, VD):
+    """Classical fourth-order Runge-Kutta on (v, dv); stores rows 0..n_steps//stride.
+
+    The stages fall on the half-step grid theta0 + k omega2 dt/2, which repeats after
+    ``period_steps`` steps (one revolution), so the crank-angle terms are tabulated once
+    per revolution instead of evaluated at every stage.
+    """
     n = v0.shape[0]
     om2 = p[P_OMEGA2]
+    rows = 2 * period_steps
+    table = np.empty((rows, N_RIGID))
+    rigid_table(theta0, 0.5 * om2 * dt, p, table)
     work = np.empty((4, n))
     v = v0.copy()
     vd = vd0.copy()
@@ -48,20 +56,21 @@ def rk4(p, nonlinear, v0, vd0, theta0, dt, n_steps, stride, V, VD):
     h2 = 0.5 * dt
     h6 = dt / 6.0
     for step in range(n_steps):
-        t = theta0 / om2 + step * dt
-        coupler_dynamics(om2 * t, v, vd, p, nonlinear, k1, work)
+        row = (2 * step) % rows
+        mid = table[row + 1]
+        coupler_response(table[row], v, vd, p, nonlinear, k1, work)
         for i in range(n):
             vt[i] = v[i] + h2 * vd[i]
             vdt[i] = vd[i] + h2 * k1[i]
-        coupler_dynamics(om2 * (t + h2), vt, vdt, p, nonlinear, k2, work)
+        coupler_response(mid, vt, vdt, p, nonlinear, k2, work)
         for i in range(n):
             vt[i] = v[i] + h2 * (vd[i] + h2 * k1[i])
             vdt[i] = vd[i] + h2 * k2[i]
-        coupler_dynamics(om2 * (t + h2), vt, vdt, p, nonlinear, k3, work)
+        coupler_response(mid, vt, vdt, p, nonlinear, k3, work)
         for i in range(n):
             vt[i] = v[i] + dt * (vd[i] + h2 * k2[i])
             vdt[i] = vd[i] + dt * k3[i]
-        coupler_dynamics(om2 * (t + dt), vt, vdt, p, nonlinear, k4, work)
+        coupler_response(table[(row + 2) % rows], vt, vdt, p, nonlinear, k4, work)
         for i in range(n):
             # Position stage velocities are vd + c h k_prev, so the position update
             # collapses to v + dt vd + dt^2/6 (k1 + k2 + k3).
@@ -134,12 +143,13 @@ def generalized_alpha(
             vhat[i] = v[i] + dt * vd[i] + dt * dt * ((0.5 - beta) * a[i] + beta * a_known)
             vdhat[i] = vd[i] + dt * ((1.0 - gamma) * a[i] + gamma * a_known)
             x[i] = acc[i]
+        rigid = rigid_terms(om2 * t1, p)
         converged = False
         for _ in range(max_iter):
             for i in range(n):
                 vt[i] = vhat[i] + bp * x[i]
                 vdt[i] = vdhat[i] + gp * x[i]
-            coupler_dynamics(om2 * t1, vt, vdt, p, nonlinear, f, work)
+            coupler_response(rigid, vt, vdt, p, nonlinear, f, work)
             scale = p[P_L2] * om2 * om2
             for i in range(n):
                 res[i] = x[i] - f[i]

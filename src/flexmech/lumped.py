@@ -82,24 +82,23 @@ def station_weight(i, n, l):
     return 2.0 * l
 
 
-@njit(cache=True)
-def coupler_dynamics(theta2, v, vd, p, nonlinear, vdd, work):
-    """Accelerations ddv_i of the lumped coupler, and the joint forces, at crank angle theta2.
+#: Number of crank-angle dependent terms returned by ``rigid_terms``.
+N_RIGID = 7
 
-    Inputs: v, vd [m, m/s] (length n), constants p, ``nonlinear`` (False: linearised).
-    Writes ddv into ``vdd`` [m/s^2]; ``work`` is scratch of shape (4, n). Returns the
-    joint forces on the coupler in its own frame (F23_x, F23_y, F43_x, F43_y) [N]:
-    F23 by the crank at A, F43 by the slider at B (x along A->B).
+
+@njit(cache=True)
+def rigid_terms(theta2, p):
+    """The crank-angle dependent terms of the equation of motion, at theta2 [rad].
+
+    Returns (aA_x, aA_y, omega3^2, alpha3, omega3, F43_X sec theta3, tan theta3): the
+    crank-pin acceleration in the coupler frame (first terms of 2.69, 2.70), the coupler's
+    rates (2.19, 2.25), and the slider force F43_X = -M4 dds4 (2.77 corrected) already
+    divided by cos theta3 as it enters 2.75. They depend on theta2 alone, so a fixed-step
+    integrator may tabulate them over one revolution.
     """
-    n = v.shape[0]
     L2 = p[P_L2]
     L3 = p[P_L3]
     om2 = p[P_OMEGA2]
-    m = p[P_M]
-    M4 = p[P_M4]
-    EI = p[P_EI]
-    l = p[P_L]
-
     th3, om3, al3 = coupler_angle(theta2, L2 / L3, om2)
     c2 = math.cos(theta2)
     s2 = math.sin(theta2)
@@ -107,13 +106,49 @@ def coupler_dynamics(theta2, v, vd, p, nonlinear, vdd, work):
     s3 = math.sin(th3)
     w22 = om2 * om2
     w33 = om3 * om3
-    # Crank-pin acceleration in the coupler frame (first terms of 2.69 and 2.70).
     aAx = -L2 * w22 * (c2 * c3 + s2 * s3)
     aAy = L2 * w22 * (c2 * s3 - s2 * c3)
-    # Slider force on the coupler, global X: F43_X = -M4 dds4 (2.77 corrected).
-    FX = M4 * (L2 * w22 * c2 + L3 * w33 * c3 + L3 * al3 * s3)
-    tan3 = s3 / c3
-    sec3 = 1.0 / c3
+    FX = p[P_M4] * (L2 * w22 * c2 + L3 * w33 * c3 + L3 * al3 * s3)
+    return aAx, aAy, w33, al3, om3, FX / c3, s3 / c3
+
+
+@njit(cache=True)
+def rigid_table(theta0, dtheta, p, table):
+    """table[k] = rigid_terms(theta0 + k dtheta) for every row k."""
+    for k in range(table.shape[0]):
+        terms = rigid_terms(theta0 + k * dtheta, p)
+        for c in range(N_RIGID):
+            table[k, c] = terms[c]
+
+
+@njit(cache=True)
+def coupler_dynamics(theta2, v, vd, p, nonlinear, vdd, work):
+    """``coupler_response`` at crank angle theta2 [rad]."""
+    return coupler_response(rigid_terms(theta2, p), v, vd, p, nonlinear, vdd, work)
+
+
+@njit(cache=True)
+def coupler_response(rigid, v, vd, p, nonlinear, vdd, work):
+    """Accelerations ddv_i of the lumped coupler, and the joint forces.
+
+    Inputs: ``rigid`` = rigid_terms(theta2, p) (or a row of ``rigid_table``), v, vd
+    [m, m/s] (length n), constants p, ``nonlinear`` (False: linearised). Writes ddv into
+    ``vdd`` [m/s^2]; ``work`` is scratch of shape (4, n). Returns the joint forces on the
+    coupler in its own frame (F23_x, F23_y, F43_x, F43_y) [N]: F23 by the crank at A,
+    F43 by the slider at B (x along A->B).
+    """
+    n = v.shape[0]
+    L3 = p[P_L3]
+    m = p[P_M]
+    EI = p[P_EI]
+    l = p[P_L]
+    aAx = rigid[0]
+    aAy = rigid[1]
+    w33 = rigid[2]
+    al3 = rigid[3]
+    om3 = rigid[4]
+    FXsec = rigid[5]
+    tan3 = rigid[6]
     cc = tan3 / L3
 
     Dx = work[0]
@@ -145,7 +180,7 @@ def coupler_dynamics(theta2, v, vd, p, nonlinear, vdd, work):
         xi = (2.0 * i + 1.0) * l
         prefix_vD += v[i] * Dx[i]
         prefix_D += Dx[i]
-        Ni = v[i] * FX * sec3 + prefix_vD - xi / L3 * P + v[i] * (Dx_v_sum - prefix_D)
+        Ni = v[i] * FXsec + prefix_vD - xi / L3 * P + v[i] * (Dx_v_sum - prefix_D)
         if nonlinear:
             Ni += cc * v[i] * P
         # r = EI K v - N, with K = -W^-1 T (2.82, 2.83).
@@ -178,7 +213,7 @@ def coupler_dynamics(theta2, v, vd, p, nonlinear, vdd, work):
     # Joint forces, with D_yj = -m w_j: 2.73, 2.74, 2.75 (corrected), 2.76.
     F43y = (m * sum_xw + P) / L3
     F23y = -F43y + m * sum_w
-    F43x = FX * sec3 + F43y * tan3
+    F43x = FXsec + F43y * tan3
     F23x = -F43x - Dx_sum
     return F23x, F23y, F43x, F43y
 

@@ -90,13 +90,14 @@ def accelerations(mech: Mechanism, theta2: float, v, vd, linear: bool = False):
     v, vd = np.asarray(v, dtype=float), np.asarray(vd, dtype=float)
     zero = np.zeros(n)
     M0, _ = _moment(mech, theta2, v, vd, zero, linear)
-    # M is affine in ddv; its matrix, column by column, leaves the bending term out so
-    # that no digits are lost to it.
+    # M is affine in ddv. Its matrix, column by column, from a central difference with a
+    # large step: exact for an affine map, and the step makes the rounding of M0 negligible.
+    big = 1e10
     A = np.empty((n, n))
     for k in range(n):
         e = zero.copy()
-        e[k] = 1.0
-        A[:, k] = _moment(mech, theta2, v, vd, e, linear)[0] - M0
+        e[k] = big
+        A[:, k] = (_moment(mech, theta2, v, vd, e, linear)[0] - _moment(mech, theta2, v, vd, -e, linear)[0]) / (2 * big)
     vdd = np.linalg.solve(A, mech.EI * (difference_matrix(n, mech.L3) @ v) - M0)
     return vdd, _moment(mech, theta2, v, vd, vdd, linear)[1]
 

@@ -154,7 +154,7 @@ def run_case(mech: Mechanism, settings: Settings) -> Run:
     VD = np.zeros((n_samples + 1, n))
     zero = np.zeros(n)
     if settings.integrator == "rk4":
-        status, at = integrators.rk4(p, nonlinear, zero, zero, 0.0, dt, n_steps, stride, V, VD)
+        status, at = integrators.rk4(p, nonlinear, zero, zero, 0.0, dt, n_steps, stride, steps, V, VD)
     else:
         coeffs = np.array(integrators.generalized_alpha_coefficients(settings.rho_inf))
         am, af, _, beta = coeffs

@@ -1,0 +1,152 @@
+"""Engine benchmarks: cost per step per mass, speed-up over scipy, implicit vs explicit.
+
+Run with `make bench` (or `.venv/bin/python benchmarks/run.py`). Every table prints the
+baseline beside the measurement, from the same run on the same machine.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from numpy_baseline import make_rhs  # noqa: E402
+
+from flexmech import Mechanism, Settings  # noqa: E402
+from flexmech.dataset import midpoint  # noqa: E402
+from flexmech.integrators import rk4  # noqa: E402
+from flexmech.lumped import coupler_dynamics, model_constants  # noqa: E402
+from flexmech.solver import resolve_steps, rk4_step_limit, run_case  # noqa: E402
+
+
+def best_of(fn, repeat=5):
+    """Smallest wall time of ``repeat`` calls [s] (after one warm-up call)."""
+    fn()
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def table(title, header, rows):
+    print(f"\n{title}")
+    widths = [max(len(str(h)), *(len(str(r[i])) for r in rows)) for i, h in enumerate(header)]
+    print("  ".join(str(h).rjust(w) for h, w in zip(header, widths)))
+    for r in rows:
+        print("  ".join(str(c).rjust(w) for c, w in zip(r, widths)))
+
+
+def per_mass_cost():
+    rows = []
+    for n in (5, 9, 15, 31, 63, 127):
+        mech = Mechanism(n_masses=n)
+        p = model_constants(mech)
+        dt = 0.8 * rk4_step_limit(mech)
+        steps = 20000
+        period = math.ceil(mech.cycle_time / dt)
+        dt = mech.cycle_time / period
+        zero = np.zeros(n)
+        V = np.zeros((2, n))
+        VD = np.zeros((2, n))
+        t_rk4 = best_of(lambda: rk4(p, True, zero, zero, 0.0, dt, steps, steps, period, V, VD))
+        v = 1e-3 * np.sin(np.linspace(0.3, 3.0, n))
+        out, work = np.empty(n), np.empty((4, n))
+        reps = 20000
+
+        def many_rhs():
+            for _ in range(reps):
+                coupler_dynamics(0.7, v, v, p, True, out, work)
+
+        t_rhs = best_of(many_rhs, 3) / reps
+        rows.append(
+            (n, f"{t_rk4 / steps * 1e9:.0f}", f"{t_rk4 / steps / n * 1e9:.1f}", f"{t_rhs * 1e9:.0f}")
+        )
+    table(
+        "RK4 cost per step (4 right-hand sides, O(n) each, crank-angle terms tabulated); one "
+        "right-hand side timed from Python, with its crank-angle terms and ~100 ns of call overhead",
+        ["n", "ns/step", "ns/step/mass", "ns/rhs (Python call)"],
+        rows,
+    )
+
+
+def midpoint_error(mid, ref):
+    return float(np.max(np.abs(mid - ref)) / np.max(np.abs(ref)))
+
+
+def scipy_comparison(n=9, target=1e-6):
+    mech = Mechanism(n_masses=n)
+    T = mech.cycle_time
+    # Converged reference: RK4 at 1/16 of the default step (error ~1e-12 relative).
+    base = resolve_steps(mech, Settings())
+    ref = midpoint(run_case(mech, Settings(steps_per_cycle=16 * base)).V)
+    # flexmech: the fewest RK4 steps per revolution (multiples of 360) meeting the target.
+    spc = base
+    while midpoint_error(midpoint(run_case(mech, Settings(steps_per_cycle=spc)).V), ref) > target:
+        spc += 360
+    err_fm = midpoint_error(midpoint(run_case(mech, Settings(steps_per_cycle=spc)).V), ref)
+    t_fm = best_of(lambda: run_case(mech, Settings(steps_per_cycle=spc)))
+    # scipy: DOP853 with the numpy right-hand side; loosest rtol meeting the target.
+    rhs = make_rhs(mech)
+    y0 = np.zeros(2 * n)
+    check = rhs(0.3, np.r_[1e-3 * np.ones(n), np.zeros(n)])
+    kern, work = np.empty(n), np.empty((4, n))
+    coupler_dynamics(mech.omega2 * 0.3, 1e-3 * np.ones(n), np.zeros(n), model_constants(mech), True, kern, work)
+    assert np.allclose(check[n:], kern, rtol=1e-9), "baseline rhs disagrees with the kernel"
+    t_eval = np.linspace(0, 2 * T, 721)
+
+    def scipy_run(rtol):
+        return solve_ivp(rhs, (0, 2 * T), y0, method="DOP853", t_eval=t_eval, rtol=rtol, atol=rtol * 1e-3)
+
+    for rtol in (1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 1e-10):
+        sol = scipy_run(rtol)
+        err_sp = midpoint_error(midpoint(sol.y[:n].T), ref)
+        if err_sp <= target:
+            break
+    t_sp = best_of(lambda: scipy_run(rtol), 2)
+    table(
+        f"Time per case, n = {n}, 2 revolutions, midpoint deflection within {target:g} relative "
+        "(same run, same machine)",
+        ["method", "setting", "error", "rhs calls", "time [ms]", "speed-up"],
+        [
+            ("scipy DOP853 + numpy rhs", f"rtol={rtol:g}", f"{err_sp:.1e}", sol.nfev, f"{t_sp * 1e3:.1f}", "1x"),
+            ("flexmech RK4 (numba)", f"{spc} steps/rev", f"{err_fm:.1e}", 2 * spc * 4, f"{t_fm * 1e3:.2f}", f"{t_sp / t_fm:.0f}x"),
+        ],
+    )
+
+
+def implicit_vs_explicit(target=1e-4):
+    rows = []
+    for n in (31, 63):
+        mech = Mechanism(n_masses=n)
+        limit_steps = 360 * math.ceil(mech.cycle_time / rk4_step_limit(mech) / 360)
+        ref = midpoint(run_case(mech, Settings(steps_per_cycle=2 * limit_steps)).V)
+        err_rk = midpoint_error(midpoint(run_case(mech, Settings(steps_per_cycle=limit_steps)).V), ref)
+        t_rk = best_of(lambda: run_case(mech, Settings(steps_per_cycle=limit_steps)), 3)
+        spc = 720
+        ga = Settings(integrator="generalized-alpha", steps_per_cycle=spc)
+        while midpoint_error(midpoint(run_case(mech, ga).V), ref) > target:
+            spc *= 2
+            ga = Settings(integrator="generalized-alpha", steps_per_cycle=spc)
+        err_ga = midpoint_error(midpoint(run_case(mech, ga).V), ref)
+        t_ga = best_of(lambda: run_case(mech, ga), 3)
+        rows.append((n, f"RK4 at its limit, {limit_steps}/rev", f"{err_rk:.1e}", f"{t_rk * 1e3:.1f}", "1x"))
+        rows.append((n, f"generalized-alpha, {spc}/rev", f"{err_ga:.1e}", f"{t_ga * 1e3:.1f}", f"{t_rk / t_ga:.1f}x"))
+    table(
+        f"Implicit against explicit: time to a midpoint deflection within {target:g} relative, 2 revolutions",
+        ["n", "method", "error", "time [ms]", "speed-up"],
+        rows,
+    )
+
+
+if __name__ == "__main__":
+    per_mass_cost()
+    scipy_comparison()
+    implicit_vs_explicit()
