@@ -21,7 +21,7 @@ from numpy_baseline import make_rhs  # noqa: E402
 from flexmech import Mechanism, Settings  # noqa: E402
 from flexmech.dataset import midpoint  # noqa: E402
 from flexmech.integrators import rk4  # noqa: E402
-from flexmech.lumped import coupler_dynamics, model_constants  # noqa: E402
+from flexmech.lumped import N_WORK, coupler_dynamics, model_constants  # noqa: E402
 from flexmech.solver import resolve_steps, rk4_step_limit, run_case  # noqa: E402
 
 
@@ -58,7 +58,7 @@ def per_mass_cost():
         VD = np.zeros((2, n))
         t_rk4 = best_of(lambda: rk4(p, True, zero, zero, 0.0, dt, steps, steps, period, V, VD))
         v = 1e-3 * np.sin(np.linspace(0.3, 3.0, n))
-        out, work = np.empty(n), np.empty((4, n))
+        out, work = np.empty(n), np.empty((N_WORK, n))
         reps = 20000
 
         def many_rhs():
@@ -97,7 +97,7 @@ def scipy_comparison(n=9, target=1e-6):
     rhs = make_rhs(mech)
     y0 = np.zeros(2 * n)
     check = rhs(0.3, np.r_[1e-3 * np.ones(n), np.zeros(n)])
-    kern, work = np.empty(n), np.empty((4, n))
+    kern, work = np.empty(n), np.empty((N_WORK, n))
     coupler_dynamics(mech.omega2 * 0.3, 1e-3 * np.ones(n), np.zeros(n), model_constants(mech), True, kern, work)
     assert np.allclose(check[n:], kern, rtol=1e-9), "baseline rhs disagrees with the kernel"
     t_eval = np.linspace(0, 2 * T, 721)

@@ -10,13 +10,13 @@ from hypothesis import strategies as st
 from flexmech import Mechanism
 from flexmech import reference
 from flexmech.kinematics import rigid_joint_forces
-from flexmech.lumped import apply_T, bending_moments, coupler_dynamics, model_constants, stations
+from flexmech.lumped import N_WORK, apply_T, bending_moments, coupler_dynamics, model_constants, stations
 from flexmech.modes import highest_frequency, lumped_frequencies, pinned_beam_frequencies
 
 
 def kernel(mech, theta2, v, vd, nonlinear=True):
     n = mech.n_masses
-    out, work = np.empty(n), np.empty((4, n))
+    out, work = np.empty(n), np.empty((N_WORK, n))
     forces = coupler_dynamics(theta2, v, vd, model_constants(mech), nonlinear, out, work)
     return out, np.array(forces)
 
@@ -56,12 +56,12 @@ def test_T_inverts_the_greens_matrix_of_the_pinned_beam():
     G = np.minimum.outer(x, x) * (L3 - np.maximum.outer(x, x)) / L3
     TG = np.empty_like(G)
     for k in range(n):
-        apply_T(G[:, k].copy(), L3 / (2 * n), TG[:, k])
+        apply_T(G, k, TG, k, L3 / (2 * n))  # G is symmetric: row k is column k
     assert np.allclose(TG, np.eye(n), atol=1e-12)
     # x^T T = (L3/l) e_n^T: T applied to the linear function x leaves only the last row.
-    Tx = np.empty(n)
-    apply_T(x, L3 / (2 * n), Tx)
-    assert np.allclose(Tx, np.r_[np.zeros(n - 1), 2 * n], atol=1e-9)
+    Tx = np.empty((1, n))
+    apply_T(x[None, :], 0, Tx, 0, L3 / (2 * n))
+    assert np.allclose(Tx[0], np.r_[np.zeros(n - 1), 2 * n], atol=1e-9)
 
 
 def test_difference_operator_is_exact_on_parabolas():
@@ -69,9 +69,9 @@ def test_difference_operator_is_exact_on_parabolas():
     n, L3 = 9, 0.3048
     mech = Mechanism(n_masses=n, L3=L3)
     x = stations(n, L3)
-    out = np.empty(n)
-    bending_moments(x * (L3 - x), model_constants(mech), out)
-    assert np.allclose(out, -2.0 * mech.EI, rtol=1e-12)
+    out = np.empty((1, n))
+    bending_moments((x * (L3 - x))[None, :], 0, model_constants(mech), out)
+    assert np.allclose(out[0], -2.0 * mech.EI, rtol=1e-12)
 
 
 def test_printed_interior_row_2_83_with_the_corrected_coefficient():
@@ -80,8 +80,9 @@ def test_printed_interior_row_2_83_with_the_corrected_coefficient():
     mech = Mechanism(n_masses=n)
     l = mech.L3 / (2 * n)
     v = np.arange(1.0, n + 1) ** 2
-    out = np.empty(n)
-    bending_moments(v, model_constants(mech), out)
+    out = np.empty((1, n))
+    bending_moments(v[None, :], 0, model_constants(mech), out)
+    out = out[0]
     EI = mech.EI
     assert out[0] == pytest.approx(EI / l**2 * (-v[0] + v[1] / 3))
     assert out[3] == pytest.approx(EI / (4 * l**2) * (v[2] - 2 * v[3] + v[4]))

@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .lumped import N_RIGID, P_L2, P_OMEGA2, coupler_dynamics, coupler_response, rigid_table, rigid_terms
+from .lumped import N_RIGID, N_WORK, P_L2, P_OMEGA2, coupler_dynamics, coupler_response, rigid_table
 
 OK, NONFINITE, NEWTON_FAILED = 0, 1, 2
 
@@ -21,7 +21,7 @@ OK, NONFINITE, NEWTON_FAILED = 0, 1, 2
 RK4_STABILITY_BOUND = 2.0 * math.sqrt(2.0)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True)
 def _finite(v, vd):
     for i in range(v.shape[0]):
         if not (math.isfinite(v[i]) and math.isfinite(vd[i])):
@@ -29,7 +29,7 @@ def _finite(v, vd):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True)
 def rk4(p, nonlinear, v0, vd0, theta0, dt, n_steps, stride, period_steps, V, VD):
     """Classical fourth-order Runge-Kutta on (v, dv); stores rows 0..n_steps//stride.
 
@@ -42,7 +42,7 @@ def rk4(p, nonlinear, v0, vd0, theta0, dt, n_steps, stride, period_steps, V, VD)
     rows = 2 * period_steps
     table = np.empty((rows, N_RIGID))
     rigid_table(theta0, 0.5 * om2 * dt, p, table)
-    work = np.empty((4, n))
+    work = np.empty((N_WORK, n))
     v = v0.copy()
     vd = vd0.copy()
     vt = np.empty(n)
@@ -57,20 +57,19 @@ def rk4(p, nonlinear, v0, vd0, theta0, dt, n_steps, stride, period_steps, V, VD)
     h6 = dt / 6.0
     for step in range(n_steps):
         row = (2 * step) % rows
-        mid = table[row + 1]
-        coupler_response(table[row], v, vd, p, nonlinear, k1, work)
+        coupler_response(table, row, v, vd, p, nonlinear, k1, work)
         for i in range(n):
             vt[i] = v[i] + h2 * vd[i]
             vdt[i] = vd[i] + h2 * k1[i]
-        coupler_response(mid, vt, vdt, p, nonlinear, k2, work)
+        coupler_response(table, row + 1, vt, vdt, p, nonlinear, k2, work)
         for i in range(n):
             vt[i] = v[i] + h2 * (vd[i] + h2 * k1[i])
             vdt[i] = vd[i] + h2 * k2[i]
-        coupler_response(mid, vt, vdt, p, nonlinear, k3, work)
+        coupler_response(table, row + 1, vt, vdt, p, nonlinear, k3, work)
         for i in range(n):
             vt[i] = v[i] + dt * (vd[i] + h2 * k2[i])
             vdt[i] = vd[i] + dt * k3[i]
-        coupler_response(table[(row + 2) % rows], vt, vdt, p, nonlinear, k4, work)
+        coupler_response(table, (row + 2) % rows, vt, vdt, p, nonlinear, k4, work)
         for i in range(n):
             # Position stage velocities are vd + c h k_prev, so the position update
             # collapses to v + dt vd + dt^2/6 (k1 + k2 + k3).
@@ -93,7 +92,7 @@ def generalized_alpha_coefficients(rho_inf: float):
     return am, af, gamma, beta
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True)
 def generalized_alpha(
     p, nonlinear, v0, vd0, theta0, dt, n_steps, stride, V, VD, coeffs, J_inv, tol, max_iter
 ):
@@ -117,7 +116,7 @@ def generalized_alpha(
     beta = coeffs[3]
     n = v0.shape[0]
     om2 = p[P_OMEGA2]
-    work = np.empty((4, n))
+    work = np.empty((N_WORK, n))
     v = v0.copy()
     vd = vd0.copy()
     acc = np.empty(n)
@@ -130,6 +129,7 @@ def generalized_alpha(
     x = np.empty(n)
     f = np.empty(n)
     res = np.empty(n)
+    rigid = np.empty((1, N_RIGID))
     s = (1.0 - af) / (1.0 - am)
     bp = dt * dt * beta * s
     gp = dt * gamma * s
@@ -143,13 +143,13 @@ def generalized_alpha(
             vhat[i] = v[i] + dt * vd[i] + dt * dt * ((0.5 - beta) * a[i] + beta * a_known)
             vdhat[i] = vd[i] + dt * ((1.0 - gamma) * a[i] + gamma * a_known)
             x[i] = acc[i]
-        rigid = rigid_terms(om2 * t1, p)
+        rigid_table(om2 * t1, 0.0, p, rigid)
         converged = False
         for _ in range(max_iter):
             for i in range(n):
                 vt[i] = vhat[i] + bp * x[i]
                 vdt[i] = vdhat[i] + gp * x[i]
-            coupler_response(rigid, vt, vdt, p, nonlinear, f, work)
+            coupler_response(rigid, 0, vt, vdt, p, nonlinear, f, work)
             scale = p[P_L2] * om2 * om2
             for i in range(n):
                 res[i] = x[i] - f[i]

@@ -55,24 +55,25 @@ def stations(n: int, L3: float) -> np.ndarray:
     return (2.0 * np.arange(1, n + 1) - 1.0) * (L3 / (2.0 * n))
 
 
-@njit(cache=True)
-def apply_T(v, l, out):
-    """out = T v, T = G^-1: the tridiagonal stiffness of linear elements on the stations.
-
-    Spacings: l from the pin A to x_1, 2l between masses, l from x_n to the pin B.
+@njit(cache=True, fastmath=True)
+def apply_T(src, i, dst, j, l):
+    """dst[j] = T src[i] for 2-D arrays of rows of length n (rows, not views: at small n
+    a view costs more than the arithmetic). T = G^-1 is the tridiagonal stiffness of
+    linear elements on the stations: spacing l from the pin A to x_1, 2l between masses,
+    l from x_n to the pin B.
     """
-    n = v.shape[0]
+    n = src.shape[1]
     if n == 1:
-        out[0] = 2.0 * v[0] / l
+        dst[j, 0] = 2.0 * src[i, 0] / l
         return
     inv2l = 0.5 / l
-    out[0] = 3.0 * inv2l * v[0] - inv2l * v[1]
-    for i in range(1, n - 1):
-        out[i] = inv2l * (2.0 * v[i] - v[i - 1] - v[i + 1])
-    out[n - 1] = 3.0 * inv2l * v[n - 1] - inv2l * v[n - 2]
+    dst[j, 0] = 3.0 * inv2l * src[i, 0] - inv2l * src[i, 1]
+    for k in range(1, n - 1):
+        dst[j, k] = inv2l * (2.0 * src[i, k] - src[i, k - 1] - src[i, k + 1])
+    dst[j, n - 1] = 3.0 * inv2l * src[i, n - 1] - inv2l * src[i, n - 2]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True)
 def station_weight(i, n, l):
     """W_i = half the sum of the spacings either side of station i (0-based) [m]."""
     if n == 1:
@@ -84,9 +85,11 @@ def station_weight(i, n, l):
 
 #: Number of crank-angle dependent terms returned by ``rigid_terms``.
 N_RIGID = 7
+#: Rows of scratch that ``coupler_response`` needs.
+N_WORK = 5
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True)
 def rigid_terms(theta2, p):
     """The crank-angle dependent terms of the equation of motion, at theta2 [rad].
 
@@ -112,7 +115,7 @@ def rigid_terms(theta2, p):
     return aAx, aAy, w33, al3, om3, FX / c3, s3 / c3
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True)
 def rigid_table(theta0, dtheta, p, table):
     """table[k] = rigid_terms(theta0 + k dtheta) for every row k."""
     for k in range(table.shape[0]):
@@ -121,19 +124,21 @@ def rigid_table(theta0, dtheta, p, table):
             table[k, c] = terms[c]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True)
 def coupler_dynamics(theta2, v, vd, p, nonlinear, vdd, work):
     """``coupler_response`` at crank angle theta2 [rad]."""
-    return coupler_response(rigid_terms(theta2, p), v, vd, p, nonlinear, vdd, work)
+    table = np.empty((1, N_RIGID))
+    rigid_table(theta2, 0.0, p, table)
+    return coupler_response(table, 0, v, vd, p, nonlinear, vdd, work)
 
 
-@njit(cache=True)
-def coupler_response(rigid, v, vd, p, nonlinear, vdd, work):
+@njit(cache=True, fastmath=True)
+def coupler_response(table, row, v, vd, p, nonlinear, vdd, work):
     """Accelerations ddv_i of the lumped coupler, and the joint forces.
 
-    Inputs: ``rigid`` = rigid_terms(theta2, p) (or a row of ``rigid_table``), v, vd
+    Inputs: ``table[row]`` = rigid_terms(theta2, p) (a row of ``rigid_table``), v, vd
     [m, m/s] (length n), constants p, ``nonlinear`` (False: linearised). Writes ddv into
-    ``vdd`` [m/s^2]; ``work`` is scratch of shape (4, n). Returns the joint forces on the
+    ``vdd`` [m/s^2]; ``work`` is scratch of shape (N_WORK, n). Returns the joint forces on the
     coupler in its own frame (F23_x, F23_y, F43_x, F43_y) [N]: F23 by the crank at A,
     F43 by the slider at B (x along A->B).
     """
@@ -142,70 +147,70 @@ def coupler_response(rigid, v, vd, p, nonlinear, vdd, work):
     m = p[P_M]
     EI = p[P_EI]
     l = p[P_L]
-    aAx = rigid[0]
-    aAy = rigid[1]
-    w33 = rigid[2]
-    al3 = rigid[3]
-    om3 = rigid[4]
-    FXsec = rigid[5]
-    tan3 = rigid[6]
+    aAx = table[row, 0]
+    aAy = table[row, 1]
+    w33 = table[row, 2]
+    al3 = table[row, 3]
+    om3 = table[row, 4]
+    FXsec = table[row, 5]
+    tan3 = table[row, 6]
     cc = tan3 / L3
 
-    Dx = work[0]
-    z = work[1]
-    r = work[2]
-    u = work[3]
+    # Scratch rows of work (indexed in place: views would cost more than the arithmetic
+    # at small n): 0 D_x, 1 z = T v, 2 r, 3 T r, 4 a copy of v.
 
     # Axial D'Alembert forces D_xj = -m a_xj (2.69, 2.71). Where they multiply v (in P
     # and N) the linearised model keeps only their rigid part.
     Dx_sum = 0.0
+    Dx_v_sum = 0.0
     P = 0.0
     for j in range(n):
         xj = (2.0 * j + 1.0) * l
         rigid = -m * (aAx - w33 * xj)
         elastic = m * (al3 * v[j] + 2.0 * om3 * vd[j])
         Dx_sum += rigid + elastic
-        Dx[j] = rigid + elastic if nonlinear else rigid
-        P += v[j] * Dx[j]
-    Dx_v_sum = 0.0
-    for j in range(n):
-        Dx_v_sum += Dx[j]
+        work[0, j] = rigid + elastic if nonlinear else rigid
+        Dx_v_sum += work[0, j]
+        P += v[j] * work[0, j]
+        work[4, j] = v[j]
 
     # N_i: the axial terms of the moment (2.78 with 2.73-2.76 substituted; the corrected
     # 2.79): v_i FX sec + sum_{j<=i} v_j Dx_j - (x_i/L3) P + v_i sum_{j>i} Dx_j + c v_i P.
-    apply_T(v, l, z)
+    apply_T(work, 4, work, 1, l)
     prefix_vD = 0.0
     prefix_D = 0.0
+    P_over_L3 = P / L3
     for i in range(n):
         xi = (2.0 * i + 1.0) * l
-        prefix_vD += v[i] * Dx[i]
-        prefix_D += Dx[i]
-        Ni = v[i] * FXsec + prefix_vD - xi / L3 * P + v[i] * (Dx_v_sum - prefix_D)
+        prefix_vD += v[i] * work[0, i]
+        prefix_D += work[0, i]
+        Ni = v[i] * FXsec + prefix_vD - xi * P_over_L3 + v[i] * (Dx_v_sum - prefix_D)
         if nonlinear:
             Ni += cc * v[i] * P
         # r = EI K v - N, with K = -W^-1 T (2.82, 2.83).
-        r[i] = -EI * z[i] / station_weight(i, n, l) - Ni
-    apply_T(r, l, u)
+        work[2, i] = -EI * work[1, i] / station_weight(i, n, l) - Ni
+    apply_T(work, 2, work, 3, l)
 
     if nonlinear:
         # Sherman-Morrison on m (G + c v x^T) w = r, with x^T T = (L3/l) e_n^T.
         k = cc * L3 / l
-        gain = k * r[n - 1] / (1.0 + k * v[n - 1])
+        gain = k * work[2, n - 1] / (1.0 + k * v[n - 1])
+        inv_m = 1.0 / m
         for i in range(n):
-            u[i] = (u[i] - gain * z[i]) / m
+            work[3, i] = (work[3, i] - gain * work[1, i]) * inv_m
     else:
         S0 = 0.0
         for j in range(n):
             xj = (2.0 * j + 1.0) * l
             S0 += xj * (aAy + al3 * xj)
         for i in range(n):
-            u[i] = u[i] / m - cc * z[i] * S0
+            work[3, i] = work[3, i] / m - cc * work[1, i] * S0
 
     sum_w = 0.0
     sum_xw = 0.0
     for i in range(n):
         xi = (2.0 * i + 1.0) * l
-        wi = u[i]
+        wi = work[3, i]
         vdd[i] = wi - (aAy + al3 * xi - w33 * v[i])
         sum_w += wi
         sum_xw += xi * wi
@@ -218,37 +223,33 @@ def coupler_response(rigid, v, vd, p, nonlinear, vdd, work):
     return F23x, F23y, F43x, F43y
 
 
-@njit(cache=True)
-def bending_moments(v, p, out):
-    """M_i = EI (d2v/dx2)_i with the difference operator of 2.82 [N m] (sagging positive)."""
-    n = v.shape[0]
+@njit(cache=True, fastmath=True)
+def bending_moments(V, k, p, out):
+    """out[k] = M_i = EI (d2v/dx2)_i of the deflections V[k], difference operator 2.82 [N m]."""
+    n = V.shape[1]
     l = p[P_L]
-    apply_T(v, l, out)
+    apply_T(V, k, out, k, l)
     for i in range(n):
-        out[i] = -p[P_EI] * out[i] / station_weight(i, n, l)
+        out[k, i] = -p[P_EI] * out[k, i] / station_weight(i, n, l)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True)
 def response_histories(theta, V, VD, p, nonlinear, forces, moments):
     """Joint forces (k, 4) [N] and bending moments (k, n) [N m] along a stored history."""
     n = V.shape[1]
     vdd = np.empty(n)
-    work = np.empty((4, n))
+    work = np.empty((N_WORK, n))
     for k in range(theta.shape[0]):
         f = coupler_dynamics(theta[k], V[k], VD[k], p, nonlinear, vdd, work)
         for c in range(4):
             forces[k, c] = f[c]
-        bending_moments(V[k], p, moments[k])
+        bending_moments(V, k, p, moments)
 
 
 def stiffness_operator(n: int, l: float) -> np.ndarray:
     """Dense T W^-1 T [1/m^3]: at rest, m ddv = -EI (T W^-1 T) v (symmetric, positive)."""
-    T = np.zeros((n, n))
-    col = np.empty(n)
+    T = np.empty((n, n))
     for k in range(n):
-        e = np.zeros(n)
-        e[k] = 1.0
-        apply_T(e, l, col)
-        T[:, k] = col
+        apply_T(np.eye(n), k, T, k, l)  # row k of T (T is symmetric)
     W = np.array([station_weight(i, n, l) for i in range(n)])
     return T @ (T / W[:, None])
