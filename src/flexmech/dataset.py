@@ -44,7 +44,12 @@ VARIABLES = {
     "section_width": ("m", "width b of the coupler's rectangular section"),
     "section_height": ("m", "height h of the coupler's section, in the plane of bending"),
     "first_natural_frequency": ("rad/s", "first natural frequency omega1 of the pinned-pinned coupler at rest"),
+    "steps_per_cycle": ("1", "integration steps per crank revolution"),
+    "time_step": ("s", "integration time step"),
 }
+
+#: Per-case variables without a crank_angle dimension.
+CASE_SCALARS = ("steps_per_cycle", "time_step")
 
 CASE_COORDS = ("omega2", "mass_ratio", "length_ratio", "n_masses")
 JOINT_FORCES = (
@@ -95,6 +100,8 @@ def case_dataset(mech: Mechanism, settings: Settings, run: Run) -> xr.Dataset:
         section_width=((), mech.b),
         section_height=((), mech.h),
         first_natural_frequency=((), mech.omega1),
+        steps_per_cycle=((), np.int32(run.steps_per_cycle)),
+        time_step=((), run.dt),
     )
     coords = {
         "crank_angle": ("crank_angle", np.degrees(run.theta)),
@@ -112,8 +119,6 @@ def case_dataset(mech: Mechanism, settings: Settings, run: Run) -> xr.Dataset:
         integrator=settings.integrator,
         model=settings.model,
         cycles=settings.cycles,
-        steps_per_cycle=np.int32(run.steps_per_cycle),
-        time_step_s=run.dt,
         samples_per_cycle=np.int32(settings.samples_per_cycle),
         initial_conditions="from rest, v = dv/dt = 0 at theta2 = 0 (eqs. 2.84, 2.85)",
         mechanism_source=THESIS_EXAMPLE_SOURCE,

@@ -170,3 +170,13 @@ def run_case(mech: Mechanism, settings: Settings) -> Run:
         raise SolverError(f"{settings.integrator}: {why} at crank angle {angle:.2f} degrees", angle)
     theta = np.linspace(0.0, 2.0 * np.pi * settings.cycles, n_samples + 1)
     return Run(theta=theta, V=V, VD=VD, steps_per_cycle=steps, dt=dt)
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) every kernel, on a tiny case of each integrator."""
+    from .dataset import case_dataset
+
+    mech = Mechanism(n_masses=3)
+    for integrator in INTEGRATORS:
+        settings = Settings(cycles=0.05, integrator=integrator, samples_per_cycle=20, steps_per_cycle=200)
+        case_dataset(mech, settings, run_case(mech, settings))

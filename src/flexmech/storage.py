@@ -39,6 +39,9 @@ def write_dataset(ds: xr.Dataset, path, case_dims: tuple[str, ...] = ()) -> Path
         raise DatasetError(f"cannot write {path}: folder {folder} is not writable")
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=folder)
     os.close(fd)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; a dataset is for sharing
     try:
         ds.to_netcdf(tmp, format="NETCDF4", engine="netcdf4", encoding=encoding_for(ds, case_dims))
         os.replace(tmp, path)

@@ -1,0 +1,25 @@
+# flexmech: regenerate Chapter 3 of Çömen (2011), its datasets and figures.
+#   snakemake --cores all                       (or: make figures)
+#   snakemake --cores all --report results/report.html
+from snakemake.utils import min_version
+
+min_version("8.0")
+
+
+configfile: "config/config.yaml"
+
+
+report: "workflow/report/workflow.rst"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/figures.smk"
+
+
+rule all:
+    input:
+        "results/datasets/chapter3.nc",
+        "results/config.yaml",
+        figure_files(),
+    default_target: True

@@ -1,0 +1,34 @@
+# flexmech: configuration of the Chapter 3 study (Çömen 2011). Checked against
+# workflow/schemas/config.schema.json before anything runs. SI units throughout.
+
+# The thesis example mechanism, Section 3.3.1 (after Sadler & Sandor 1973).
+mechanism:
+  L3: 0.3048     # coupler length [m]
+  E: 6.9e+10     # Young's modulus [Pa]
+  rho: 2770.0    # density [kg/m^3]
+  b: 0.0254      # section width [m]
+  h: 0.00206     # section height, in the plane of bending [m]
+
+integration:
+  integrator: rk4         # or generalized-alpha
+  steps_per_cycle: null   # null: RK4 at 80 % of its stability limit (2 sqrt 2 / omega_max)
+  cycles: 2.0             # revolutions from rest at theta2 = 0, as in the thesis figures
+  samples_per_cycle: 360  # one sample per degree of crank angle
+  model: nonlinear        # all terms of eq. 2.79 (corrected); or linear
+  rho_inf: 0.9            # generalized-alpha only
+
+# Chapter 3 grid: omega2 x M4/M3 x L2/L3 x n (values as rounded decimals).
+grid:
+  omega2: [40.0, 50.0, 60.0]
+  mass_ratio: [0.1, 0.25, 0.5]
+  length_ratio: [0.3, 0.4, 0.5]
+  n_masses: [31]
+
+# n for the figures: convergence study of the example's peak midpoint deflection
+# (tests/test_convergence.py, docs/model.md): n = 15 is 1.3 % above the Richardson limit,
+# n = 31 is 0.3 % above it (order 2 in n), at 14 ms a case. 31 is odd, so a mass sits at
+# the midpoint and no interpolation enters the plotted curve.
+figure_n_masses: 31
+
+# Nine cases per job: the 27 cases of Chapter 3 are three jobs.
+cases_per_job: 9
