@@ -114,7 +114,7 @@ def _stack_cases(parts: list[xr.Dataset]) -> xr.Dataset:
     )
     size = ds.sizes["case"]
     ds = ds.assign_coords({k: ("case", np.broadcast_to(ds[k].values, size).copy()) for k in CASE_COORDS})
-    return ds.assign_coords(time=ds["crank_angle"] * (np.pi / 180.0) / ds["omega2"])
+    return label(ds.assign_coords(time=ds["crank_angle"] * (np.pi / 180.0) / ds["omega2"]))
 
 
 def collect(parts: list[xr.Dataset], config: dict) -> xr.Dataset:

@@ -1,0 +1,146 @@
+"""The Snakemake workflow for real: a reduced grid into temporary folders, run twice."""
+
+import filecmp
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
+FIGS = ["fig3_01", "fig3_02", "fig3_03", "fig3_05", "fig3_11"]
+
+pytestmark = pytest.mark.slow
+
+
+def reduced_config():
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    config["grid"] = dict(omega2=[40.0, 50.0, 60.0], mass_ratio=[0.25, 0.5], length_ratio=[0.4, 0.5], n_masses=[5, 6])
+    config["integration"]["samples_per_cycle"] = 90
+    config.update(cases_per_job=5, figure_n_masses=5, figures=FIGS)
+    return config
+
+
+def snakemake(workdir, *args, check=True):
+    cmd = [SNAKEMAKE, "-s", str(REPO / "Snakefile"), "--directory", str(workdir), "--cores", "2", *args]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake failed ({proc.returncode}):\n{proc.stderr[-4000:]}")
+    return proc
+
+
+def run_workflow(workdir: Path, config: dict):
+    workdir.mkdir()
+    (workdir / "config.yaml").write_text(yaml.safe_dump(config))
+    snakemake(workdir, "--configfile", str(workdir / "config.yaml"))
+    return workdir / "results"
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    config = reduced_config()
+    base = tmp_path_factory.mktemp("workflow")
+    return config, run_workflow(base / "first", config), run_workflow(base / "second", config)
+
+
+def test_dataset_has_the_grid_dimensions_and_the_contract(runs):
+    config, results, _ = runs
+    ds = xr.open_dataset(results / "datasets" / "chapter3.nc")
+    assert dict(ds["deflection"].sizes) == dict(omega2=3, mass_ratio=2, length_ratio=2, n_masses=2, crank_angle=181, station=6)
+    assert ds["midpoint_deflection"].dims == ("omega2", "mass_ratio", "length_ratio", "n_masses", "crank_angle")
+    assert list(ds["crank_angle"].values[[0, -1]]) == [0.0, 720.0]
+    for name in ["crank_angle", "time", "station", "x", "deflection", "midpoint_deflection", "bending_moment", "bending_stress"]:
+        assert {"units", "long_name"} <= set(ds[name].attrs), name
+    # x_i = (2i - 1) L3/(2n): for n = 5, x_3 = L3/2 and there is no sixth station.
+    assert float(ds["x"].sel(n_masses=5, station=3)) == pytest.approx(0.3048 / 2)
+    assert np.isnan(float(ds["x"].sel(n_masses=5, station=6)))
+    assert ds.attrs["Conventions"] == "CF-1.11"
+    assert yaml.safe_load(ds.attrs["flexmech_config"])["grid"] == config["grid"]
+    for key in ("flexmech_version", "flexmech_git_commit", "numpy_version", "numba_version", "xarray_version"):
+        assert ds.attrs[key]
+    # The odd-n midpoint is the middle mass; even n: the mean of the two middle masses.
+    d = ds["deflection"].sel(omega2=50.0, mass_ratio=0.25, length_ratio=0.5)
+    m = ds["midpoint_deflection"].sel(omega2=50.0, mass_ratio=0.25, length_ratio=0.5)
+    assert np.array_equal(m.sel(n_masses=5), d.sel(n_masses=5, station=3))
+    assert np.allclose(m.sel(n_masses=6), d.sel(n_masses=6, station=[3, 4]).mean("station"), rtol=1e-15, atol=0)
+
+
+def test_dataset_equals_a_direct_simulation(runs):
+    import flexmech
+
+    config, results, _ = runs
+    ds = xr.open_dataset(results / "datasets" / "chapter3.nc")
+    one = flexmech.simulate(omega2=60.0, mass_ratio=0.5, length_ratio=0.4, n_masses=6, samples_per_cycle=90)
+    got = ds["deflection"].sel(omega2=60.0, mass_ratio=0.5, length_ratio=0.4, n_masses=6).dropna("station")
+    assert np.array_equal(got.values, one["deflection"].values)
+
+
+def test_datasets_pass_the_cf_checker(runs):
+    _, results, _ = runs
+    for path in [results / "datasets" / "chapter3.nc", next((results / "cases").glob("*.nc"))]:
+        proc = subprocess.run(
+            [str(Path(sys.executable).with_name("compliance-checker")), "--test=cf:1.11", "--criteria=normal", str(path)],
+            capture_output=True,
+            text=True,
+        )
+        assert proc.returncode == 0, proc.stdout[-3000:]
+        assert "All tests passed!" in proc.stdout
+
+
+def test_every_figure_is_written_as_png_and_pdf(runs):
+    _, results, _ = runs
+    for fig in FIGS:
+        for ext, magic in (("png", b"\x89PNG"), ("pdf", b"%PDF")):
+            path = results / "figures" / f"{fig}.{ext}"
+            assert path.read_bytes()[:4] == magic
+    assert not list((results / "figures").glob(".*"))  # no temporary files left
+
+
+def test_two_runs_from_clean_are_identical(runs):
+    _, first, second = runs
+    a = xr.open_dataset(first / "datasets" / "chapter3.nc")
+    b = xr.open_dataset(second / "datasets" / "chapter3.nc")
+    assert a.identical(b)
+    assert a.attrs == b.attrs
+    for fig in FIGS:
+        for ext in ("png", "pdf"):
+            assert filecmp.cmp(first / "figures" / f"{fig}.{ext}", second / "figures" / f"{fig}.{ext}", shallow=False)
+
+
+def test_report_is_built(runs):
+    _, results, _ = runs
+    workdir = results.parent
+    snakemake(workdir, "--configfile", str(workdir / "config.yaml"), "--report", str(results / "report.html"))
+    html = (results / "report.html").read_text()
+    assert "Figure 3.5. Effect of the operation speed on elastic behavior for mass ratio 0.25" in html
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (lambda c: c["grid"].update(speed=[1.0]), "speed"),
+        (lambda c: c["mechanism"].update(L3=-1.0), "L3"),
+        (lambda c: c["integration"].update(integrator="euler"), "euler"),
+        (lambda c: c.update(figure_n_masses=99), "figure_n_masses"),
+    ],
+)
+def test_a_bad_config_stops_before_anything_runs(tmp_path, change, message):
+    config = reduced_config()
+    change(config)
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(config))
+    proc = snakemake(tmp_path, "--configfile", str(tmp_path / "config.yaml"), check=False)
+    assert proc.returncode != 0
+    assert message in proc.stderr
+    assert not (tmp_path / "results").exists()
+
+
+def test_lint_is_clean(tmp_path):
+    shutil.copytree(REPO, tmp_path / "repo", ignore=shutil.ignore_patterns(".venv", "results", ".snakemake", ".git"))
+    proc = subprocess.run([SNAKEMAKE, "--lint"], cwd=tmp_path / "repo", capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "Congratulations, your workflow is in a good condition!" in proc.stdout + proc.stderr
