@@ -7,7 +7,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from flexmech.kinematics import coupler_angle, coupler_centre_acceleration, rigid_joint_forces, slider_motion
+from flexmech.kinematics import (
+    coupler_angle,
+    coupler_centre_acceleration,
+    crank_point_acceleration,
+    rigid_joint_forces,
+    slider_motion,
+)
 
 angles = st.floats(0.0, 2 * math.pi)
 ratios = st.floats(0.05, 0.9)
@@ -96,3 +102,10 @@ def test_tension_at_theta2_zero_by_hand():
     assert f43x == pytest.approx(M4 * 571.5, rel=1e-12)
     assert f23x == pytest.approx(M3 * (-381.0 - 571.5) / 2 - M4 * 571.5, rel=1e-12)
     assert f23y == pytest.approx(0.0, abs=1e-12) and f43y == pytest.approx(0.0, abs=1e-12)
+
+
+def test_crank_point_acceleration_is_centripetal():
+    # 2.28, 2.29 with alpha2 = 0: a = -g2 omega2^2 (cos theta2, sin theta2), |a| = g2 omega2^2.
+    ax, ay = crank_point_acceleration(0.3, 50.0, 0.0762)
+    assert math.hypot(ax, ay) == pytest.approx(0.0762 * 2500.0)
+    assert math.atan2(-ay, -ax) == pytest.approx(0.3)

@@ -88,8 +88,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _simulate(args) -> int:
     from .simulation import simulate
-    from .storage import write_dataset
+    from .storage import check_writable, write_dataset
 
+    check_writable(args.output)  # before computing
     ds = simulate(
         omega2=args.omega2,
         mass_ratio=args.mass_ratio,

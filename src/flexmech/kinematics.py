@@ -50,6 +50,13 @@ def slider_motion(theta2, L2, L3, omega2):
 
 
 @njit(cache=True)
+def crank_point_acceleration(theta2, omega2, g2):
+    """Global (X, Y) acceleration of the crank point at distance g2 from O (2.28, 2.29, alpha2 = 0)."""
+    w2 = omega2 * omega2
+    return -g2 * w2 * math.cos(theta2), -g2 * w2 * math.sin(theta2)
+
+
+@njit(cache=True)
 def coupler_centre_acceleration(theta2, L2, L3, omega2, g3):
     """Global (X, Y) acceleration of the coupler point at distance g3 from A (2.30, 2.31)."""
     theta3, omega3, alpha3 = coupler_angle(theta2, L2 / L3, omega2)

@@ -29,14 +29,21 @@ def encoding_for(ds: xr.Dataset, case_dims: tuple[str, ...] = ()) -> dict:
     return enc
 
 
-def write_dataset(ds: xr.Dataset, path, case_dims: tuple[str, ...] = ()) -> Path:
-    """Write ``ds`` to ``path`` via a temporary file in the same folder, then rename."""
+def check_writable(path) -> Path:
+    """``path`` as a Path, or a DatasetError if its folder is missing or read-only."""
     path = Path(path)
-    folder = path.parent if str(path.parent) else Path(".")
+    folder = path.parent
     if not folder.is_dir():
         raise DatasetError(f"cannot write {path}: folder {folder} does not exist")
     if not os.access(folder, os.W_OK):
         raise DatasetError(f"cannot write {path}: folder {folder} is not writable")
+    return path
+
+
+def write_dataset(ds: xr.Dataset, path, case_dims: tuple[str, ...] = ()) -> Path:
+    """Write ``ds`` to ``path`` via a temporary file in the same folder, then rename."""
+    path = check_writable(path)
+    folder = path.parent
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=folder)
     os.close(fd)
     umask = os.umask(0)
