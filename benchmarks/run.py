@@ -124,7 +124,7 @@ def scipy_comparison(n=9, target=1e-6):
 
 def implicit_vs_explicit(target=1e-4):
     rows = []
-    for n in (31, 63):
+    for n in (31, 63, 127):
         mech = Mechanism(n_masses=n)
         limit_steps = 360 * math.ceil(mech.cycle_time / rk4_step_limit(mech) / 360)
         ref = midpoint(run_case(mech, Settings(steps_per_cycle=2 * limit_steps)).V)

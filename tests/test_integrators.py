@@ -77,3 +77,15 @@ def test_nonlinear_and_linear_models_agree_as_deflection_vanishes():
     slopes = np.log10(np.array(rel[:-1]) / np.array(rel[1:]))
     assert np.all(slopes == pytest.approx(1.0, abs=0.1))
     assert rel[-1] < 1e-3
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 8, 40])
+def test_band_cholesky_solves_the_iteration_matrix(n):
+    from flexmech.integrators import band_cholesky, band_solve
+    from flexmech.lumped import stiffness_operator
+
+    A = np.eye(n) + 1e-9 * stiffness_operator(n, 0.3048 / (2 * n))
+    b = np.random.default_rng(n).normal(size=n)
+    x = np.empty(n)
+    band_solve(band_cholesky(A), b, x)
+    assert np.allclose(x, np.linalg.solve(A, b), rtol=1e-12, atol=1e-14)

@@ -21,7 +21,7 @@ OK, NONFINITE, NEWTON_FAILED = 0, 1, 2
 RK4_STABILITY_BOUND = 2.0 * math.sqrt(2.0)
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True)
 def _finite(v, vd):
     for i in range(v.shape[0]):
         if not (math.isfinite(v[i]) and math.isfinite(vd[i])):
@@ -29,7 +29,7 @@ def _finite(v, vd):
     return True
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True)
 def rk4(p, nonlinear, v0, vd0, theta0, dt, n_steps, stride, period_steps, V, VD):
     """Classical fourth-order Runge-Kutta on (v, dv); stores rows 0..n_steps//stride.
 
@@ -83,6 +83,47 @@ def rk4(p, nonlinear, v0, vd0, theta0, dt, n_steps, stride, period_steps, V, VD)
     return OK, n_steps
 
 
+@njit(cache=True)
+def band_cholesky(A):
+    """Cholesky factor of a symmetric positive definite pentadiagonal A, as bands (n, 3).
+
+    Row i holds L[i, i], L[i, i-1], L[i, i-2] of A = L L^T. O(n).
+    """
+    n = A.shape[0]
+    L = np.zeros((n, 3))
+    for i in range(n):
+        for k in (2, 1):  # L[i, i-k]
+            j = i - k
+            if j < 0:
+                continue
+            acc = A[i, j]
+            if k == 1 and j - 1 >= 0:
+                acc -= L[i, 2] * L[j, 1]  # L[i, i-2] L[i-1, i-2]
+            L[i, k] = acc / L[j, 0]
+        L[i, 0] = math.sqrt(A[i, i] - L[i, 1] ** 2 - L[i, 2] ** 2)
+    return L
+
+
+@njit(cache=True)
+def band_solve(L, b, x):
+    """x = (L L^T)^-1 b for the bands of ``band_cholesky``; x may be b. O(n)."""
+    n = b.shape[0]
+    for i in range(n):  # L y = b
+        acc = b[i]
+        if i >= 1:
+            acc -= L[i, 1] * x[i - 1]
+        if i >= 2:
+            acc -= L[i, 2] * x[i - 2]
+        x[i] = acc / L[i, 0]
+    for i in range(n - 1, -1, -1):  # L^T x = y
+        acc = x[i]
+        if i + 1 < n:
+            acc -= L[i + 1, 1] * x[i + 1]
+        if i + 2 < n:
+            acc -= L[i + 2, 2] * x[i + 2]
+        x[i] = acc / L[i, 0]
+
+
 def generalized_alpha_coefficients(rho_inf: float):
     """alpha_m, alpha_f, gamma, beta of Chung & Hulbert (1993) for spectral radius rho_inf."""
     am = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0)
@@ -92,9 +133,9 @@ def generalized_alpha_coefficients(rho_inf: float):
     return am, af, gamma, beta
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True)
 def generalized_alpha(
-    p, nonlinear, v0, vd0, theta0, dt, n_steps, stride, V, VD, coeffs, J_inv, tol, max_iter
+    p, nonlinear, v0, vd0, theta0, dt, n_steps, stride, V, VD, coeffs, J_chol, tol, max_iter
 ):
     """Generalized-alpha (Chung & Hulbert 1993) in the ODE form of Arnold & Bruls (2007).
 
@@ -104,8 +145,8 @@ def generalized_alpha(
         dv_{k+1} = dv_k + dt ((1 - gamma) a_k + gamma a_{k+1})
         ddv_{k+1} = f(t_{k+1}, v_{k+1}, dv_{k+1})
     solved for ddv_{k+1} by Newton iterations with the constant iteration matrix
-    ``J_inv`` = (I + beta' S)^-1 (S: the bending stiffness per mass, beta' = dt^2 beta
-    (1-af)/(1-am)); the other terms of the Jacobian are small at the steps that resolve
+    I + beta' S (S: the bending stiffness per mass, pentadiagonal; beta' = dt^2 beta
+    (1-af)/(1-am)), given as its band Cholesky factor ``J_chol``; the other terms of the Jacobian are small at the steps that resolve
     the physical band. Convergence is tested on the increment, relative to the larger of
     |ddv| and the crank-pin acceleration L2 omega2^2: near the rigid limit ddv is a small
     difference of rigid-body accelerations, whose rounding sets the floor.
@@ -154,13 +195,11 @@ def generalized_alpha(
             for i in range(n):
                 res[i] = x[i] - f[i]
                 scale = max(scale, abs(f[i]))
+            band_solve(J_chol, res, res)
             dmax = 0.0
             for i in range(n):
-                d = 0.0
-                for j in range(n):
-                    d -= J_inv[i, j] * res[j]
-                x[i] += d
-                dmax = max(dmax, abs(d))
+                x[i] -= res[i]
+                dmax = max(dmax, abs(res[i]))
             if not math.isfinite(dmax):
                 return NONFINITE, step + 1
             if dmax <= tol * scale:

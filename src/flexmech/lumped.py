@@ -24,6 +24,9 @@ x^T T = (L3/l) e_n^T, so the Sherman-Morrison formula gives w in O(n) without an
 linear solve. The linearised variant drops every product of v with v, dv or ddv.
 
 The model constants travel as one float64 array ``p`` (see ``model_constants``).
+Kernels are compiled without fastmath: with it, code compiled in-process and code
+loaded from numba's cache round differently (seen: 4e-18 m), and archived datasets
+must not depend on which process compiled the kernel.
 """
 
 from __future__ import annotations
@@ -55,7 +58,7 @@ def stations(n: int, L3: float) -> np.ndarray:
     return (2.0 * np.arange(1, n + 1) - 1.0) * (L3 / (2.0 * n))
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True)
 def apply_T(src, i, dst, j, l):
     """dst[j] = T src[i] for 2-D arrays of rows of length n (rows, not views: at small n
     a view costs more than the arithmetic). T = G^-1 is the tridiagonal stiffness of
@@ -73,7 +76,7 @@ def apply_T(src, i, dst, j, l):
     dst[j, n - 1] = 3.0 * inv2l * src[i, n - 1] - inv2l * src[i, n - 2]
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True)
 def station_weight(i, n, l):
     """W_i = half the sum of the spacings either side of station i (0-based) [m]."""
     if n == 1:
@@ -89,7 +92,7 @@ N_RIGID = 7
 N_WORK = 5
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True)
 def rigid_terms(theta2, p):
     """The crank-angle dependent terms of the equation of motion, at theta2 [rad].
 
@@ -115,7 +118,7 @@ def rigid_terms(theta2, p):
     return aAx, aAy, w33, al3, om3, FX / c3, s3 / c3
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True)
 def rigid_table(theta0, dtheta, p, table):
     """table[k] = rigid_terms(theta0 + k dtheta) for every row k."""
     for k in range(table.shape[0]):
@@ -124,7 +127,7 @@ def rigid_table(theta0, dtheta, p, table):
             table[k, c] = terms[c]
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True)
 def coupler_dynamics(theta2, v, vd, p, nonlinear, vdd, work):
     """``coupler_response`` at crank angle theta2 [rad]."""
     table = np.empty((1, N_RIGID))
@@ -132,7 +135,7 @@ def coupler_dynamics(theta2, v, vd, p, nonlinear, vdd, work):
     return coupler_response(table, 0, v, vd, p, nonlinear, vdd, work)
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True)
 def coupler_response(table, row, v, vd, p, nonlinear, vdd, work):
     """Accelerations ddv_i of the lumped coupler, and the joint forces.
 
@@ -223,7 +226,7 @@ def coupler_response(table, row, v, vd, p, nonlinear, vdd, work):
     return F23x, F23y, F43x, F43y
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True)
 def bending_moments(V, k, p, out):
     """out[k] = M_i = EI (d2v/dx2)_i of the deflections V[k], difference operator 2.82 [N m]."""
     n = V.shape[1]
@@ -233,7 +236,7 @@ def bending_moments(V, k, p, out):
         out[k, i] = -p[P_EI] * out[k, i] / station_weight(i, n, l)
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True)
 def response_histories(theta, V, VD, p, nonlinear, forces, moments):
     """Joint forces (k, 4) [N] and bending moments (k, n) [N m] along a stored history."""
     n = V.shape[1]

@@ -160,9 +160,9 @@ def run_case(mech: Mechanism, settings: Settings) -> Run:
         am, af, _, beta = coeffs
         bp = dt * dt * beta * (1.0 - af) / (1.0 - am)
         S = mech.EI / (mech.M3 / n) * stiffness_operator(n, mech.L3 / (2 * n))
-        J_inv = np.linalg.inv(np.eye(n) + bp * S)
+        J_chol = integrators.band_cholesky(np.eye(n) + bp * S)
         status, at = integrators.generalized_alpha(
-            p, nonlinear, zero, zero, 0.0, dt, n_steps, stride, V, VD, coeffs, J_inv, NEWTON_TOL, 50
+            p, nonlinear, zero, zero, 0.0, dt, n_steps, stride, V, VD, coeffs, J_chol, NEWTON_TOL, 50
         )
     if status != integrators.OK:
         angle = math.degrees(mech.omega2 * at * dt)
