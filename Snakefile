@@ -20,6 +20,7 @@ include: "workflow/rules/figures.smk"
 rule all:
     input:
         "results/datasets/chapter3.nc",
+        "results/logs/all_cases_ok",
         "results/config.yaml",
         figure_files(),
     default_target: True

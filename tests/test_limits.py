@@ -13,7 +13,8 @@ from flexmech.modes import lumped_frequencies
 
 def test_stiff_limit_gives_no_deflection_and_the_rigid_joint_forces():
     flexible = flexmech.simulate(cycles=1)
-    stiff = flexmech.simulate(E=6.9e10 * 1e6, cycles=1, integrator="generalized-alpha", rho_inf=0.5)
+    with pytest.warns(flexmech.FlexmechWarning, match="does not resolve the first mode"):
+        stiff = flexmech.simulate(E=6.9e10 * 1e6, cycles=1, integrator="generalized-alpha", rho_inf=0.5)
     ratio = float(np.abs(stiff["deflection"]).max() / np.abs(flexible["deflection"]).max())
     # Quasi-static deflection is proportional to 1/E; the flexible case is also amplified
     # dynamically (omega2/omega1 = 0.16), so the ratio is a little below 1e-6.

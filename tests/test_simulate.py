@@ -25,7 +25,10 @@ def test_dataset_follows_the_contract():
     # x_i = (2i - 1) L3 / (2n)
     assert np.allclose(ds["x"], (2 * np.arange(1, 7) - 1) * 0.3048 / 12)
     for name, var in ds.variables.items():
-        assert {"units", "long_name"} <= set(var.attrs), name
+        # CF: a flag variable has flag_values and flag_meanings instead of units
+        expected = {"long_name", "flag_values", "flag_meanings"} if name == "status" else {"units", "long_name"}
+        assert expected <= set(var.attrs), name
+    assert int(ds["status"]) == 0 and np.isnan(float(ds["failure_crank_angle"]))
     assert ds["deflection"].attrs["units"] == "m" and ds["bending_stress"].attrs["units"] == "Pa"
     # even n: the midpoint is the mean of the two middle masses
     assert np.allclose(ds["midpoint_deflection"], ds["deflection"].sel(station=[3, 4]).mean("station"))

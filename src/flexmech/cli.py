@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 
 from .parameters import FIELD_DESCRIPTIONS, Mechanism, ParameterError
 from .solver import INTEGRATORS, MODELS, SolverError
@@ -83,6 +84,17 @@ def build_parser() -> argparse.ArgumentParser:
     _add_case_options(sim)
     _add_integration_options(sim)
     sim.add_argument("--output", "-o", required=True, metavar="FILE", help="NetCDF file to write, e.g. case.nc")
+    grid = sub.add_parser(
+        "grid",
+        help="run the grid of a workflow config in this process (no Snakemake)",
+        description="Run every case of the grid in a config file (the format of config/config.yaml) "
+        "and write the combined dataset. Failed cases are kept, marked, and listed in FILE's "
+        "_failed_cases.csv; the exit status is 1 if any failed.",
+    )
+    grid.add_argument("--config", required=True, metavar="YAML", help="config file, e.g. config/config.yaml")
+    grid.add_argument("--output", "-o", required=True, metavar="FILE", help="NetCDF file to write")
+    info = sub.add_parser("info", help="summarise a flexmech dataset", description="Summarise a flexmech NetCDF dataset.")
+    info.add_argument("dataset", metavar="FILE", help="a NetCDF file written by flexmech")
     return parser
 
 
@@ -115,10 +127,57 @@ def _simulate(args) -> int:
     return 0
 
 
+def _grid(args) -> int:
+    from pathlib import Path
+
+    import yaml
+
+    from . import study
+    from .storage import check_writable, write_dataset
+
+    path = Path(args.config)
+    try:
+        config = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise ParameterError(f"cannot read config {path}: {exc.__class__.__name__}: {exc}".splitlines()[0]) from None
+    study.validate_config(config)
+    out = check_writable(args.output)
+    ds = study.collect([study.run_chunk(config, k) for k in range(study.n_chunks(config))], config)
+    write_dataset(ds, out, case_dims=study.CASE_COORDS)
+    listing = out.with_name(out.stem + "_failed_cases.csv")
+    failed = study.write_failures(ds, listing)
+    print(f"wrote {out}: {len(study.cases(config))} cases")
+    if failed:
+        print(f"flexmech: {failed} case(s) failed, listed in {listing}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _info(args) -> int:
+    from .storage import read_dataset
+
+    ds = read_dataset(args.dataset)
+    print(f"{args.dataset}: {ds.attrs.get('title', '')}")
+    print(f"  dimensions: {', '.join(f'{k}={v}' for k, v in ds.sizes.items())}")
+    print(f"  made by flexmech {ds.attrs['flexmech_version']} ({ds.attrs.get('flexmech_git_commit', 'unknown')})")
+    if "midpoint_deflection" in ds:
+        print(f"  peak |midpoint deflection|: {float(abs(ds['midpoint_deflection']).max()):.6g} m")
+    if "status" in ds:
+        print(f"  failed cases: {int((ds['status'] != 0).sum())}")
+    if "warnings" in ds.attrs:
+        print(f"  warnings: {ds.attrs['warnings']}")
+    return 0
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    print(f"flexmech: warning: {message}", file=sys.stderr)
+
+
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
+    warnings.showwarning = _show_warning
     try:
-        return {"simulate": _simulate}[args.command](args)
+        return {"simulate": _simulate, "grid": _grid, "info": _info}[args.command](args)
     except (ParameterError, DatasetError) as exc:
         print(f"flexmech: error: {exc}", file=sys.stderr)
         return 2

@@ -8,7 +8,9 @@ import xarray as xr
 from .lumped import model_constants, response_histories, stations
 from .parameters import THESIS_EXAMPLE_SOURCE, Mechanism
 from .provenance import provenance_attributes
-from .solver import Run, Settings
+from .integrators import OK, REASONS
+from .solver import Run, Settings, SolverError
+from .validity import input_warnings, response_warnings, step_warnings
 
 REFERENCES = (
     "Çömen, D. (2011), Dynamic Analysis of Planar Flexible Mechanisms, MSc thesis, Izmir "
@@ -46,10 +48,15 @@ VARIABLES = {
     "first_natural_frequency": ("rad/s", "first natural frequency omega1 of the pinned-pinned coupler at rest"),
     "steps_per_cycle": ("1", "integration steps per crank revolution"),
     "time_step": ("s", "integration time step"),
+    "status": ("1", "case status: ok, or why the integration was stopped"),
+    "failure_crank_angle": ("degree", "crank angle at which a failed case was stopped (NaN if ok)"),
 }
 
 #: Per-case variables without a crank_angle dimension.
-CASE_SCALARS = ("steps_per_cycle", "time_step")
+CASE_SCALARS = ("steps_per_cycle", "time_step", "status", "failure_crank_angle")
+
+#: The case status flags (CF flag_values / flag_meanings).
+STATUS_FLAGS = {OK: "ok", **{k: v.replace(" ", "_") for k, v in REASONS.items()}}
 
 CASE_COORDS = ("omega2", "mass_ratio", "length_ratio", "n_masses")
 JOINT_FORCES = (
@@ -74,11 +81,20 @@ def label(ds: xr.Dataset) -> xr.Dataset:
         if name in VARIABLES:
             units, long_name = VARIABLES[name]
             ds[name].attrs.update(units=units, long_name=long_name)
+    if "status" in ds.variables:
+        ds["status"].attrs.update(
+            flag_values=np.array(list(STATUS_FLAGS), dtype=np.int8), flag_meanings=" ".join(STATUS_FLAGS.values())
+        )
+        del ds["status"].attrs["units"]
     return ds
 
 
-def case_dataset(mech: Mechanism, settings: Settings, run: Run) -> xr.Dataset:
-    """Dataset of one case: histories on crank_angle, stations, case and mechanism labels."""
+def case_dataset(mech: Mechanism, settings: Settings, run: Run, failure: SolverError | None = None) -> xr.Dataset:
+    """Dataset of one case: histories on crank_angle, stations, case and mechanism labels.
+
+    A failed case (``failure`` given, ``run`` of NaN) keeps the same layout, with its
+    status and the crank angle where it was stopped.
+    """
     n = mech.n_masses
     p = model_constants(mech)
     forces = np.empty((run.theta.size, 4))
@@ -102,6 +118,8 @@ def case_dataset(mech: Mechanism, settings: Settings, run: Run) -> xr.Dataset:
         first_natural_frequency=((), mech.omega1),
         steps_per_cycle=((), np.int32(run.steps_per_cycle)),
         time_step=((), run.dt),
+        status=((), np.int8(OK if failure is None else failure.status)),
+        failure_crank_angle=((), np.nan if failure is None else failure.crank_angle_deg),
     )
     coords = {
         "crank_angle": ("crank_angle", np.degrees(run.theta)),
@@ -125,6 +143,11 @@ def case_dataset(mech: Mechanism, settings: Settings, run: Run) -> xr.Dataset:
     )
     if settings.integrator == "generalized-alpha":
         ds.attrs["rho_inf"] = settings.rho_inf
+    doubts = input_warnings(mech) + step_warnings(mech, run.dt)
+    if failure is None:
+        doubts += response_warnings(mech, float(np.max(np.abs(run.V))))
+    if doubts:
+        ds.attrs["warnings"] = "; ".join(doubts)
     return label(ds)
 
 

@@ -19,7 +19,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
+from .dataset import STATUS_FLAGS  # noqa: E402
 from .parameters import Mechanism  # noqa: E402
+from .storage import remove_stale_parts  # noqa: E402
 
 LABELS = {
     "omega2": (r"$\omega_2$", "rad/s"),
@@ -106,9 +108,15 @@ def plot_histories(ds: xr.Dataset, spec: FigureSpec, n_masses: int):
     for value in values:
         sel = dict(spec.fixed) if value is None else {**spec.fixed, spec.vary: value}
         da = _select(ds, n_masses, **sel)
+        label = None if value is None else _fmt(spec.vary, value)
+        status = int(ds["status"].sel(n_masses=n_masses, **sel))
+        if status != 0:  # a failed case is named in the legend, never drawn as data
+            angle = float(ds["failure_crank_angle"].sel(n_masses=n_masses, **sel))
+            for ax in axes[0]:
+                ax.plot([], [], " ", label=f"{label or 'case'}: failed at {angle:g}° ({STATUS_FLAGS[status]})")
+            continue
         t = da["time"].values
         mm = 1e3 * da.values
-        label = None if value is None else _fmt(spec.vary, value)
         keep = slice(None) if t_end is None else t <= t_end * (1 + 1e-12)
         ax_t.plot(t[keep], mm[keep], lw=1.2, label=label)
         if two_panels:
@@ -126,8 +134,8 @@ def plot_histories(ds: xr.Dataset, spec: FigureSpec, n_masses: int):
             "top", functions=(lambda t: np.degrees(t * omega2), lambda a: np.radians(a) / omega2)
         )
         top.set_xlabel(r"crank angle $\theta_2$ [degree]")
-    if spec.vary is not None:
-        for ax in axes[0]:
+    for ax in axes[0]:
+        if ax.get_legend_handles_labels()[1]:
             ax.legend(fontsize=9)
     case = ", ".join(_fmt(k, v) for k, v in spec.fixed.items())
     fig.suptitle(f"Figure {spec.number}. {spec.caption}\n{case}, n = {n_masses}", fontsize=10)
@@ -187,6 +195,7 @@ def plot_mechanism(mech: Mechanism, theta2_deg: float = 60.0):
 def save(fig, paths) -> None:
     """Write ``fig`` to each path (.png, .pdf) atomically, with reproducible metadata."""
     for path in map(Path, paths):
+        remove_stale_parts(path)
         fmt = path.suffix.lstrip(".")
         meta = {"Software": None} if fmt == "png" else {"Creator": None, "Producer": None, "CreationDate": None}
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=f".part.{fmt}", dir=path.parent)

@@ -2,8 +2,10 @@
 
 Both march the second-order system ddv = f(t, v, dv) of ``lumped.coupler_dynamics``
 from theta2 = theta0 with constant step dt and store (v, dv) every ``stride`` steps.
-They return (status, step): status OK, or NONFINITE / NEWTON_FAILED with the step at
-which the state stopped being usable, so a caller can mark the case failed.
+They return (status, step): status OK, or NONFINITE / NEWTON_FAILED / DIVERGED with the
+step at which the state stopped being usable, so a caller can mark the case failed. A
+deflection larger than the coupler itself (|v| > L3) counts as growing without bound:
+the small-deflection model has no meaning there, and the run is stopped.
 """
 
 from __future__ import annotations
@@ -13,20 +15,30 @@ import math
 import numpy as np
 from numba import njit
 
-from .lumped import N_RIGID, N_WORK, P_L2, P_OMEGA2, coupler_dynamics, coupler_response, rigid_table
+from .lumped import N_RIGID, N_WORK, P_L2, P_L3, P_OMEGA2, coupler_dynamics, coupler_response, rigid_table
 
-OK, NONFINITE, NEWTON_FAILED = 0, 1, 2
+OK, NONFINITE, NEWTON_FAILED, DIVERGED = 0, 1, 2, 3
+
+#: Why a run stopped, by status.
+REASONS = {
+    NONFINITE: "the state became non-finite",
+    NEWTON_FAILED: "Newton iterations did not converge",
+    DIVERGED: "the deflection grew beyond the coupler length L3",
+}
 
 #: |lambda h| bound of classical RK4 on the imaginary axis: 2 sqrt(2).
 RK4_STABILITY_BOUND = 2.0 * math.sqrt(2.0)
 
 
 @njit(cache=True)
-def _finite(v, vd):
+def _check(v, vd, bound):
+    """OK, NONFINITE or DIVERGED for the state (v, dv)."""
     for i in range(v.shape[0]):
         if not (math.isfinite(v[i]) and math.isfinite(vd[i])):
-            return False
-    return True
+            return NONFINITE
+        if abs(v[i]) > bound:
+            return DIVERGED
+    return OK
 
 
 @njit(cache=True)
@@ -75,8 +87,9 @@ def rk4(p, nonlinear, v0, vd0, theta0, dt, n_steps, stride, period_steps, V, VD)
             # collapses to v + dt vd + dt^2/6 (k1 + k2 + k3).
             v[i] += dt * vd[i] + dt * h6 * (k1[i] + k2[i] + k3[i])
             vd[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-        if not _finite(v, vd):
-            return NONFINITE, step + 1
+        state = _check(v, vd, p[P_L3])
+        if state != OK:
+            return state, step + 1
         if (step + 1) % stride == 0:
             V[(step + 1) // stride] = v
             VD[(step + 1) // stride] = vd
@@ -213,8 +226,9 @@ def generalized_alpha(
             vd[i] = vdhat[i] + gp * x[i]
             a[i] = a_new
             acc[i] = x[i]
-        if not _finite(v, vd):
-            return NONFINITE, step + 1
+        state = _check(v, vd, p[P_L3])
+        if state != OK:
+            return state, step + 1
         if (step + 1) % stride == 0:
             V[(step + 1) // stride] = v
             VD[(step + 1) // stride] = vd

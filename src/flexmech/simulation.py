@@ -7,6 +7,7 @@ import xarray as xr
 from .dataset import case_dataset
 from .parameters import Mechanism, ParameterError
 from .solver import Settings, run_case
+from .validity import issue
 
 
 def simulate(
@@ -49,4 +50,7 @@ def simulate(
         model=model,
         rho_inf=rho_inf,
     )
-    return case_dataset(mech, settings, run_case(mech, settings))
+    ds = case_dataset(mech, settings, run_case(mech, settings))
+    if "warnings" in ds.attrs:
+        issue(ds.attrs["warnings"].split("; "))
+    return ds

@@ -20,6 +20,10 @@ from .parameters import Mechanism, ParameterError, positive, positive_int
 INTEGRATORS = ("rk4", "generalized-alpha")
 MODELS = ("nonlinear", "linear")
 
+#: Fewest implicit steps per revolution: one per 10 degrees of crank angle. (An implicit
+#: step that does not resolve omega1 is allowed, it damps that mode: a warning says so.)
+MIN_STEPS_PER_CYCLE = 36
+
 #: Newton increments are accepted below this fraction of the largest acceleration: about
 #: 1e4 times the rounding floor of f, whose bending term is ~ (omega_max/omega_1)^2 larger
 #: than the net acceleration it balances.
@@ -29,8 +33,9 @@ NEWTON_TOL = 1e-10
 class SolverError(RuntimeError):
     """The integration could not be carried to the end (the state or Newton failed)."""
 
-    def __init__(self, message: str, crank_angle_deg: float):
+    def __init__(self, message: str, status: int, crank_angle_deg: float):
         super().__init__(message)
+        self.status = status
         self.crank_angle_deg = crank_angle_deg
 
 
@@ -126,6 +131,11 @@ def resolve_steps(mech: Mechanism, settings: Settings) -> int:
                 f"limit {limit:.4g} s for n_masses = {mech.n_masses}: use at least {need} steps per "
                 "revolution, or integrator = 'generalized-alpha'"
             )
+    elif steps < MIN_STEPS_PER_CYCLE:
+        raise ParameterError(
+            f"generalized-alpha with {steps} steps per revolution is not allowed: the crank-angle "
+            f"dependent coefficients need at least {MIN_STEPS_PER_CYCLE} steps per revolution"
+        )
     return steps
 
 
@@ -138,6 +148,15 @@ class Run:
     VD: np.ndarray
     steps_per_cycle: int
     dt: float
+
+
+def failed_run(mech: Mechanism, settings: Settings) -> Run:
+    """A Run of NaN, the shape of a completed one: a failed case keeps its place in a grid."""
+    steps = resolve_steps(mech, settings)
+    n_samples = round(settings.cycles * settings.samples_per_cycle)
+    nan = np.full((n_samples + 1, mech.n_masses), np.nan)
+    theta = np.linspace(0.0, 2.0 * np.pi * settings.cycles, n_samples + 1)
+    return Run(theta=theta, V=nan, VD=nan.copy(), steps_per_cycle=steps, dt=mech.cycle_time / steps)
 
 
 def run_case(mech: Mechanism, settings: Settings) -> Run:
@@ -166,8 +185,7 @@ def run_case(mech: Mechanism, settings: Settings) -> Run:
         )
     if status != integrators.OK:
         angle = math.degrees(mech.omega2 * at * dt)
-        why = "the state became non-finite" if status == integrators.NONFINITE else "Newton iterations did not converge"
-        raise SolverError(f"{settings.integrator}: {why} at crank angle {angle:.2f} degrees", angle)
+        raise SolverError(f"{integrators.REASONS[status]} at crank angle {angle:.2f} degrees", status, angle)
     theta = np.linspace(0.0, 2.0 * np.pi * settings.cycles, n_samples + 1)
     return Run(theta=theta, V=V, VD=VD, steps_per_cycle=steps, dt=dt)
 

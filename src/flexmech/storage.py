@@ -40,9 +40,20 @@ def check_writable(path) -> Path:
     return path
 
 
+def remove_stale_parts(path: Path) -> None:
+    """Delete the temporary files an earlier, killed writer of ``path`` left behind.
+
+    One writer per path is the rule in flexmech (one job per output), so a ``.part``
+    sibling of ``path`` can only be a leftover.
+    """
+    for stale in path.parent.glob(f".{path.name}.*.part*"):
+        stale.unlink(missing_ok=True)
+
+
 def write_dataset(ds: xr.Dataset, path, case_dims: tuple[str, ...] = ()) -> Path:
     """Write ``ds`` to ``path`` via a temporary file in the same folder, then rename."""
     path = check_writable(path)
+    remove_stale_parts(path)
     folder = path.parent
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=folder)
     os.close(fd)

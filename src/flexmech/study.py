@@ -18,9 +18,9 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .dataset import CASE_COORDS, CASE_SCALARS, case_dataset, global_attributes, label
+from .dataset import CASE_COORDS, CASE_SCALARS, STATUS_FLAGS, case_dataset, global_attributes, label
 from .parameters import Mechanism, ParameterError
-from .solver import Settings, run_case
+from .solver import Settings, SolverError, failed_run, resolve_steps, run_case
 from .storage import read_dataset, write_dataset
 
 SCHEMA = Path(__file__).resolve().parent / "config.schema.json"
@@ -36,6 +36,18 @@ def validate_config(config: dict) -> dict:
         err = errors[0]
         where = ".".join(str(p) for p in err.absolute_path) or "(top level)"
         raise ParameterError(f"config key {where}: {err.message}")
+    # The typed objects check what a schema cannot (finite values, the step limits), so
+    # that every error is found before anything runs.
+    try:
+        s = Settings(**config["integration"])
+        grid = config["grid"]
+        for key, values in grid.items():
+            for value in values:
+                mech = Mechanism(**{**config["mechanism"], key: value})
+                if key == "n_masses" or key == "omega2":
+                    resolve_steps(mech.replace(**{k: max(grid[k]) for k in ("omega2", "n_masses")}), s)
+    except ParameterError as exc:
+        raise ParameterError(f"config: {exc}") from None
     figure_n = config.get("figure_n_masses")
     if figure_n is not None and figure_n not in config["grid"]["n_masses"]:
         raise ParameterError(
@@ -94,7 +106,11 @@ def run_chunk(config: dict, index: int) -> xr.Dataset:
     parts = []
     for case in chunk_cases(config, index):
         mech = mechanism(config, case)
-        parts.append(case_dataset(mech, s, run_case(mech, s)).drop_vars("x"))
+        try:
+            part = case_dataset(mech, s, run_case(mech, s))
+        except SolverError as failure:  # keep going: the case is marked, the rest still runs
+            part = case_dataset(mech, s, failed_run(mech, s), failure)
+        parts.append(part.drop_vars("x"))
     ds = _stack_cases(parts)
     ds.attrs.update(chunk=np.int32(index), flexmech_config=config_attribute(config))
     return ds
@@ -114,6 +130,10 @@ def _stack_cases(parts: list[xr.Dataset]) -> xr.Dataset:
     )
     size = ds.sizes["case"]
     ds = ds.assign_coords({k: ("case", np.broadcast_to(ds[k].values, size).copy()) for k in CASE_COORDS})
+    doubts = [w for p in parts for w in p.attrs.get("warnings", "").split("; ") if w]
+    ds.attrs.pop("warnings", None)
+    if doubts:
+        ds.attrs["warnings"] = "; ".join(sorted(set(doubts)))
     return label(ds.assign_coords(time=ds["crank_angle"] * (np.pi / 180.0) / ds["omega2"]))
 
 
@@ -132,19 +152,53 @@ def collect(parts: list[xr.Dataset], config: dict) -> xr.Dataset:
     ds = ds.assign_coords(x=(("n_masses", "station"), np.where(station[None, :] <= n[:, None], x, np.nan)))
     ds["n_masses"] = ds["n_masses"].astype(np.int32)
     ds["station"] = ds["station"].astype(np.int32)
+    doubts = sorted({w for p in parts for w in p.attrs.get("warnings", "").split("; ") if w})
     ds.attrs = {
         **global_attributes("flexmech: elastic slider-crank coupler over the Chapter 3 grid of Çömen (2011)"),
-        **{k: v for k, v in parts[0].attrs.items() if k not in ("chunk",)},
+        **{k: v for k, v in parts[0].attrs.items() if k not in ("chunk", "warnings")},
         "title": "flexmech: elastic slider-crank coupler over the Chapter 3 grid of Çömen (2011)",
         "flexmech_config": config_attribute(config),
+        **({"warnings": "; ".join(doubts)} if doubts else {}),
     }
     return label(ds)
+
+
+def failed_cases(ds: xr.Dataset) -> list[dict]:
+    """The failed cases of a grid or chunk dataset: case values, reason, crank angle."""
+    flat = ds[["status", "failure_crank_angle"]]
+    if "case" not in flat.dims:
+        flat = flat.stack(case=list(CASE_COORDS))
+    out = []
+    for i in np.flatnonzero(flat["status"].values != 0):
+        c = flat.isel(case=i)
+        out.append(
+            {
+                **{k: c[k].item() for k in CASE_COORDS},
+                "reason": STATUS_FLAGS[int(c["status"])],
+                "failure_crank_angle": float(c["failure_crank_angle"]),
+            }
+        )
+    return out
+
+
+def write_failures(ds: xr.Dataset, path) -> int:
+    """List the failed cases as CSV (a header alone when none); returns their number."""
+    rows = failed_cases(ds)
+    lines = [",".join([*CASE_COORDS, "reason", "failure_crank_angle_deg"])]
+    lines += [",".join(str(r[k]) for k in [*CASE_COORDS, "reason", "failure_crank_angle"]) for r in rows]
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.part")
+    tmp.write_text("\n".join(lines) + "\n")
+    tmp.replace(path)
+    return len(rows)
 
 
 def write_chunk(config: dict, index: int, path) -> Path:
     return write_dataset(run_chunk(config, index), path, case_dims=("case",))
 
 
-def write_collected(config: dict, part_paths, path) -> Path:
-    parts = [read_dataset(p) for p in part_paths]
-    return write_dataset(collect(parts, config), path, case_dims=CASE_COORDS)
+def write_collected(config: dict, part_paths, path, failures_path=None) -> int:
+    """Merge the parts into ``path``; list failed cases in ``failures_path``; their number."""
+    ds = collect([read_dataset(p) for p in part_paths], config)
+    write_dataset(ds, path, case_dims=CASE_COORDS)
+    return write_failures(ds, failures_path) if failures_path else len(failed_cases(ds))

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import sys
 import tempfile
 from pathlib import Path
 
@@ -29,7 +30,18 @@ def _chunk(smk):
 
 
 def _collect(smk):
-    study.write_collected(smk.config, list(smk.input), smk.output[0])
+    study.write_collected(smk.config, list(smk.input), smk.output.dataset, smk.output.failures)
+
+
+class FailedCases(RuntimeError):
+    """Some cases of the grid failed; they are listed in a CSV file."""
+
+
+def _check(smk):
+    lines = Path(smk.input[0]).read_text().splitlines()[1:]
+    if lines:
+        raise FailedCases(f"{len(lines)} case(s) failed, listed in {smk.input[0]}")
+    Path(smk.output[0]).touch()
 
 
 def write_config(config: dict, path) -> None:
@@ -53,10 +65,24 @@ def _figure(smk):
     figures.make(name, ds, mech, smk.config["figure_n_masses"], [smk.output.png, smk.output.pdf])
 
 
-STEPS = {"warm": _warm, "chunk": _chunk, "collect": _collect, "config": _config, "figure": _figure}
+STEPS = {
+    "warm": _warm,
+    "chunk": _chunk,
+    "collect": _collect,
+    "check": _check,
+    "config": _config,
+    "figure": _figure,
+}
 
 
 def run(smk) -> None:
-    """Run the step ``smk.params.step`` with its output sent to the job's log."""
+    """Run the step ``smk.params.step`` with its output sent to the job's log.
+
+    A failure is also told on the terminal, in one line, so the user need not open the log.
+    """
     with open(smk.log[0], "w") as log, contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
-        STEPS[smk.params.step](smk)
+        try:
+            STEPS[smk.params.step](smk)
+        except FailedCases as exc:
+            print(f"flexmech: {exc}", file=sys.__stderr__)
+            raise SystemExit(1) from None

@@ -35,11 +35,29 @@ rule collect:
     input:
         expand("results/cases/chunk_{chunk}.nc", chunk=CHUNKS),
     output:
-        "results/datasets/chapter3.nc",
+        dataset="results/datasets/chapter3.nc",
+        failures="results/datasets/chapter3_failed_cases.csv",
     params:
         step="collect",
     log:
         "results/logs/collect.log",
+    conda:
+        "../envs/flexmech.yaml"
+    script:
+        "../scripts/step.py"
+
+
+rule check_cases:
+    # Fails the run, after the dataset and its list of failed cases are written, when any
+    # case failed: nothing failed passes silently.
+    input:
+        "results/datasets/chapter3_failed_cases.csv",
+    output:
+        "results/logs/all_cases_ok",
+    params:
+        step="check",
+    log:
+        "results/logs/check_cases.log",
     conda:
         "../envs/flexmech.yaml"
     script:
