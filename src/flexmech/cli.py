@@ -13,6 +13,17 @@ from .storage import DatasetError
 DEFAULTS = Mechanism()
 
 
+class Parser(argparse.ArgumentParser):
+    """argparse, with its errors in one line (no usage dump): what was wrong, where to look."""
+
+    def error(self, message):
+        self.exit(2, f"flexmech: error: {message} (see {self.prog} --help)\n")
+
+
+# Numbers are passed on as typed and checked by Mechanism and Settings, so that the
+# command line and the Python API give the same message for the same mistake.
+
+
 def _add_case_options(parser: argparse.ArgumentParser) -> None:
     case = parser.add_argument_group("case (defaults: the thesis example mechanism)")
     flags = {
@@ -27,21 +38,19 @@ def _add_case_options(parser: argparse.ArgumentParser) -> None:
         "h": "--h",
     }
     for field, flag in flags.items():
-        kind = int if field == "n_masses" else float
         default = getattr(DEFAULTS, field)
         case.add_argument(
             flag,
             dest=field,
-            type=kind,
             default=default,
-            metavar="N" if kind is int else "X",
+            metavar="N" if field == "n_masses" else "X",
             help=f"{FIELD_DESCRIPTIONS[field]} (default {default:g})",
         )
 
 
 def _add_integration_options(parser: argparse.ArgumentParser) -> None:
     run = parser.add_argument_group("integration")
-    run.add_argument("--cycles", type=float, default=2.0, help="crank revolutions from rest at theta2 = 0 (default 2)")
+    run.add_argument("--cycles", default=2.0, help="crank revolutions from rest at theta2 = 0 (default 2)")
     run.add_argument(
         "--integrator",
         choices=INTEGRATORS,
@@ -52,24 +61,23 @@ def _add_integration_options(parser: argparse.ArgumentParser) -> None:
     steps = run.add_mutually_exclusive_group()
     steps.add_argument(
         "--steps-per-cycle",
-        type=int,
         default=None,
         metavar="N",
         help="integration steps per revolution, rounded up to a multiple of --samples-per-cycle "
         "(default: rk4 at 80%% of its stability limit, generalized-alpha 4096)",
     )
-    steps.add_argument("--dt", type=float, default=None, metavar="S", help="time step [s] instead of --steps-per-cycle")
+    steps.add_argument("--dt", default=None, metavar="S", help="time step [s] instead of --steps-per-cycle")
     run.add_argument(
-        "--samples-per-cycle", type=int, default=360, metavar="N", help="stored samples per revolution (default 360: one per degree)"
+        "--samples-per-cycle", default=360, metavar="N", help="stored samples per revolution (default 360: one per degree)"
     )
     run.add_argument("--model", choices=MODELS, default="nonlinear", help="all terms of eq. 2.79, or linearised in v (default nonlinear)")
     run.add_argument(
-        "--rho-inf", type=float, default=0.9, metavar="X", help="generalized-alpha spectral radius at infinite step, in [0, 1] (default 0.9)"
+        "--rho-inf", default=0.9, metavar="X", help="generalized-alpha spectral radius at infinite step, in [0, 1] (default 0.9)"
     )
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="flexmech",
         description="Dynamics of the slider-crank mechanism with an elastic coupler (Çömen 2011). "
         "All quantities in SI units.",
@@ -123,7 +131,7 @@ def _simulate(args) -> int:
     )
     write_dataset(ds, args.output)
     peak = float(abs(ds["midpoint_deflection"]).max())
-    print(f"wrote {args.output}: peak |midpoint deflection| {peak:.6g} m over {args.cycles:g} revolutions")
+    print(f"wrote {args.output}: peak |midpoint deflection| {peak:.6g} m over {ds.attrs['cycles']:g} revolutions")
     return 0
 
 

@@ -86,7 +86,10 @@ class Settings:
             "samples_per_cycle",
             positive_int("samples_per_cycle", self.samples_per_cycle, "samples per revolution [1]"),
         )
-        rho = float(self.rho_inf) if isinstance(self.rho_inf, (int, float)) else math.nan
+        try:
+            rho = float(self.rho_inf)
+        except (TypeError, ValueError):
+            rho = math.nan
         if not 0.0 <= rho <= 1.0:
             raise ParameterError(f"rho_inf = {self.rho_inf!r} is not allowed: it must lie in [0, 1]")
         object.__setattr__(self, "rho_inf", rho)

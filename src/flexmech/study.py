@@ -38,16 +38,21 @@ def validate_config(config: dict) -> dict:
         raise ParameterError(f"config key {where}: {err.message}")
     # The typed objects check what a schema cannot (finite values, the step limits), so
     # that every error is found before anything runs.
-    try:
-        s = Settings(**config["integration"])
-        grid = config["grid"]
-        for key, values in grid.items():
-            for value in values:
-                mech = Mechanism(**{**config["mechanism"], key: value})
-                if key == "n_masses" or key == "omega2":
-                    resolve_steps(mech.replace(**{k: max(grid[k]) for k in ("omega2", "n_masses")}), s)
-    except ParameterError as exc:
-        raise ParameterError(f"config: {exc}") from None
+    def check(key, make):
+        try:
+            return make()
+        except ParameterError as exc:
+            raise ParameterError(f"config key {key}: {exc}") from None
+
+    s = check("integration", lambda: Settings(**config["integration"]))
+    grid = config["grid"]
+    check("mechanism", lambda: Mechanism(**config["mechanism"]))
+    for key, values in grid.items():
+        for value in values:
+            check(f"grid.{key}", lambda: Mechanism(**{**config["mechanism"], key: value}))
+    # The finest step the grid needs: most masses at the lowest speed (in steps per turn).
+    worst = Mechanism(**config["mechanism"], omega2=min(grid["omega2"]), n_masses=max(grid["n_masses"]))
+    check("integration.steps_per_cycle", lambda: resolve_steps(worst, s))
     figure_n = config.get("figure_n_masses")
     if figure_n is not None and figure_n not in config["grid"]["n_masses"]:
         raise ParameterError(
