@@ -240,3 +240,26 @@ def test_two_processes_compile_from_a_cold_cache_at_once(tmp_path):
     assert len(set(peaks)) == 1
     third = subprocess.run([PYTHON, "-c", code], env=env, capture_output=True, text=True, check=True)
     assert "data saved" not in third.stdout and "data loaded" in third.stdout
+
+
+def _peak_in_worker():
+    import flexmech
+
+    return float(abs(flexmech.simulate(cycles=0.5)["midpoint_deflection"]).max())
+
+
+def test_a_dask_local_cluster_of_two_processes_from_a_cold_cache(tmp_path, monkeypatch):
+    from dask.distributed import Client, LocalCluster
+
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "numba"))
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with Client(cluster) as client:
+            workers = list(client.scheduler_info()["workers"])
+            futures = [client.submit(_peak_in_worker, pure=False, workers=[w]) for w in workers]
+            peaks = client.gather(futures)
+    assert len(peaks) == 2 and peaks[0] == peaks[1]
+    # Both compiled at once into one cache; a later process loads it and compiles nothing.
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba"), "NUMBA_DEBUG_CACHE": "1"}
+    code = "import flexmech; flexmech.simulate(cycles=0.5)"
+    later = subprocess.run([PYTHON, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert "data saved" not in later.stdout and "data loaded" in later.stdout
