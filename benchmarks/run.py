@@ -21,7 +21,8 @@ from numpy_baseline import make_rhs  # noqa: E402
 from flexmech import Mechanism, Settings  # noqa: E402
 from flexmech.dataset import midpoint  # noqa: E402
 from flexmech.integrators import rk4  # noqa: E402
-from flexmech.lumped import N_WORK, coupler_dynamics, model_constants  # noqa: E402
+from flexmech.integrators import N_SUMMARY  # noqa: E402
+from flexmech.lumped import N_ACC, N_RIGID, N_WORK, coupler_dynamics, coupler_response, model_constants, rigid_table  # noqa: E402
 from flexmech.solver import resolve_steps, rk4_step_limit, run_case  # noqa: E402
 
 
@@ -48,33 +49,28 @@ def per_mass_cost():
     rows = []
     for n in (5, 9, 15, 31, 63, 127):
         mech = Mechanism(n_masses=n)
-        p = model_constants(mech)
-        dt = 0.8 * rk4_step_limit(mech)
+        p = model_constants(mech)[None, :]
+        period = math.ceil(mech.cycle_time / (0.8 * rk4_step_limit(mech)))
         steps = 20000
-        period = math.ceil(mech.cycle_time / dt)
-        dt = mech.cycle_time / period
-        zero = np.zeros(n)
-        V = np.zeros((2, n))
-        VD = np.zeros((2, n))
-        t_rk4 = best_of(lambda: rk4(p, True, zero, zero, 0.0, dt, steps, steps, period, V, VD))
-        v = 1e-3 * np.sin(np.linspace(0.3, 3.0, n))
-        out, work = np.empty(n), np.empty((N_WORK, n))
+        zero = np.zeros((n, 1))
+        none = np.empty((0, n, 1))
+        status, at, summary = np.empty(1, np.int64), np.empty(1, np.int64), np.empty((1, N_SUMMARY))
+        t_rk4 = best_of(lambda: rk4(p, 0.5, True, zero, zero, 0.0, period, steps, 1, none, none, status, at, summary))
+        v = 1e-3 * np.sin(np.linspace(0.3, 3.0, n))[:, None]
+        table = np.empty((1, N_RIGID))
+        rigid_table(0.7, 0.0, 0.5, table)
+        vdd, work, acc, forces = np.empty((n, 1)), np.empty((N_WORK, n, 1)), np.empty((N_ACC, 1)), np.empty((1, 4))
         reps = 20000
 
         def many_rhs():
             for _ in range(reps):
-                coupler_dynamics(0.7, v, v, p, True, out, work)
+                coupler_response(table, 0, v, v, p, True, vdd, work, acc, forces)
 
         t_rhs = best_of(many_rhs, 3) / reps
         rows.append(
             (n, f"{t_rk4 / steps * 1e9:.0f}", f"{t_rk4 / steps / n * 1e9:.1f}", f"{t_rhs * 1e9:.0f}")
         )
-    table(
-        "RK4 cost per step (4 right-hand sides, O(n) each, crank-angle terms tabulated); one "
-        "right-hand side timed from Python, with its crank-angle terms and ~100 ns of call overhead",
-        ["n", "ns/step", "ns/step/mass", "ns/rhs (Python call)"],
-        rows,
-    )
+    return rows
 
 
 def midpoint_error(mid, ref):
@@ -97,8 +93,7 @@ def scipy_comparison(n=9, target=1e-6):
     rhs = make_rhs(mech)
     y0 = np.zeros(2 * n)
     check = rhs(0.3, np.r_[1e-3 * np.ones(n), np.zeros(n)])
-    kern, work = np.empty(n), np.empty((N_WORK, n))
-    coupler_dynamics(mech.omega2 * 0.3, 1e-3 * np.ones(n), np.zeros(n), model_constants(mech), True, kern, work)
+    kern, _ = coupler_dynamics(mech.omega2 * 0.3, 1e-3 * np.ones(n), np.zeros(n), mech)
     assert np.allclose(check[n:], kern, rtol=1e-9), "baseline rhs disagrees with the kernel"
     t_eval = np.linspace(0, 2 * T, 721)
 
@@ -147,6 +142,11 @@ def implicit_vs_explicit(target=1e-4):
 
 
 if __name__ == "__main__":
-    per_mass_cost()
+    table(
+        "RK4 cost per step, one case (4 right-hand sides, O(n) each, crank-angle terms tabulated, "
+        "summary measures at every step); one right-hand side called from Python (~100 ns of call overhead)",
+        ["n", "ns/step", "ns/step/mass", "ns/rhs (Python call)"],
+        per_mass_cost(),
+    )
     scipy_comparison()
     implicit_vs_explicit()

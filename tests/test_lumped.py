@@ -10,15 +10,34 @@ from hypothesis import strategies as st
 from flexmech import Mechanism
 from flexmech import reference
 from flexmech.kinematics import rigid_joint_forces
-from flexmech.lumped import N_WORK, apply_T, bending_moments, coupler_dynamics, model_constants, stations
+from flexmech.lumped import A_INV2L, N_ACC, apply_T, coupler_dynamics, model_constants, stations
+from flexmech.lumped import bending_moments
 from flexmech.modes import highest_frequency, lumped_frequencies, pinned_beam_frequencies
 
 
 def kernel(mech, theta2, v, vd, nonlinear=True):
-    n = mech.n_masses
-    out, work = np.empty(n), np.empty((N_WORK, n))
-    forces = coupler_dynamics(theta2, v, vd, model_constants(mech), nonlinear, out, work)
-    return out, np.array(forces)
+    return coupler_dynamics(theta2, v, vd, mech, nonlinear)
+
+
+def T_times(columns, l):
+    """T applied to each column of (n, B) ``columns``, through the kernel's apply_T."""
+    n, B = columns.shape
+    work = np.zeros((2, n, B))
+    work[0] = columns
+    acc = np.zeros((N_ACC, B))
+    acc[A_INV2L] = 0.5 / l
+    apply_T(work, 0, 1, acc)
+    return work[1]
+
+
+def moments_of(v, mech):
+    """M_i = EI (d2v/dx2)_i through the kernel's difference operator."""
+    n = v.size
+    work = np.zeros((2, n, 1))
+    work[1] = T_times(v[:, None], mech.L3 / (2 * n))
+    out = np.empty((n, 1))
+    bending_moments(work, model_constants(mech)[None, :], out)
+    return out[:, 0]
 
 
 @settings(max_examples=80, deadline=None)
@@ -54,14 +73,10 @@ def test_T_inverts_the_greens_matrix_of_the_pinned_beam():
     n, L3 = 7, 0.3048
     x = stations(n, L3)
     G = np.minimum.outer(x, x) * (L3 - np.maximum.outer(x, x)) / L3
-    TG = np.empty_like(G)
-    for k in range(n):
-        apply_T(G, k, TG, k, L3 / (2 * n))  # G is symmetric: row k is column k
-    assert np.allclose(TG, np.eye(n), atol=1e-12)
+    assert np.allclose(T_times(G, L3 / (2 * n)), np.eye(n), atol=1e-12)
     # x^T T = (L3/l) e_n^T: T applied to the linear function x leaves only the last row.
-    Tx = np.empty((1, n))
-    apply_T(x[None, :], 0, Tx, 0, L3 / (2 * n))
-    assert np.allclose(Tx[0], np.r_[np.zeros(n - 1), 2 * n], atol=1e-9)
+    Tx = T_times(x[:, None], L3 / (2 * n))[:, 0]
+    assert np.allclose(Tx, np.r_[np.zeros(n - 1), 2 * n], atol=1e-9)
 
 
 def test_difference_operator_is_exact_on_parabolas():
@@ -69,9 +84,7 @@ def test_difference_operator_is_exact_on_parabolas():
     n, L3 = 9, 0.3048
     mech = Mechanism(n_masses=n, L3=L3)
     x = stations(n, L3)
-    out = np.empty((1, n))
-    bending_moments((x * (L3 - x))[None, :], 0, model_constants(mech), out)
-    assert np.allclose(out[0], -2.0 * mech.EI, rtol=1e-12)
+    assert np.allclose(moments_of(x * (L3 - x), mech), -2.0 * mech.EI, rtol=1e-12)
 
 
 def test_printed_interior_row_2_83_with_the_corrected_coefficient():
@@ -80,9 +93,7 @@ def test_printed_interior_row_2_83_with_the_corrected_coefficient():
     mech = Mechanism(n_masses=n)
     l = mech.L3 / (2 * n)
     v = np.arange(1.0, n + 1) ** 2
-    out = np.empty((1, n))
-    bending_moments(v[None, :], 0, model_constants(mech), out)
-    out = out[0]
+    out = moments_of(v, mech)
     EI = mech.EI
     assert out[0] == pytest.approx(EI / l**2 * (-v[0] + v[1] / 3))
     assert out[3] == pytest.approx(EI / (4 * l**2) * (v[2] - 2 * v[3] + v[4]))

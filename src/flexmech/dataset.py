@@ -96,10 +96,14 @@ def case_dataset(mech: Mechanism, settings: Settings, run: Run, failure: SolverE
     status and the crank angle where it was stopped.
     """
     n = mech.n_masses
-    p = model_constants(mech)
-    forces = np.empty((run.theta.size, 4))
-    moments = np.empty_like(run.V)
-    response_histories(run.theta, run.V, run.VD, p, settings.model == "nonlinear", forces, moments)
+    p = model_constants(mech)[None, :]
+    forces3 = np.empty((run.theta.size, 4, 1))
+    moments3 = np.empty((*run.V.shape, 1))
+    response_histories(
+        run.theta, mech.length_ratio, run.V[:, :, None], run.VD[:, :, None], p,
+        settings.model == "nonlinear", forces3, moments3,
+    )
+    forces, moments = forces3[:, :, 0], moments3[:, :, 0]
     hist = ("crank_angle",)
     per_station = ("crank_angle", "station")
     data = {

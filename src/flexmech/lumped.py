@@ -23,7 +23,11 @@ x_n, L3, for which K = -W^-1 T with W_i the half-sum of the two adjacent spacing
 x^T T = (L3/l) e_n^T, so the Sherman-Morrison formula gives w in O(n) without any
 linear solve. The linearised variant drops every product of v with v, dv or ddv.
 
-The model constants travel as one float64 array ``p`` (see ``model_constants``).
+Every kernel works on a block of B cases in lockstep: deflections are arrays (n, B),
+cases innermost, so that the same arithmetic for many cases vectorises; a single case
+is a block of one. The constants travel as rows of a float64 array ``p`` (B, N_CONSTANTS)
+(see ``model_constants``), the crank-angle terms as rows of a table for the block's one
+length ratio (see ``rigid_terms``).
 Kernels are compiled without fastmath: with it, code compiled in-process and code
 loaded from numba's cache round differently (seen: 4e-18 m), and archived datasets
 must not depend on which process compiled the kernel.
@@ -39,16 +43,16 @@ from numba import njit
 from .kinematics import coupler_angle
 from .parameters import Mechanism
 
-# Layout of the constants array p.
-P_L2, P_L3, P_OMEGA2, P_M, P_M4, P_EI, P_L = range(7)
-N_CONSTANTS = 7
+# Layout of a row of the constants array p.
+P_L2, P_L3, P_OMEGA2, P_M, P_M4, P_EI, P_L, P_SIGMA = range(8)
+N_CONSTANTS = 8
 
 
 def model_constants(mech: Mechanism) -> np.ndarray:
-    """The float64 array of constants the kernels read (layout: the P_* indices)."""
+    """One row of kernel constants (layout: the P_* indices); P_SIGMA = (h/2)/I [1/m^3]."""
     n = mech.n_masses
     return np.array(
-        [mech.L2, mech.L3, mech.omega2, mech.M3 / n, mech.M4, mech.EI, mech.L3 / (2 * n)],
+        [mech.L2, mech.L3, mech.omega2, mech.M3 / n, mech.M4, mech.EI, mech.L3 / (2 * n), 0.5 * mech.h / mech.I],
         dtype=np.float64,
     )
 
@@ -59,21 +63,26 @@ def stations(n: int, L3: float) -> np.ndarray:
 
 
 @njit(cache=True)
-def apply_T(src, i, dst, j, l):
-    """dst[j] = T src[i] for 2-D arrays of rows of length n (rows, not views: at small n
-    a view costs more than the arithmetic). T = G^-1 is the tridiagonal stiffness of
-    linear elements on the stations: spacing l from the pin A to x_1, 2l between masses,
-    l from x_n to the pin B.
+def apply_T(work, src, dst, acc):
+    """work[dst] = T work[src] for every case of the block; work is (rows, n, B).
+
+    T = G^-1 is the tridiagonal stiffness of linear elements on the stations: spacing l
+    from the pin A to x_1, 2l between masses, l from x_n to the pin B; acc[A_INV2L] holds
+    1/(2l) per case. Rows are indexed in place: at small n a view would cost more than
+    the arithmetic.
     """
-    n = src.shape[1]
-    if n == 1:
-        dst[j, 0] = 2.0 * src[i, 0] / l
-        return
-    inv2l = 0.5 / l
-    dst[j, 0] = 3.0 * inv2l * src[i, 0] - inv2l * src[i, 1]
+    n = work.shape[1]
+    B = work.shape[2]
+    for c in range(B):
+        inv2l = acc[A_INV2L, c]
+        if n == 1:
+            work[dst, 0, c] = 4.0 * inv2l * work[src, 0, c]
+            continue
+        work[dst, 0, c] = inv2l * (3.0 * work[src, 0, c] - work[src, 1, c])
+        work[dst, n - 1, c] = inv2l * (3.0 * work[src, n - 1, c] - work[src, n - 2, c])
     for k in range(1, n - 1):
-        dst[j, k] = inv2l * (2.0 * src[i, k] - src[i, k - 1] - src[i, k + 1])
-    dst[j, n - 1] = 3.0 * inv2l * src[i, n - 1] - inv2l * src[i, n - 2]
+        for c in range(B):
+            work[dst, k, c] = acc[A_INV2L, c] * (2.0 * work[src, k, c] - work[src, k - 1, c] - work[src, k + 1, c])
 
 
 @njit(cache=True)
@@ -88,171 +97,227 @@ def station_weight(i, n, l):
 
 #: Number of crank-angle dependent terms returned by ``rigid_terms``.
 N_RIGID = 7
-#: Rows of scratch that ``coupler_response`` needs.
+#: Rows of the per-station scratch ``work`` (N_WORK, n, B) of ``coupler_response``.
 N_WORK = 5
+#: Rows of the per-case scratch ``acc`` (N_ACC, B) of ``coupler_response``; the last
+#: three hold 1/(2l), 1/m and 1/L3 (divisions hoisted out of the loops over stations).
+N_ACC = 18
+A_INV2L, A_INV_M, A_INV_L3 = 15, 16, 17
 
 
 @njit(cache=True)
-def rigid_terms(theta2, p):
+def rigid_terms(theta2, lam):
     """The crank-angle dependent terms of the equation of motion, at theta2 [rad].
 
-    Returns (aA_x, aA_y, omega3^2, alpha3, omega3, F43_X sec theta3, tan theta3): the
+    For length ratio lam = L2/L3, in units of omega2 = 1 rad/s, L3 = 1 m, M4 = 1 kg:
+    (aA_x, aA_y, omega3^2, alpha3, omega3, F43_X sec theta3, tan theta3), i.e. the
     crank-pin acceleration in the coupler frame (first terms of 2.69, 2.70), the coupler's
-    rates (2.19, 2.25), and the slider force F43_X = -M4 dds4 (2.77 corrected) already
-    divided by cos theta3 as it enters 2.75. They depend on theta2 alone, so a fixed-step
-    integrator may tabulate them over one revolution.
+    rates (2.19, 2.25), and the slider force F43_X = -M4 dds4 (2.77 corrected) divided by
+    cos theta3 as it enters 2.75. A case scales them by L3 omega2^2, omega2^2, omega2^2,
+    omega2, M4 L3 omega2^2 and 1 (``case_rigid``). They depend on theta2 alone, so a
+    fixed-step integrator tabulates them over one revolution, once for all the cases of
+    a block.
     """
-    L2 = p[P_L2]
-    L3 = p[P_L3]
-    om2 = p[P_OMEGA2]
-    th3, om3, al3 = coupler_angle(theta2, L2 / L3, om2)
+    th3, om3, al3 = coupler_angle(theta2, lam, 1.0)
     c2 = math.cos(theta2)
     s2 = math.sin(theta2)
     c3 = math.cos(th3)
     s3 = math.sin(th3)
-    w22 = om2 * om2
     w33 = om3 * om3
-    aAx = -L2 * w22 * (c2 * c3 + s2 * s3)
-    aAy = L2 * w22 * (c2 * s3 - s2 * c3)
-    FX = p[P_M4] * (L2 * w22 * c2 + L3 * w33 * c3 + L3 * al3 * s3)
+    aAx = -lam * (c2 * c3 + s2 * s3)
+    aAy = lam * (c2 * s3 - s2 * c3)
+    FX = lam * c2 + w33 * c3 + al3 * s3
     return aAx, aAy, w33, al3, om3, FX / c3, s3 / c3
 
 
 @njit(cache=True)
-def rigid_table(theta0, dtheta, p, table):
-    """table[k] = rigid_terms(theta0 + k dtheta) for every row k."""
+def rigid_table(theta0, dtheta, lam, table):
+    """table[k] = rigid_terms(theta0 + k dtheta, lam) for every row k."""
     for k in range(table.shape[0]):
-        terms = rigid_terms(theta0 + k * dtheta, p)
+        terms = rigid_terms(theta0 + k * dtheta, lam)
         for c in range(N_RIGID):
             table[k, c] = terms[c]
 
 
 @njit(cache=True)
-def coupler_dynamics(theta2, v, vd, p, nonlinear, vdd, work):
-    """``coupler_response`` at crank angle theta2 [rad]."""
-    table = np.empty((1, N_RIGID))
-    rigid_table(theta2, 0.0, p, table)
-    return coupler_response(table, 0, v, vd, p, nonlinear, vdd, work)
+def case_rigid(table, row, p, acc):
+    """acc[0:7, c] = the terms of table[row] scaled to case c (see ``rigid_terms``)."""
+    for c in range(p.shape[0]):
+        om = p[c, P_OMEGA2]
+        w2 = om * om
+        a = p[c, P_L3] * w2
+        acc[0, c] = table[row, 0] * a
+        acc[1, c] = table[row, 1] * a
+        acc[2, c] = table[row, 2] * w2
+        acc[3, c] = table[row, 3] * w2
+        acc[4, c] = table[row, 4] * om
+        acc[5, c] = table[row, 5] * p[c, P_M4] * a
+        acc[6, c] = table[row, 6]
 
 
 @njit(cache=True)
-def coupler_response(table, row, v, vd, p, nonlinear, vdd, work):
-    """Accelerations ddv_i of the lumped coupler, and the joint forces.
+def coupler_response(table, row, v, vd, p, nonlinear, vdd, work, acc, forces):
+    """Accelerations ddv_i of the lumped coupler, and the joint forces, for a block.
 
-    Inputs: ``table[row]`` = rigid_terms(theta2, p) (a row of ``rigid_table``), v, vd
-    [m, m/s] (length n), constants p, ``nonlinear`` (False: linearised). Writes ddv into
-    ``vdd`` [m/s^2]; ``work`` is scratch of shape (N_WORK, n). Returns the joint forces on the
-    coupler in its own frame (F23_x, F23_y, F43_x, F43_y) [N]: F23 by the crank at A,
-    F43 by the slider at B (x along A->B).
+    Inputs: ``table[row]`` = rigid_terms(theta2, L2/L3) of the block's length ratio,
+    v, vd [m, m/s] of shape (n, B), constants p (B, N_CONSTANTS), ``nonlinear`` (False:
+    linearised). Writes ddv (n, B) [m/s^2] into ``vdd`` and the joint forces on the
+    coupler in its own frame into ``forces`` (B, 4): F23_x, F23_y (by the crank at A),
+    F43_x, F43_y (by the slider at B) [N], x along A->B. Scratch: ``work`` (N_WORK, n, B):
+    0 D_x, 1 z = T v, 2 r, 3 T r, 4 a copy of v; ``acc`` (N_ACC, B) per-case sums.
     """
     n = v.shape[0]
-    L3 = p[P_L3]
-    m = p[P_M]
-    EI = p[P_EI]
-    l = p[P_L]
-    aAx = table[row, 0]
-    aAy = table[row, 1]
-    w33 = table[row, 2]
-    al3 = table[row, 3]
-    om3 = table[row, 4]
-    FXsec = table[row, 5]
-    tan3 = table[row, 6]
-    cc = tan3 / L3
-
-    # Scratch rows of work (indexed in place: views would cost more than the arithmetic
-    # at small n): 0 D_x, 1 z = T v, 2 r, 3 T r, 4 a copy of v.
+    B = v.shape[1]
+    case_rigid(table, row, p, acc)
+    for c in range(B):
+        for k in range(7, 15):
+            acc[k, c] = 0.0
+        acc[A_INV2L, c] = 0.5 / p[c, P_L]
+        acc[A_INV_M, c] = 1.0 / p[c, P_M]
+        acc[A_INV_L3, c] = 1.0 / p[c, P_L3]
+    # acc rows: 0 aA_x, 1 aA_y, 2 omega3^2, 3 alpha3, 4 omega3, 5 F43_X sec, 6 tan theta3,
+    # 7 sum D_x, 8 sum of the D_x that multiply v, 9 P = sum v D_x, 10, 11 prefix sums,
+    # 12 Sherman-Morrison gain or S0, 13 sum w, 14 sum x w.
 
     # Axial D'Alembert forces D_xj = -m a_xj (2.69, 2.71). Where they multiply v (in P
     # and N) the linearised model keeps only their rigid part.
-    Dx_sum = 0.0
-    Dx_v_sum = 0.0
-    P = 0.0
     for j in range(n):
-        xj = (2.0 * j + 1.0) * l
-        rigid = -m * (aAx - w33 * xj)
-        elastic = m * (al3 * v[j] + 2.0 * om3 * vd[j])
-        Dx_sum += rigid + elastic
-        work[0, j] = rigid + elastic if nonlinear else rigid
-        Dx_v_sum += work[0, j]
-        P += v[j] * work[0, j]
-        work[4, j] = v[j]
+        for c in range(B):
+            m = p[c, P_M]
+            xj = (2.0 * j + 1.0) * p[c, P_L]
+            rigid = -m * (acc[0, c] - acc[2, c] * xj)
+            elastic = m * (acc[3, c] * v[j, c] + 2.0 * acc[4, c] * vd[j, c])
+            acc[7, c] += rigid + elastic
+            work[0, j, c] = rigid + elastic if nonlinear else rigid
+            acc[8, c] += work[0, j, c]
+            acc[9, c] += v[j, c] * work[0, j, c]
+            work[4, j, c] = v[j, c]
 
     # N_i: the axial terms of the moment (2.78 with 2.73-2.76 substituted; the corrected
-    # 2.79): v_i FX sec + sum_{j<=i} v_j Dx_j - (x_i/L3) P + v_i sum_{j>i} Dx_j + c v_i P.
-    apply_T(work, 4, work, 1, l)
-    prefix_vD = 0.0
-    prefix_D = 0.0
-    P_over_L3 = P / L3
+    # 2.79): v_i FX sec + sum_{j<=i} v_j Dx_j - (x_i/L3) P + v_i sum_{j>i} Dx_j + c v_i P,
+    # c = tan theta3 / L3; then r = EI K v - N with K = -W^-1 T (2.82, 2.83).
+    apply_T(work, 4, 1, acc)
+    # 1/W_i: 1/(2l) inside, 1/(1.5 l) at the end masses, 1/l for a single mass.
+    end_weight = 2.0 if n == 1 else 4.0 / 3.0
     for i in range(n):
-        xi = (2.0 * i + 1.0) * l
-        prefix_vD += v[i] * work[0, i]
-        prefix_D += work[0, i]
-        Ni = v[i] * FXsec + prefix_vD - xi * P_over_L3 + v[i] * (Dx_v_sum - prefix_D)
-        if nonlinear:
-            Ni += cc * v[i] * P
-        # r = EI K v - N, with K = -W^-1 T (2.82, 2.83).
-        work[2, i] = -EI * work[1, i] / station_weight(i, n, l) - Ni
-    apply_T(work, 2, work, 3, l)
+        w_factor = end_weight if (i == 0 or i == n - 1) else 1.0
+        for c in range(B):
+            xi = (2.0 * i + 1.0) * p[c, P_L]
+            acc[10, c] += v[i, c] * work[0, i, c]
+            acc[11, c] += work[0, i, c]
+            Ni = (
+                v[i, c] * acc[5, c]
+                + acc[10, c]
+                - xi * acc[9, c] * acc[A_INV_L3, c]
+                + v[i, c] * (acc[8, c] - acc[11, c])
+            )
+            if nonlinear:
+                Ni += acc[6, c] * acc[A_INV_L3, c] * v[i, c] * acc[9, c]
+            inv_w = w_factor * acc[A_INV2L, c]
+            work[2, i, c] = -p[c, P_EI] * work[1, i, c] * inv_w - Ni
+    apply_T(work, 2, 3, acc)
 
     if nonlinear:
         # Sherman-Morrison on m (G + c v x^T) w = r, with x^T T = (L3/l) e_n^T.
-        k = cc * L3 / l
-        gain = k * work[2, n - 1] / (1.0 + k * v[n - 1])
-        inv_m = 1.0 / m
+        for c in range(B):
+            k = acc[6, c] / p[c, P_L]
+            acc[12, c] = k * work[2, n - 1, c] / (1.0 + k * v[n - 1, c])
         for i in range(n):
-            work[3, i] = (work[3, i] - gain * work[1, i]) * inv_m
+            for c in range(B):
+                work[3, i, c] = (work[3, i, c] - acc[12, c] * work[1, i, c]) * acc[A_INV_M, c]
     else:
-        S0 = 0.0
+        # The rank-one term at its rigid value: c v x^T (aA_y + alpha3 x), S0 = x^T (...).
         for j in range(n):
-            xj = (2.0 * j + 1.0) * l
-            S0 += xj * (aAy + al3 * xj)
+            for c in range(B):
+                xj = (2.0 * j + 1.0) * p[c, P_L]
+                acc[12, c] += xj * (acc[1, c] + acc[3, c] * xj)
         for i in range(n):
-            work[3, i] = work[3, i] / m - cc * work[1, i] * S0
+            for c in range(B):
+                cc = acc[6, c] * acc[A_INV_L3, c]
+                work[3, i, c] = work[3, i, c] * acc[A_INV_M, c] - cc * work[1, i, c] * acc[12, c]
 
-    sum_w = 0.0
-    sum_xw = 0.0
     for i in range(n):
-        xi = (2.0 * i + 1.0) * l
-        wi = work[3, i]
-        vdd[i] = wi - (aAy + al3 * xi - w33 * v[i])
-        sum_w += wi
-        sum_xw += xi * wi
+        for c in range(B):
+            xi = (2.0 * i + 1.0) * p[c, P_L]
+            wi = work[3, i, c]
+            vdd[i, c] = wi - (acc[1, c] + acc[3, c] * xi - acc[2, c] * v[i, c])
+            acc[13, c] += wi
+            acc[14, c] += xi * wi
 
     # Joint forces, with D_yj = -m w_j: 2.73, 2.74, 2.75 (corrected), 2.76.
-    F43y = (m * sum_xw + P) / L3
-    F23y = -F43y + m * sum_w
-    F43x = FXsec + F43y * tan3
-    F23x = -F43x - Dx_sum
-    return F23x, F23y, F43x, F43y
+    for c in range(B):
+        m = p[c, P_M]
+        F43y = (m * acc[14, c] + acc[9, c]) * acc[A_INV_L3, c]
+        F43x = acc[5, c] + F43y * acc[6, c]
+        forces[c, 0] = -F43x - acc[7, c]
+        forces[c, 1] = -F43y + m * acc[13, c]
+        forces[c, 2] = F43x
+        forces[c, 3] = F43y
 
 
 @njit(cache=True)
-def bending_moments(V, k, p, out):
-    """out[k] = M_i = EI (d2v/dx2)_i of the deflections V[k], difference operator 2.82 [N m]."""
-    n = V.shape[1]
-    l = p[P_L]
-    apply_T(V, k, out, k, l)
+def bending_moments(work, p, acc, out):
+    """out[i, c] = M_i = EI (d2v/dx2)_i [N m] from z = T v in work[1] (2.82, sagging positive).
+
+    ``acc`` is that of the ``coupler_response`` call that filled work[1] (for 1/(2l)).
+    """
+    n = work.shape[1]
+    end_weight = 2.0 if n == 1 else 4.0 / 3.0
     for i in range(n):
-        out[k, i] = -p[P_EI] * out[k, i] / station_weight(i, n, l)
+        w_factor = end_weight if (i == 0 or i == n - 1) else 1.0
+        for c in range(work.shape[2]):
+            out[i, c] = -p[c, P_EI] * work[1, i, c] * w_factor * acc[A_INV2L, c]
+
+
+class Block:
+    """Scratch and outputs of ``coupler_response`` for B cases of n masses."""
+
+    def __init__(self, n: int, B: int = 1):
+        self.vdd = np.zeros((n, B))
+        self.work = np.zeros((N_WORK, n, B))
+        self.acc = np.zeros((N_ACC, B))
+        self.forces = np.zeros((B, 4))
+
+
+def coupler_dynamics(theta2: float, v, vd, mech: Mechanism, nonlinear: bool = True):
+    """ddv (n,) and joint forces (4,) of one case at crank angle theta2 [rad] (from Python)."""
+    p = model_constants(mech)[None, :]
+    table = np.empty((1, N_RIGID))
+    rigid_table(theta2, 0.0, mech.length_ratio, table)
+    v2 = np.ascontiguousarray(np.asarray(v, float)[:, None])
+    vd2 = np.ascontiguousarray(np.asarray(vd, float)[:, None])
+    b = Block(mech.n_masses)
+    coupler_response(table, 0, v2, vd2, p, nonlinear, b.vdd, b.work, b.acc, b.forces)
+    return b.vdd[:, 0].copy(), b.forces[0].copy()
 
 
 @njit(cache=True)
-def response_histories(theta, V, VD, p, nonlinear, forces, moments):
-    """Joint forces (k, 4) [N] and bending moments (k, n) [N m] along a stored history."""
+def response_histories(theta, lam, V, VD, p, nonlinear, forces, moments):
+    """Joint forces (k, 4, B) [N] and bending moments (k, n, B) [N m] along stored histories.
+
+    theta (k,) crank angles [rad]; V, VD (k, n, B) the states of a block of one length ratio.
+    """
     n = V.shape[1]
-    vdd = np.empty(n)
-    work = np.empty((N_WORK, n))
+    B = V.shape[2]
+    table = np.empty((1, N_RIGID))
+    vdd = np.empty((n, B))
+    work = np.empty((N_WORK, n, B))
+    acc = np.empty((N_ACC, B))
+    f = np.empty((B, 4))
     for k in range(theta.shape[0]):
-        f = coupler_dynamics(theta[k], V[k], VD[k], p, nonlinear, vdd, work)
-        for c in range(4):
-            forces[k, c] = f[c]
-        bending_moments(V, k, p, moments)
+        rigid_table(theta[k], 0.0, lam, table)
+        coupler_response(table, 0, V[k], VD[k], p, nonlinear, vdd, work, acc, f)
+        forces[k] = f.T
+        bending_moments(work, p, acc, moments[k])
 
 
 def stiffness_operator(n: int, l: float) -> np.ndarray:
     """Dense T W^-1 T [1/m^3]: at rest, m ddv = -EI (T W^-1 T) v (symmetric, positive)."""
-    T = np.empty((n, n))
-    for k in range(n):
-        apply_T(np.eye(n), k, T, k, l)  # row k of T (T is symmetric)
+    work = np.zeros((2, n, n))
+    work[0] = np.eye(n)
+    acc = np.zeros((N_ACC, n))
+    acc[A_INV2L] = 0.5 / l
+    apply_T(work, 0, 1, acc)  # column c of T is T e_c
+    T = work[1]
     W = np.array([station_weight(i, n, l) for i in range(n)])
     return T @ (T / W[:, None])

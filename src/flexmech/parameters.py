@@ -7,6 +7,7 @@ example mechanism of Çömen (2011), Section 3.3.1 (after Sadler & Sandor 1973).
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import asdict, dataclass, fields
 
 THESIS_EXAMPLE_SOURCE = (
@@ -55,6 +56,8 @@ def positive_int(name: str, value, what: str) -> int:
     """``value`` as an int, or a ParameterError unless it is a whole number >= 1."""
     if isinstance(value, bool):
         raise ParameterError(f"{name} = {value!r} is not allowed: {what} must be a whole number >= 1")
+    if isinstance(value, numbers.Integral):
+        value = int(value)
     if isinstance(value, float) and value.is_integer():
         value = int(value)
     if isinstance(value, str):

@@ -170,13 +170,17 @@ def run_case(mech: Mechanism, settings: Settings) -> Run:
     n_steps = n_samples * stride
     dt = mech.cycle_time / steps
     n = mech.n_masses
-    p = model_constants(mech)
+    p = model_constants(mech)[None, :]
     nonlinear = settings.model == "nonlinear"
-    V = np.zeros((n_samples + 1, n))
-    VD = np.zeros((n_samples + 1, n))
-    zero = np.zeros(n)
+    V = np.zeros((n_samples + 1, n, 1))
+    VD = np.zeros((n_samples + 1, n, 1))
+    zero = np.zeros((n, 1))
+    lam = mech.length_ratio
     if settings.integrator == "rk4":
-        status, at = integrators.rk4(p, nonlinear, zero, zero, 0.0, dt, n_steps, stride, steps, V, VD)
+        status, at = np.empty(1, np.int64), np.empty(1, np.int64)
+        summary = np.empty((1, integrators.N_SUMMARY))
+        integrators.rk4(p, lam, nonlinear, zero, zero, 0.0, steps, n_steps, stride, V, VD, status, at, summary)
+        status, at = int(status[0]), int(at[0])
     else:
         coeffs = np.array(integrators.generalized_alpha_coefficients(settings.rho_inf))
         am, af, _, beta = coeffs
@@ -184,11 +188,12 @@ def run_case(mech: Mechanism, settings: Settings) -> Run:
         S = mech.EI / (mech.M3 / n) * stiffness_operator(n, mech.L3 / (2 * n))
         J_chol = integrators.band_cholesky(np.eye(n) + bp * S)
         status, at = integrators.generalized_alpha(
-            p, nonlinear, zero, zero, 0.0, dt, n_steps, stride, V, VD, coeffs, J_chol, NEWTON_TOL, 50
+            p, lam, nonlinear, zero, zero, 0.0, dt, n_steps, stride, V, VD, coeffs, J_chol, NEWTON_TOL, 50
         )
     if status != integrators.OK:
         angle = math.degrees(mech.omega2 * at * dt)
         raise SolverError(f"{integrators.REASONS[status]} at crank angle {angle:.2f} degrees", status, angle)
+    V, VD = V[:, :, 0], VD[:, :, 0]
     theta = np.linspace(0.0, 2.0 * np.pi * settings.cycles, n_samples + 1)
     return Run(theta=theta, V=V, VD=VD, steps_per_cycle=steps, dt=dt)
 
