@@ -35,8 +35,10 @@ def moments_of(v, mech):
     n = v.size
     work = np.zeros((2, n, 1))
     work[1] = T_times(v[:, None], mech.L3 / (2 * n))
+    acc = np.zeros((N_ACC, 1))
+    acc[A_INV2L] = 0.5 / (mech.L3 / (2 * n))
     out = np.empty((n, 1))
-    bending_moments(work, model_constants(mech)[None, :], out)
+    bending_moments(work, model_constants(mech)[None, :], acc, out)
     return out[:, 0]
 
 
