@@ -15,6 +15,7 @@ report: "workflow/report/workflow.rst"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/sweeps.smk"
 
 
 rule all:
@@ -23,4 +24,5 @@ rule all:
         "results/logs/all_cases_ok",
         "results/config.yaml",
         figure_files(),
+        sweep_files(),
     default_target: True

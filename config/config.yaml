@@ -32,3 +32,20 @@ figure_n_masses: 31
 
 # Nine cases per job: the 27 cases of Chapter 3 are three jobs.
 cases_per_job: 9
+
+# Design-space sweeps: summary measures per case (peak and RMS midpoint deflection, peak
+# bending stress and where, peak joint forces, omega2/omega1, status), run in chunks of
+# cases_per_job, each one numba-parallel kernel call. Axes: lists, {linspace: [a, b, count]}
+# or {logspace: [a, b, count]} over omega2, mass_ratio, length_ratio, n_masses, L3, E, rho, b, h.
+sweeps:
+  design:
+    # 41 x 21 x 3 = 2583 cases around the Chapter 3 grid; about 1 s of kernel time.
+    parameters:
+      omega2: {linspace: [20.0, 100.0, 41]}
+      length_ratio: {linspace: [0.2, 0.6, 21]}
+      mass_ratio: [0.1, 0.25, 0.5]
+      n_masses: [9]
+    integration: {cycles: 2.0}
+    cases_per_job: 1000
+    histories: {omega2: [40.0, 60.0], length_ratio: [0.4], mass_ratio: [0.25]}
+    map: true

@@ -202,7 +202,10 @@ def warm_up() -> None:
     """Compile (or load from numba's cache) every kernel, on a tiny case of each integrator."""
     from .dataset import case_dataset
 
+    from .sweep import Sweep, run_summary
+
     mech = Mechanism(n_masses=3)
     for integrator in INTEGRATORS:
         settings = Settings(cycles=0.05, integrator=integrator, samples_per_cycle=20, steps_per_cycle=200)
         case_dataset(mech, settings, run_case(mech, settings))
+    run_summary(Sweep("warm-up", axes={"n_masses": [3]}, cycles=0.05), 0, 1)

@@ -14,10 +14,10 @@ from pathlib import Path
 
 import yaml
 
-from . import figures, study
+from . import figures, study, sweep
 from .parameters import Mechanism
 from .solver import warm_up
-from .storage import read_dataset
+from .storage import read_dataset, write_dataset
 
 
 def _warm(smk):
@@ -65,7 +65,37 @@ def _figure(smk):
     figures.make(name, ds, mech, smk.config["figure_n_masses"], [smk.output.png, smk.output.pdf])
 
 
+def _sweep_chunk(smk):
+    import numba
+
+    numba.set_num_threads(max(1, min(smk.threads, numba.config.NUMBA_NUM_THREADS)))
+    sw = sweep.Sweep.from_config(smk.config, smk.wildcards.sweep)
+    write_dataset(sweep.chunk_summary(sw, int(smk.wildcards.chunk)), smk.output[0])
+
+
+def _sweep_collect(smk):
+    sweep.collect(list(smk.input), smk.output[0])
+
+
+def _sweep_histories(smk):
+    sw = sweep.Sweep.from_config(smk.config, smk.wildcards.sweep)
+    parts = [h for k in range(sw.n_chunks) if (h := sweep.chunk_histories(sw, k)) is not None]
+    import xarray as xr
+
+    ds = xr.concat(parts, dim="case", join="outer", combine_attrs="override")
+    ds.attrs.update(sweep.sweep_attributes(sw))
+    write_dataset(ds, smk.output[0])
+
+
+def _design_map(smk):
+    figures.save(figures.plot_design_map(read_dataset(smk.input[0]), smk.wildcards.sweep), [smk.output.png, smk.output.pdf])
+
+
 STEPS = {
+    "sweep_chunk": _sweep_chunk,
+    "sweep_collect": _sweep_collect,
+    "sweep_histories": _sweep_histories,
+    "design_map": _design_map,
     "warm": _warm,
     "chunk": _chunk,
     "collect": _collect,

@@ -3,6 +3,7 @@ from snakemake.utils import validate
 
 from flexmech.figures import CHAPTER3
 from flexmech.study import n_chunks, validate_config
+from flexmech.sweep import Sweep
 
 validate(config, schema="../schemas/config.schema.json")
 validate_config(config)
@@ -14,6 +15,29 @@ FIGURES = config.get("figures", list(CHAPTER3))
 wildcard_constraints:
     chunk=r"\d{4}",
     fig=r"fig3_\d\d",
+
+
+SWEEPS = {name: Sweep.from_config(config, name) for name in config.get("sweeps", {})}
+
+
+wildcard_constraints:
+    sweep="|".join(SWEEPS) or "no-sweep",
+
+
+def sweep_parts(wildcards):
+    sw = SWEEPS[wildcards.sweep]
+    return [f"results/sweeps/{wildcards.sweep}/parts/chunk_{k:04d}.nc" for k in range(sw.n_chunks)]
+
+
+def sweep_files():
+    out = []
+    for name, sw in SWEEPS.items():
+        out.append(f"results/sweeps/{name}/summary.nc")
+        if sw.histories:
+            out.append(f"results/sweeps/{name}/histories.nc")
+        if config["sweeps"][name].get("map", False):
+            out += [f"results/figures/design_map_{name}.{ext}" for ext in ("png", "pdf")]
+    return out
 
 
 def figure_files():
