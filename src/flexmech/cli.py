@@ -6,7 +6,7 @@ import argparse
 import sys
 import warnings
 
-from .parameters import FIELD_DESCRIPTIONS, Mechanism, ParameterError
+from .parameters import FIELD_DESCRIPTIONS, Mechanism, ParameterError, positive_int
 from .solver import INTEGRATORS, MODELS, SolverError
 from .storage import DatasetError
 
@@ -101,6 +101,25 @@ def build_parser() -> argparse.ArgumentParser:
     )
     grid.add_argument("--config", required=True, metavar="YAML", help="config file, e.g. config/config.yaml")
     grid.add_argument("--output", "-o", required=True, metavar="FILE", help="NetCDF file to write")
+    sw = sub.add_parser(
+        "sweep",
+        help="run a design-space sweep on a dask.distributed cluster, summary measures per case",
+        description="Run a sweep: named in a config (--config FILE --name NAME) or given here, each "
+        "range as start:stop:count (a linspace), a,b,c (a list) or one value. Cases are run in "
+        "chunks on a dask.distributed LocalCluster (or --scheduler ADDRESS), each chunk one "
+        "numba-parallel kernel call; the summary (peak and RMS midpoint deflection, peak bending "
+        "stress and where, peak joint forces, omega2/omega1, status) goes to --output.",
+    )
+    sw.add_argument("--config", metavar="YAML", help="config file holding sweeps: (e.g. config/config.yaml)")
+    sw.add_argument("--name", metavar="NAME", help="sweep name in the config")
+    for flag, field in (("--omega2", "omega2"), ("--mass-ratio", "mass_ratio"), ("--length-ratio", "length_ratio"),
+                        ("--n-masses", "n_masses"), ("--L3", "L3"), ("--E", "E"), ("--rho", "rho"), ("--b", "b"), ("--h", "h")):
+        sw.add_argument(flag, dest=field, metavar="RANGE", help=f"{FIELD_DESCRIPTIONS[field]}: start:stop:count, a,b,c or a value")
+    sw.add_argument("--cycles", default=2.0, help="crank revolutions from rest (default 2)")
+    sw.add_argument("--cases-per-job", default=4096, metavar="N", help="cases per dask task (default 4096)")
+    sw.add_argument("--scheduler", metavar="ADDRESS", help="address of a running dask scheduler (default: a LocalCluster)")
+    sw.add_argument("--workers", default=None, metavar="N", help="LocalCluster worker processes (default: one per core)")
+    sw.add_argument("--output", "-o", required=True, metavar="FILE", help="NetCDF file for the summary, e.g. sweep.nc")
     info = sub.add_parser("info", help="summarise a flexmech dataset", description="Summarise a flexmech NetCDF dataset.")
     info.add_argument("dataset", metavar="FILE", help="a NetCDF file written by flexmech")
     return parser
@@ -161,6 +180,55 @@ def _grid(args) -> int:
     return 0
 
 
+def parse_range(name: str, text: str):
+    """'a:b:count' -> {linspace: [a, b, count]}; 'a,b,c' -> [a, b, c]; 'a' -> [a]."""
+    try:
+        if ":" in text:
+            a, b, count = text.split(":")
+            return {"linspace": [float(a), float(b), int(count)]}
+        return [float(x) for x in text.split(",")]
+    except ValueError:
+        raise ParameterError(
+            f"{name} = {text!r} is not allowed: give start:stop:count, a comma-separated list, or one number"
+        ) from None
+
+
+def _sweep(args) -> int:
+    from pathlib import Path
+
+    import yaml
+
+    from . import sweep
+    from .storage import check_writable
+
+    out = check_writable(args.output)
+    ranges = {f: parse_range(f, getattr(args, f)) for f in sweep.SWEEP_PARAMETERS if getattr(args, f) is not None}
+    if args.config:
+        if not args.name:
+            raise ParameterError("--config needs --name: the sweep to run")
+        if ranges:
+            raise ParameterError("give the ranges in the config or on the command line, not both")
+        config = yaml.safe_load(Path(args.config).read_text())
+        from .study import validate_config
+
+        validate_config(config)
+        sw = sweep.Sweep.from_config(config, args.name)
+    else:
+        if not ranges:
+            raise ParameterError("no sweep given: use --config FILE --name NAME, or ranges such as --omega2 30:70:40")
+        sw = sweep.Sweep(name=Path(out).stem, axes=ranges, cycles=args.cycles, cases_per_job=args.cases_per_job)
+    workers = positive_int("workers", args.workers, "number of workers") if args.workers is not None else None
+    ds = sweep.run(sw, out, scheduler=args.scheduler, workers=workers)
+    failed = sweep.failed(ds)
+    print(f"wrote {out}: {sw.n_cases} cases")
+    if failed:
+        listing = out.with_name(out.stem + "_failed_cases.csv")
+        sweep.write_failures(ds, listing)
+        print(f"flexmech: {failed} case(s) failed, listed in {listing}", file=sys.stderr)
+        return 1
+    return 0
+
+
 def _info(args) -> int:
     from .storage import read_dataset
 
@@ -170,6 +238,9 @@ def _info(args) -> int:
     print(f"  made by flexmech {ds.attrs['flexmech_version']} ({ds.attrs.get('flexmech_git_commit', 'unknown')})")
     if "midpoint_deflection" in ds:
         print(f"  peak |midpoint deflection|: {float(abs(ds['midpoint_deflection']).max()):.6g} m")
+    if "peak_midpoint_deflection" in ds:
+        print(f"  largest peak |midpoint deflection|: {float(ds['peak_midpoint_deflection'].max()):.6g} m")
+        print(f"  largest peak |bending stress|: {float(ds['peak_bending_stress'].max()):.6g} Pa")
     if "status" in ds:
         print(f"  failed cases: {int((ds['status'] != 0).sum())}")
     if "warnings" in ds.attrs:
@@ -185,7 +256,7 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     warnings.showwarning = _show_warning
     try:
-        return {"simulate": _simulate, "grid": _grid, "info": _info}[args.command](args)
+        return {"simulate": _simulate, "grid": _grid, "sweep": _sweep, "info": _info}[args.command](args)
     except (ParameterError, DatasetError) as exc:
         print(f"flexmech: error: {exc}", file=sys.stderr)
         return 2

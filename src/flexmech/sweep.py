@@ -24,7 +24,7 @@ import numpy as np
 import xarray as xr
 
 from . import integrators
-from .dataset import case_dataset, global_attributes, label
+from .dataset import STATUS_FLAGS, case_dataset, global_attributes, label
 from .lumped import N_CONSTANTS, model_constants
 from .parameters import Mechanism, ParameterError, positive, positive_int
 from .solver import Settings, SolverError, failed_run, run_case, rk4_step_limit
@@ -109,7 +109,8 @@ class Sweep:
         if unknown:
             raise ParameterError(f"sweep axis {unknown[0]!r} is not allowed: choose from {', '.join(SWEEP_PARAMETERS)}")
         self.axes = {k: axis(k, v) if not isinstance(v, np.ndarray) else v for k, v in self.axes.items()}
-        Settings(cycles=self.cycles, model=self.model, steps_per_cycle=self.steps_per_cycle)
+        checked = Settings(cycles=self.cycles, model=self.model, steps_per_cycle=self.steps_per_cycle)
+        self.cycles, self.steps_per_cycle = checked.cycles, checked.steps_per_cycle
         self.cases_per_job = positive_int("cases_per_job", self.cases_per_job, "cases per job")
         # Every value must make a valid mechanism: checked before anything runs.
         for name, values in self.axes.items():
@@ -315,6 +316,22 @@ def failed(ds: xr.Dataset) -> int:
     return int((ds["status"] != 0).sum())
 
 
+def write_failures(ds: xr.Dataset, path) -> int:
+    """List the failed cases of a summary as CSV; returns their number."""
+    names = [k for k in SWEEP_PARAMETERS if k in ds.coords]
+    bad = ds.isel(case=np.flatnonzero(ds["status"].values != 0))
+    lines = [",".join(["case", *names, "reason", "failure_crank_angle_deg"])]
+    for i in range(bad.sizes["case"]):
+        c = bad.isel(case=i)
+        row = [str(int(c["case"]))] + [f"{float(c[k]):.12g}" for k in names]
+        lines.append(",".join(row + [STATUS_FLAGS[int(c["status"])], f"{float(c['failure_crank_angle']):g}"]))
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.part")
+    tmp.write_text("\n".join(lines) + "\n")
+    tmp.replace(path)
+    return len(lines) - 1
+
+
 def _progress(done: int, total: int, started: float, stream=sys.stderr) -> None:
     elapsed = time.perf_counter() - started
     rate = done / elapsed if elapsed > 0 else 0.0
@@ -327,7 +344,11 @@ def _progress(done: int, total: int, started: float, stream=sys.stderr) -> None:
     stream.flush()
 
 
-def _chunk_job(sweep: Sweep, index: int) -> xr.Dataset:
+def _chunk_job(sweep: Sweep, index: int, threads: int | None) -> xr.Dataset:
+    if threads:
+        import numba
+
+        numba.set_num_threads(threads)
     return chunk_summary(sweep, index)
 
 
@@ -344,7 +365,10 @@ def run(sweep: Sweep, output, scheduler: str | None = None, workers: int | None 
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
         client = Client(cluster)
     try:
-        futures = [client.submit(_chunk_job, sweep, k, pure=False) for k in range(sweep.n_chunks)]
+        # One worker process a core, each kernel on one thread: no oversubscription. Workers
+        # of an external cluster keep numba's default (all the cores they were given).
+        threads = None if scheduler else 1
+        futures = [client.submit(_chunk_job, sweep, k, threads, pure=False) for k in range(sweep.n_chunks)]
         parts, done, started = {}, 0, time.perf_counter()
         for future in as_completed(futures):
             part = future.result()
