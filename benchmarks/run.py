@@ -55,16 +55,19 @@ def per_mass_cost():
         zero = np.zeros((n, 1))
         none = np.empty((0, n, 1))
         status, at, summary = np.empty(1, np.int64), np.empty(1, np.int64), np.empty((1, N_SUMMARY))
-        t_rk4 = best_of(lambda: rk4(p, 0.5, True, zero, zero, 0.0, period, steps, 1, none, none, status, at, summary))
+        bank = np.empty((1, 2 * period, N_RIGID))
+        rigid_table(0.0, math.pi / period, 0.5, bank[0])
+        tab = np.zeros(1, np.int64)
+        t_rk4 = best_of(lambda: rk4(p, bank, tab, True, zero, zero, period, steps, 1, none, none, status, at, summary))
         v = 1e-3 * np.sin(np.linspace(0.3, 3.0, n))[:, None]
-        table = np.empty((1, N_RIGID))
-        rigid_table(0.7, 0.0, 0.5, table)
+        table = np.empty((1, 1, N_RIGID))
+        rigid_table(0.7, 0.0, 0.5, table[0])
         vdd, work, acc, forces = np.empty((n, 1)), np.empty((N_WORK, n, 1)), np.empty((N_ACC, 1)), np.empty((1, 4))
         reps = 20000
 
         def many_rhs():
             for _ in range(reps):
-                coupler_response(table, 0, v, v, p, True, vdd, work, acc, forces)
+                coupler_response(table, tab, 0, v, v, p, True, vdd, work, acc, forces)
 
         t_rhs = best_of(many_rhs, 3) / reps
         rows.append(

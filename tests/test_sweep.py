@@ -55,7 +55,7 @@ def test_summary_equals_the_single_case_run_step_by_step(summary):
         assert float(c["rms_midpoint_deflection"]) == pytest.approx(np.sqrt(np.mean(mid[-steps - 1 : -1] ** 2)), rel=1e-9)
         stress = np.abs(one["bending_stress"])
         assert float(c["peak_bending_stress"]) == pytest.approx(float(stress.max()), rel=1e-12)
-        where = int(stress.max("crank_angle").argmax())
+        where = int(np.argmax(stress.max("crank_angle").values))
         assert float(c["peak_bending_stress_x"]) == pytest.approx(float(one["x"][where]))
         fa = np.hypot(one["joint_force_A_axial"], one["joint_force_A_transverse"]).max()
         fb = np.hypot(one["joint_force_B_axial"], one["joint_force_B_transverse"]).max()
@@ -68,11 +68,9 @@ def test_lockstep_blocks_equal_one_case_blocks(summary, monkeypatch):
     sw, ds = summary
     monkeypatch.setattr(sweep, "BLOCK", 1)
     alone = sweep.run_summary(sw, 0, sw.n_cases)
-    # Blocks of one step each case with its own slowest-crank step: compare at equal steps.
-    same = alone["steps_per_cycle"] == ds["steps_per_cycle"]
-    assert int(same.sum()) >= sw.n_cases // 3
-    for name in ("peak_midpoint_deflection", "peak_bending_stress", "peak_joint_force_A"):
-        assert np.array_equal(alone[name].where(same, drop=True), ds[name].where(same, drop=True))
+    # A case's step depends on the case alone, and the arithmetic of each case is the same
+    # in a block of 64 as alone: the results are identical, bit for bit.
+    assert alone.drop_attrs().identical(ds.drop_attrs())
 
 
 def test_chunks_cover_the_product_once():

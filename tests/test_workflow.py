@@ -23,6 +23,11 @@ def reduced_config():
     config["grid"] = dict(omega2=[40.0, 50.0, 60.0], mass_ratio=[0.25, 0.5], length_ratio=[0.4, 0.5], n_masses=[5, 6])
     config["integration"]["samples_per_cycle"] = 90
     config.update(cases_per_job=5, figure_n_masses=5, figures=FIGS)
+    config["sweeps"]["design"].update(
+        parameters=dict(omega2={"linspace": [30.0, 60.0, 4]}, length_ratio=[0.3, 0.5], mass_ratio=[0.25, 0.5], n_masses=[5]),
+        cases_per_job=5,
+        histories=dict(omega2=[40.0], length_ratio=[0.5], mass_ratio=[0.25]),
+    )
     return config
 
 
@@ -92,6 +97,21 @@ def test_datasets_pass_the_cf_checker(runs):
         assert "All tests passed!" in proc.stdout
 
 
+def test_sweep_summary_histories_and_design_map(runs):
+    from flexmech import sweep
+
+    _, results, _ = runs
+    summary = xr.open_dataset(results / "sweeps" / "design" / "summary.nc")
+    assert summary.sizes["case"] == 16 and int((summary["status"] != 0).sum()) == 0
+    assert np.array_equal(summary["case"].values, np.arange(16))
+    g = sweep.grid(summary)
+    assert dict(g["peak_midpoint_deflection"].sizes) == dict(omega2=4, mass_ratio=2, length_ratio=2, n_masses=1)
+    hist = xr.open_dataset(results / "sweeps" / "design" / "histories.nc")
+    assert hist.sizes["case"] == 1 and float(hist["omega2"]) == 40.0
+    for ext in ("png", "pdf"):
+        assert (results / "figures" / f"design_map_design.{ext}").stat().st_size > 1000
+
+
 def test_every_figure_is_written_as_png_and_pdf(runs):
     _, results, _ = runs
     for fig in FIGS:
@@ -107,9 +127,12 @@ def test_two_runs_from_clean_are_identical(runs):
     b = xr.open_dataset(second / "datasets" / "chapter3.nc")
     assert a.identical(b)
     assert a.attrs == b.attrs
-    for fig in FIGS:
+    for fig in [*FIGS, "design_map_design"]:
         for ext in ("png", "pdf"):
             assert filecmp.cmp(first / "figures" / f"{fig}.{ext}", second / "figures" / f"{fig}.{ext}", shallow=False)
+    sa = xr.open_dataset(first / "sweeps" / "design" / "summary.nc")
+    sb = xr.open_dataset(second / "sweeps" / "design" / "summary.nc")
+    assert sa.identical(sb)
 
 
 def test_report_is_built(runs):

@@ -1,7 +1,7 @@
 """Fixed-step time integrators for the lumped coupler (numba kernels).
 
 Both march the second-order system ddv = f(t, v, dv) of ``lumped.coupler_response``
-from theta2 = theta0 with constant steps and store (v, dv) every ``stride`` steps. RK4
+from theta2 = 0 with constant steps and store (v, dv) every ``stride`` steps. RK4
 steps a block of B cases of one length ratio in lockstep (a common number of steps per
 revolution, each case its own dt), which is how sweeps vectorise; generalized-alpha
 steps one case. Each case ends with a status: OK, or NONFINITE / NEWTON_FAILED /
@@ -85,24 +85,21 @@ def _summarise(v, work, forces, p, c, last, summary, moments):
 
 
 @njit(cache=True)
-def rk4(p, lam, nonlinear, v0, vd0, theta0, period_steps, n_steps, stride, V, VD, status, at, summary):
-    """Classical fourth-order Runge-Kutta on (v, dv) for a block of B cases of one L2/L3.
+def rk4(p, bank, tab, nonlinear, v0, vd0, period_steps, n_steps, stride, V, VD, status, at, summary):
+    """Classical fourth-order Runge-Kutta on (v, dv) for a block of B cases in lockstep.
 
-    p (B, N_CONSTANTS); v0, vd0 (n, B); ``period_steps`` steps per revolution for every
-    case (dt = 2 pi / (omega2 period_steps) each). Stores (v, dv) every ``stride`` steps
+    p (B, N_CONSTANTS); v0, vd0 (n, B) at theta2 = 0; ``period_steps`` steps per
+    revolution for every case (dt = 2 pi / (omega2 period_steps) each); case c reads its
+    crank-angle terms from bank[tab[c]], the ``rigid_table`` of its L2/L3 on the half-step
+    grid k pi/period_steps, which repeats after one revolution. Stores (v, dv) every ``stride`` steps
     into V, VD (samples, n, B) when V has rows (none: summary only). Writes status (B,),
     at (B,) the step a case stopped, and summary (B, N_SUMMARY): peak |midpoint v|, the
     RMS of midpoint v over the last revolution, peak |bending stress| and its station,
     peak |joint force| at A and at B, all sampled at every step.
-
-    The stages fall on the half-step grid theta0 + k pi/period_steps, which repeats after
-    one revolution, so the crank-angle terms are tabulated once for the whole block.
     """
     n = v0.shape[0]
     B = v0.shape[1]
     rows = 2 * period_steps
-    table = np.empty((rows, N_RIGID))
-    rigid_table(theta0, math.pi / period_steps, lam, table)
     work = np.empty((N_WORK, n, B))
     acc = np.empty((N_ACC, B))
     forces = np.empty((B, 4))
@@ -129,7 +126,7 @@ def rk4(p, lam, nonlinear, v0, vd0, theta0, period_steps, n_steps, stride, V, VD
     last_from = n_steps - period_steps
     for step in range(n_steps):
         row = (2 * step) % rows
-        coupler_response(table, row, v, vd, p, nonlinear, k1, work, acc, forces)
+        coupler_response(bank, tab, row, v, vd, p, nonlinear, k1, work, acc, forces)
         bending_moments(work, p, acc, moments)
         for c in range(B):
             if status[c] == OK:
@@ -138,18 +135,18 @@ def rk4(p, lam, nonlinear, v0, vd0, theta0, period_steps, n_steps, stride, V, VD
             for c in range(B):
                 vt[i, c] = v[i, c] + 0.5 * dt[c] * vd[i, c]
                 vdt[i, c] = vd[i, c] + 0.5 * dt[c] * k1[i, c]
-        coupler_response(table, row + 1, vt, vdt, p, nonlinear, k2, work, acc, forces)
+        coupler_response(bank, tab, row + 1, vt, vdt, p, nonlinear, k2, work, acc, forces)
         for i in range(n):
             for c in range(B):
                 h2 = 0.5 * dt[c]
                 vt[i, c] = v[i, c] + h2 * (vd[i, c] + h2 * k1[i, c])
                 vdt[i, c] = vd[i, c] + h2 * k2[i, c]
-        coupler_response(table, row + 1, vt, vdt, p, nonlinear, k3, work, acc, forces)
+        coupler_response(bank, tab, row + 1, vt, vdt, p, nonlinear, k3, work, acc, forces)
         for i in range(n):
             for c in range(B):
                 vt[i, c] = v[i, c] + dt[c] * (vd[i, c] + 0.5 * dt[c] * k2[i, c])
                 vdt[i, c] = vd[i, c] + dt[c] * k3[i, c]
-        coupler_response(table, (row + 2) % rows, vt, vdt, p, nonlinear, k4, work, acc, forces)
+        coupler_response(bank, tab, (row + 2) % rows, vt, vdt, p, nonlinear, k4, work, acc, forces)
         for i in range(n):
             for c in range(B):
                 h = dt[c]
@@ -170,7 +167,7 @@ def rk4(p, lam, nonlinear, v0, vd0, theta0, period_steps, n_steps, stride, V, VD
         if store and (step + 1) % stride == 0:
             V[(step + 1) // stride] = v
             VD[(step + 1) // stride] = vd
-    coupler_response(table, (2 * n_steps) % rows, v, vd, p, nonlinear, k1, work, acc, forces)
+    coupler_response(bank, tab, (2 * n_steps) % rows, v, vd, p, nonlinear, k1, work, acc, forces)
     bending_moments(work, p, acc, moments)
     for c in range(B):
         if status[c] == OK:
@@ -181,12 +178,12 @@ def rk4(p, lam, nonlinear, v0, vd0, theta0, period_steps, n_steps, stride, V, VD
 
 
 @njit(cache=True, parallel=True)
-def rk4_blocks(p, lam, block_start, block_steps, nonlinear, n, n_cycles_steps, status, at, summary):
+def rk4_blocks(p, bank, tab, block_start, block_steps, nonlinear, n, cycles, status, at, summary):
     """Summary-only RK4 over many blocks in parallel (prange), no Python per case.
 
-    Block b holds the cases block_start[b]:block_start[b+1] of p (B, N_CONSTANTS), all of
-    length ratio lam[b], stepped with block_steps[b] steps per revolution for
-    n_cycles_steps[b] steps. Outputs per case as in ``rk4``.
+    Block b holds the cases block_start[b]:block_start[b+1] of p (cases, N_CONSTANTS),
+    all of n masses and block_steps[b] steps per revolution, run for ``cycles``
+    revolutions; case c reads bank[tab[c]]. Outputs per case as in ``rk4``.
     """
     for b in prange(block_start.shape[0] - 1):
         lo = block_start[b]
@@ -194,8 +191,9 @@ def rk4_blocks(p, lam, block_start, block_steps, nonlinear, n, n_cycles_steps, s
         B = hi - lo
         zero = np.zeros((n, B))
         none = np.empty((0, n, B))
+        steps = block_steps[b]
         rk4(
-            p[lo:hi], lam[b], nonlinear, zero, zero, 0.0, block_steps[b], n_cycles_steps[b], 1,
+            p[lo:hi], bank, tab[lo:hi], nonlinear, zero, zero, steps, round(cycles * steps), 1,
             none, none, status[lo:hi], at[lo:hi], summary[lo:hi],
         )
 
@@ -251,10 +249,10 @@ def generalized_alpha_coefficients(rho_inf: float):
 
 
 @njit(cache=True)
-def generalized_alpha(p, lam, nonlinear, v0, vd0, theta0, dt, n_steps, stride, V, VD, coeffs, J_chol, tol, max_iter):
+def generalized_alpha(p, lam, nonlinear, v0, vd0, dt, n_steps, stride, V, VD, coeffs, J_chol, tol, max_iter):
     """Generalized-alpha (Chung & Hulbert 1993) in the ODE form of Arnold & Bruls (2007).
 
-    One case: p (1, N_CONSTANTS), v0, vd0 (n, 1), V, VD (samples, n, 1). With the
+    One case from theta2 = 0: p (1, N_CONSTANTS), v0, vd0 (n, 1), V, VD (samples, n, 1). With the
     acceleration-like variable a:
         (1 - am) a_{k+1} + am a_k = (1 - af) ddv_{k+1} + af ddv_k
         v_{k+1}  = v_k + dt dv_k + dt^2 ((1/2 - beta) a_k + beta a_{k+1})
@@ -277,12 +275,13 @@ def generalized_alpha(p, lam, nonlinear, v0, vd0, theta0, dt, n_steps, stride, V
     work = np.empty((N_WORK, n, 1))
     accs = np.empty((N_ACC, 1))
     forces = np.empty((1, 4))
-    rigid = np.empty((1, N_RIGID))
+    rigid = np.empty((1, 1, N_RIGID))
+    tab = np.zeros(1, dtype=np.int64)
     v = v0.copy()
     vd = vd0.copy()
     acc = np.empty((n, 1))
-    rigid_table(theta0, 0.0, lam, rigid)
-    coupler_response(rigid, 0, v, vd, p, nonlinear, acc, work, accs, forces)
+    rigid_table(0.0, 0.0, lam, rigid[0])
+    coupler_response(rigid, tab, 0, v, vd, p, nonlinear, acc, work, accs, forces)
     a = acc.copy()
     vhat = np.empty(n)
     vdhat = np.empty(n)
@@ -297,20 +296,20 @@ def generalized_alpha(p, lam, nonlinear, v0, vd0, theta0, dt, n_steps, stride, V
     V[0] = v
     VD[0] = vd
     for step in range(n_steps):
-        theta1 = theta0 + om2 * (step + 1) * dt
+        theta1 = om2 * (step + 1) * dt
         # Predictors: the parts of v_{k+1}, dv_{k+1} that do not depend on ddv_{k+1}.
         for i in range(n):
             a_known = (af * acc[i, 0] - am * a[i, 0]) / (1.0 - am)
             vhat[i] = v[i, 0] + dt * vd[i, 0] + dt * dt * ((0.5 - beta) * a[i, 0] + beta * a_known)
             vdhat[i] = vd[i, 0] + dt * ((1.0 - gamma) * a[i, 0] + gamma * a_known)
             x[i] = acc[i, 0]
-        rigid_table(theta1, 0.0, lam, rigid)
+        rigid_table(theta1, 0.0, lam, rigid[0])
         converged = False
         for _ in range(max_iter):
             for i in range(n):
                 vt[i, 0] = vhat[i] + bp * x[i]
                 vdt[i, 0] = vdhat[i] + gp * x[i]
-            coupler_response(rigid, 0, vt, vdt, p, nonlinear, f, work, accs, forces)
+            coupler_response(rigid, tab, 0, vt, vdt, p, nonlinear, f, work, accs, forces)
             scale = p[0, P_L2] * om2 * om2
             for i in range(n):
                 res[i] = x[i] - f[i, 0]

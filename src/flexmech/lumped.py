@@ -140,27 +140,28 @@ def rigid_table(theta0, dtheta, lam, table):
 
 
 @njit(cache=True)
-def case_rigid(table, row, p, acc):
-    """acc[0:7, c] = the terms of table[row] scaled to case c (see ``rigid_terms``)."""
+def case_rigid(bank, tab, row, p, acc):
+    """acc[0:7, c] = the terms of bank[tab[c], row] scaled to case c (see ``rigid_terms``)."""
     for c in range(p.shape[0]):
+        t = tab[c]
         om = p[c, P_OMEGA2]
         w2 = om * om
         a = p[c, P_L3] * w2
-        acc[0, c] = table[row, 0] * a
-        acc[1, c] = table[row, 1] * a
-        acc[2, c] = table[row, 2] * w2
-        acc[3, c] = table[row, 3] * w2
-        acc[4, c] = table[row, 4] * om
-        acc[5, c] = table[row, 5] * p[c, P_M4] * a
-        acc[6, c] = table[row, 6]
+        acc[0, c] = bank[t, row, 0] * a
+        acc[1, c] = bank[t, row, 1] * a
+        acc[2, c] = bank[t, row, 2] * w2
+        acc[3, c] = bank[t, row, 3] * w2
+        acc[4, c] = bank[t, row, 4] * om
+        acc[5, c] = bank[t, row, 5] * p[c, P_M4] * a
+        acc[6, c] = bank[t, row, 6]
 
 
 @njit(cache=True)
-def coupler_response(table, row, v, vd, p, nonlinear, vdd, work, acc, forces):
+def coupler_response(bank, tab, row, v, vd, p, nonlinear, vdd, work, acc, forces):
     """Accelerations ddv_i of the lumped coupler, and the joint forces, for a block.
 
-    Inputs: ``table[row]`` = rigid_terms(theta2, L2/L3) of the block's length ratio,
-    v, vd [m, m/s] of shape (n, B), constants p (B, N_CONSTANTS), ``nonlinear`` (False:
+    Inputs: ``bank[tab[c], row]`` = rigid_terms(theta2, L2/L3) of case c (a bank of
+    tables, one per length ratio and step, shared by the cases that have them), v, vd [m, m/s] of shape (n, B), constants p (B, N_CONSTANTS), ``nonlinear`` (False:
     linearised). Writes ddv (n, B) [m/s^2] into ``vdd`` and the joint forces on the
     coupler in its own frame into ``forces`` (B, 4): F23_x, F23_y (by the crank at A),
     F43_x, F43_y (by the slider at B) [N], x along A->B. Scratch: ``work`` (N_WORK, n, B):
@@ -168,7 +169,7 @@ def coupler_response(table, row, v, vd, p, nonlinear, vdd, work, acc, forces):
     """
     n = v.shape[0]
     B = v.shape[1]
-    case_rigid(table, row, p, acc)
+    case_rigid(bank, tab, row, p, acc)
     for c in range(B):
         for k in range(7, 15):
             acc[k, c] = 0.0
@@ -269,6 +270,10 @@ def bending_moments(work, p, acc, out):
             out[i, c] = -p[c, P_EI] * work[1, i, c] * w_factor * acc[A_INV2L, c]
 
 
+#: Table index of a single case: its own table, number 0.
+ONE = np.zeros(1, dtype=np.int64)
+
+
 class Block:
     """Scratch and outputs of ``coupler_response`` for B cases of n masses."""
 
@@ -282,12 +287,12 @@ class Block:
 def coupler_dynamics(theta2: float, v, vd, mech: Mechanism, nonlinear: bool = True):
     """ddv (n,) and joint forces (4,) of one case at crank angle theta2 [rad] (from Python)."""
     p = model_constants(mech)[None, :]
-    table = np.empty((1, N_RIGID))
-    rigid_table(theta2, 0.0, mech.length_ratio, table)
+    table = np.empty((1, 1, N_RIGID))
+    rigid_table(theta2, 0.0, mech.length_ratio, table[0])
     v2 = np.ascontiguousarray(np.asarray(v, float)[:, None])
     vd2 = np.ascontiguousarray(np.asarray(vd, float)[:, None])
     b = Block(mech.n_masses)
-    coupler_response(table, 0, v2, vd2, p, nonlinear, b.vdd, b.work, b.acc, b.forces)
+    coupler_response(table, ONE, 0, v2, vd2, p, nonlinear, b.vdd, b.work, b.acc, b.forces)
     return b.vdd[:, 0].copy(), b.forces[0].copy()
 
 
@@ -299,14 +304,15 @@ def response_histories(theta, lam, V, VD, p, nonlinear, forces, moments):
     """
     n = V.shape[1]
     B = V.shape[2]
-    table = np.empty((1, N_RIGID))
+    table = np.empty((1, 1, N_RIGID))
+    tab = np.zeros(B, dtype=np.int64)
     vdd = np.empty((n, B))
     work = np.empty((N_WORK, n, B))
     acc = np.empty((N_ACC, B))
     f = np.empty((B, 4))
     for k in range(theta.shape[0]):
-        rigid_table(theta[k], 0.0, lam, table)
-        coupler_response(table, 0, V[k], VD[k], p, nonlinear, vdd, work, acc, f)
+        rigid_table(theta[k], 0.0, lam, table[0])
+        coupler_response(table, tab, 0, V[k], VD[k], p, nonlinear, vdd, work, acc, f)
         forces[k] = f.T
         bending_moments(work, p, acc, moments[k])
 

@@ -13,7 +13,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from . import integrators
-from .lumped import model_constants, stiffness_operator
+from .lumped import N_RIGID, ONE, model_constants, rigid_table, stiffness_operator
 from .modes import highest_frequency
 from .parameters import Mechanism, ParameterError, positive, positive_int
 
@@ -179,7 +179,9 @@ def run_case(mech: Mechanism, settings: Settings) -> Run:
     if settings.integrator == "rk4":
         status, at = np.empty(1, np.int64), np.empty(1, np.int64)
         summary = np.empty((1, integrators.N_SUMMARY))
-        integrators.rk4(p, lam, nonlinear, zero, zero, 0.0, steps, n_steps, stride, V, VD, status, at, summary)
+        bank = np.empty((1, 2 * steps, N_RIGID))
+        rigid_table(0.0, math.pi / steps, lam, bank[0])
+        integrators.rk4(p, bank, ONE, nonlinear, zero, zero, steps, n_steps, stride, V, VD, status, at, summary)
         status, at = int(status[0]), int(at[0])
     else:
         coeffs = np.array(integrators.generalized_alpha_coefficients(settings.rho_inf))
@@ -188,7 +190,7 @@ def run_case(mech: Mechanism, settings: Settings) -> Run:
         S = mech.EI / (mech.M3 / n) * stiffness_operator(n, mech.L3 / (2 * n))
         J_chol = integrators.band_cholesky(np.eye(n) + bp * S)
         status, at = integrators.generalized_alpha(
-            p, lam, nonlinear, zero, zero, 0.0, dt, n_steps, stride, V, VD, coeffs, J_chol, NEWTON_TOL, 50
+            p, lam, nonlinear, zero, zero, dt, n_steps, stride, V, VD, coeffs, J_chol, NEWTON_TOL, 50
         )
     if status != integrators.OK:
         angle = math.degrees(mech.omega2 * at * dt)

@@ -25,7 +25,7 @@ import xarray as xr
 
 from . import integrators
 from .dataset import STATUS_FLAGS, case_dataset, global_attributes, label
-from .lumped import N_CONSTANTS, model_constants
+from .lumped import N_CONSTANTS, N_RIGID, model_constants, rigid_table
 from .parameters import Mechanism, ParameterError, positive, positive_int
 from .solver import Settings, SolverError, failed_run, run_case, rk4_step_limit
 from .storage import write_dataset
@@ -173,7 +173,7 @@ def _steps(sweep: Sweep, values: dict, count: int, n: np.ndarray) -> np.ndarray:
     omega2 = np.broadcast_to(values.get("omega2", base.omega2), count)
     need = np.ceil(2 * np.pi / (omega2 * dt_max)).astype(np.int64)
     if sweep.steps_per_cycle is None:
-        return np.ceil(2 * np.pi / (omega2 * 0.8 * dt_max)).astype(np.int64)
+        return ladder(np.ceil(2 * np.pi / (omega2 * 0.8 * dt_max)))
     steps = np.full(count, int(sweep.steps_per_cycle))
     if np.any(steps < need):
         k = int(np.argmax(need - steps))
@@ -182,6 +182,14 @@ def _steps(sweep: Sweep, values: dict, count: int, n: np.ndarray) -> np.ndarray:
             f"sweep {sweep.name!r}: use at least {int(need.max())} (case {k})"
         )
     return steps
+
+
+def ladder(needed) -> np.ndarray:
+    """Steps per revolution on a ladder of rungs 2^(1/4) apart (multiples of 4), at or above
+    ``needed``: a case's step depends on the case alone (not on the cases it shares a block
+    with), and cases of nearby speeds share a rung, so blocks fill up."""
+    rung = np.ceil(4 * np.log2(np.maximum(np.asarray(needed, float), 1.0) / 64.0) - 1e-9)
+    return (4 * np.ceil(16 * 2.0 ** (np.maximum(rung, 0) / 4))).astype(np.int64)
 
 
 def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
@@ -193,30 +201,27 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
     status = np.zeros(count, np.int64)
     at = np.zeros(count, np.int64)
     summary = np.zeros((count, integrators.N_SUMMARY))
-    for n_value in np.unique(n):
-        # Blocks of one n and one L2/L3, cases in order of speed so a block's common step
-        # (set by its slowest crank) is close to what each case needs.
-        idx = np.flatnonzero(n == n_value)
-        idx = idx[np.lexsort((p[idx, 2], lam[idx]))]
-        starts = [0]
-        for k in range(1, idx.size + 1):
-            if k == idx.size or lam[idx[k]] != lam[idx[starts[-1]]] or k - starts[-1] == BLOCK:
-                starts.append(k)
-        starts = np.array(starts, np.int64)
-        block_steps = np.array([steps[idx[a:b]].max() for a, b in zip(starts[:-1], starts[1:])], np.int64)
-        n_steps = np.round(sweep.cycles * block_steps).astype(np.int64)
+    # One table of crank-angle terms per (L2/L3, steps) present, shared by its cases.
+    keys, tab = np.unique(np.stack([lam, steps.astype(float)], axis=1), axis=0, return_inverse=True)
+    tab = tab.ravel().astype(np.int64)
+    bank = np.zeros((len(keys), 2 * int(steps.max()), N_RIGID))
+    for t, (lam_t, steps_t) in enumerate(keys):
+        rigid_table(0.0, math.pi / steps_t, lam_t, bank[t, : 2 * int(steps_t)])
+    for key in np.unique(np.stack([n, steps], axis=1), axis=0):
+        # Blocks of one n and one step in lockstep, BLOCK cases at most.
+        idx = np.flatnonzero((n == key[0]) & (steps == key[1]))
+        starts = np.r_[np.arange(0, idx.size, BLOCK), idx.size].astype(np.int64)
+        block_steps = np.full(starts.size - 1, key[1], np.int64)
         s_status = np.zeros(idx.size, np.int64)
         s_at = np.zeros(idx.size, np.int64)
         s_summary = np.zeros((idx.size, integrators.N_SUMMARY))
         integrators.rk4_blocks(
-            np.ascontiguousarray(p[idx]), lam[idx[starts[:-1]]], starts, block_steps,
-            sweep.model == "nonlinear", int(n_value), n_steps, s_status, s_at, s_summary,
+            np.ascontiguousarray(p[idx]), bank, tab[idx], starts, block_steps,
+            sweep.model == "nonlinear", int(key[0]), float(sweep.cycles), s_status, s_at, s_summary,
         )
         status[idx] = s_status
         summary[idx] = s_summary
         at[idx] = s_at
-        case_steps = np.repeat(block_steps, np.diff(starts))
-        steps[idx] = case_steps
     failed = status != integrators.OK
     summary[failed] = np.nan
     angle = np.where(failed, 360.0 * at / steps, np.nan)
