@@ -34,6 +34,9 @@ from .storage import write_dataset
 SWEEP_PARAMETERS = ("omega2", "mass_ratio", "length_ratio", "n_masses", "L3", "E", "rho", "b", "h")
 #: Cases stepped in lockstep by one kernel block.
 BLOCK = 64
+#: Default sweep step as a fraction of the RK4 limit: keeps the peak midpoint deflection
+#: within 1e-4 of its converged value (benchmarks/sweep.py measures it).
+STEP_FRACTION = 0.5
 
 SUMMARY = {
     "peak_midpoint_deflection": ("m", "peak |midpoint deflection| over the run"),
@@ -162,7 +165,7 @@ def _constants(sweep: Sweep, values: dict, count: int) -> tuple[np.ndarray, np.n
 
 
 def _steps(sweep: Sweep, values: dict, count: int, n: np.ndarray) -> np.ndarray:
-    """Steps per revolution of each case: RK4 at 80 % of its limit, or the sweep's own."""
+    """Steps per revolution of each case: RK4 at STEP_FRACTION of its limit, or the sweep's own."""
     base = Mechanism(**sweep.mechanism)
     limit = {}
     for key in set(zip(*(np.broadcast_to(values.get(k, getattr(base, k)), count) for k in ("n_masses", "L3", "E", "rho", "b", "h")))):
@@ -173,7 +176,7 @@ def _steps(sweep: Sweep, values: dict, count: int, n: np.ndarray) -> np.ndarray:
     omega2 = np.broadcast_to(values.get("omega2", base.omega2), count)
     need = np.ceil(2 * np.pi / (omega2 * dt_max)).astype(np.int64)
     if sweep.steps_per_cycle is None:
-        return ladder(np.ceil(2 * np.pi / (omega2 * 0.8 * dt_max)))
+        return ladder(np.ceil(2 * np.pi / (omega2 * STEP_FRACTION * dt_max)))
     steps = np.full(count, int(sweep.steps_per_cycle))
     if np.any(steps < need):
         k = int(np.argmax(need - steps))
