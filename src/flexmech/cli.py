@@ -120,6 +120,17 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--scheduler", metavar="ADDRESS", help="address of a running dask scheduler (default: a LocalCluster)")
     sw.add_argument("--workers", default=None, metavar="N", help="LocalCluster worker processes (default: one per core)")
     sw.add_argument("--output", "-o", required=True, metavar="FILE", help="NetCDF file for the summary, e.g. sweep.nc")
+    stab = sub.add_parser(
+        "stability",
+        help="Floquet multipliers of the linearised coupler over one revolution",
+        description="Dynamic stability of one case: the Floquet multipliers of the equations "
+        "linearised about v = 0 (monodromy over one crank revolution). Writes floquet_multiplier_real, "
+        "_imag, _modulus and largest_floquet_modulus; the case is unstable where a multiplier lies "
+        "outside the unit circle.",
+    )
+    _add_case_options(stab)
+    stab.add_argument("--steps-per-cycle", default=None, metavar="N", help="RK4 steps per revolution (default: 4x the simulate default)")
+    stab.add_argument("--output", "-o", required=True, metavar="FILE", help="NetCDF file to write, e.g. f.nc")
     info = sub.add_parser("info", help="summarise a flexmech dataset", description="Summarise a flexmech NetCDF dataset.")
     info.add_argument("dataset", metavar="FILE", help="a NetCDF file written by flexmech")
     return parser
@@ -229,6 +240,19 @@ def _sweep(args) -> int:
     return 0
 
 
+def _stability(args) -> int:
+    from .stability import stability_dataset
+    from .storage import check_writable, write_dataset
+
+    out = check_writable(args.output)
+    mech = Mechanism(**{f: getattr(args, f) for f in Mechanism.field_names()})
+    ds = stability_dataset(mech, args.steps_per_cycle)
+    write_dataset(ds, out)
+    verdict = "stable" if ds.attrs["stable"] else "UNSTABLE"
+    print(f"wrote {out}: largest |Floquet multiplier| {float(ds['largest_floquet_modulus']):.6g} ({verdict})")
+    return 0
+
+
 def _info(args) -> int:
     from .storage import read_dataset
 
@@ -256,7 +280,7 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     warnings.showwarning = _show_warning
     try:
-        return {"simulate": _simulate, "grid": _grid, "sweep": _sweep, "info": _info}[args.command](args)
+        return {"simulate": _simulate, "grid": _grid, "sweep": _sweep, "stability": _stability, "info": _info}[args.command](args)
     except (ParameterError, DatasetError) as exc:
         print(f"flexmech: error: {exc}", file=sys.stderr)
         return 2

@@ -22,8 +22,8 @@ from .lumped import (
     N_ACC,
     N_RIGID,
     N_WORK,
+    P_BOUND,
     P_L2,
-    P_L3,
     P_OMEGA2,
     P_SIGMA,
     bending_moments,
@@ -156,7 +156,7 @@ def rk4(p, bank, tab, nonlinear, v0, vd0, period_steps, n_steps, stride, V, VD, 
                 vd[i, c] += h / 6.0 * (k1[i, c] + 2.0 * k2[i, c] + 2.0 * k3[i, c] + k4[i, c])
         for c in range(B):
             if status[c] == OK:
-                state = _check(v, vd, c, p[c, P_L3])
+                state = _check(v, vd, c, p[c, P_BOUND])
                 if state != OK:
                     status[c] = state
                     at[c] = step + 1
@@ -331,7 +331,7 @@ def generalized_alpha(p, lam, nonlinear, v0, vd0, dt, n_steps, stride, V, VD, co
             v[i, 0] = vhat[i] + bp * x[i]
             vd[i, 0] = vdhat[i] + gp * x[i]
             acc[i, 0] = x[i]
-        state = _check(v, vd, 0, p[0, P_L3])
+        state = _check(v, vd, 0, p[0, P_BOUND])
         if state != OK:
             return state, step + 1
         if (step + 1) % stride == 0:

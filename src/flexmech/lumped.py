@@ -44,15 +44,16 @@ from .kinematics import coupler_angle
 from .parameters import Mechanism
 
 # Layout of a row of the constants array p.
-P_L2, P_L3, P_OMEGA2, P_M, P_M4, P_EI, P_L, P_SIGMA = range(8)
-N_CONSTANTS = 8
+P_L2, P_L3, P_OMEGA2, P_M, P_M4, P_EI, P_L, P_SIGMA, P_BOUND = range(9)
+N_CONSTANTS = 9
 
 
 def model_constants(mech: Mechanism) -> np.ndarray:
-    """One row of kernel constants (layout: the P_* indices); P_SIGMA = (h/2)/I [1/m^3]."""
+    """One row of kernel constants (layout: the P_* indices); P_SIGMA = (h/2)/I [1/m^3];
+    P_BOUND the |v| at which an integrator stops a case as diverged (L3 [m])."""
     n = mech.n_masses
     return np.array(
-        [mech.L2, mech.L3, mech.omega2, mech.M3 / n, mech.M4, mech.EI, mech.L3 / (2 * n), 0.5 * mech.h / mech.I],
+        [mech.L2, mech.L3, mech.omega2, mech.M3 / n, mech.M4, mech.EI, mech.L3 / (2 * n), 0.5 * mech.h / mech.I, mech.L3],
         dtype=np.float64,
     )
 
