@@ -25,4 +25,5 @@ rule all:
         "results/config.yaml",
         figure_files(),
         sweep_files(),
+        stability_files(),
     default_target: True

@@ -49,3 +49,17 @@ sweeps:
     cases_per_job: 1000
     histories: {omega2: [40.0, 60.0], length_ratio: [0.4], mass_ratio: [0.25]}
     map: true
+
+# Dynamic stability charts: the largest Floquet multiplier of the linearised equations
+# over omega2/omega1 and (L2/L3, M4/M3) or the axial load parameter M4 L2 omega2^2/P_Euler.
+stability_charts:
+  speed:
+    speed_ratio: {linspace: [0.05, 2.2, 44]}
+    length_ratio: [0.3, 0.4, 0.5]
+    mass_ratio: [0.1, 0.25, 0.5]
+    n_masses: 5
+  axial_load:
+    speed_ratio: {linspace: [0.05, 2.2, 44]}
+    length_ratio: [0.5]
+    axial_load: {linspace: [0.02, 1.0, 10]}
+    n_masses: 5

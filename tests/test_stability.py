@@ -91,3 +91,21 @@ def test_command_line_stability(tmp_path, capsys):
     assert np.allclose(mod, ds["floquet_multiplier_modulus"])
     assert float(ds["largest_floquet_modulus"]) == pytest.approx(float(mod.max()))
     assert ds.attrs["stable"] == 1
+
+
+def test_a_sweep_can_store_the_largest_modulus():
+    from flexmech import sweep
+
+    sw = sweep.Sweep("s", axes={"omega2": [50.0, 300.0], "n_masses": [5]}, stability=True)
+    ds = sweep.run_summary(sw, 0, 2)
+    assert float(ds["largest_floquet_modulus"][0]) <= 1 + TOL
+    assert float(ds["largest_floquet_modulus"][1]) > 2.0
+
+
+def test_axial_load_chart_sets_the_mass_ratio_for_the_load():
+    ds = st.chart("a", {"speed_ratio": [0.2], "length_ratio": [0.5], "axial_load": [0.3], "n_masses": 3}, {})
+    mech = Mechanism(n_masses=3)
+    omega2 = 0.2 * mech.omega1
+    m4 = 0.3 * math.pi**2 * mech.EI / mech.L3**2 / (mech.L2 * omega2**2)
+    assert st.axial_load_parameter(mech.replace(omega2=omega2, mass_ratio=m4 / mech.M3)) == pytest.approx(0.3)
+    assert ds["largest_floquet_modulus"].shape == (1, 1, 1)

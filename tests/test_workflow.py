@@ -28,6 +28,10 @@ def reduced_config():
         cases_per_job=5,
         histories=dict(omega2=[40.0], length_ratio=[0.5], mass_ratio=[0.25]),
     )
+    config["stability_charts"] = {
+        "speed": dict(speed_ratio=[0.1, 1.0], length_ratio=[0.5], mass_ratio=[0.25, 0.5], n_masses=3),
+        "axial_load": dict(speed_ratio=[0.1, 1.0], length_ratio=[0.5], axial_load=[0.1, 0.5], n_masses=3),
+    }
     return config
 
 
@@ -110,6 +114,11 @@ def test_sweep_summary_histories_and_design_map(runs):
     assert hist.sizes["case"] == 1 and float(hist["omega2"]) == 40.0
     for ext in ("png", "pdf"):
         assert (results / "figures" / f"design_map_design.{ext}").stat().st_size > 1000
+        assert (results / "figures" / f"stability_speed.{ext}").stat().st_size > 1000
+    chart = xr.open_dataset(results / "stability" / "speed.nc")
+    # Slow crank stable; omega2 = omega1 unstable (compression beyond the Euler load).
+    assert (chart["largest_floquet_modulus"].sel(speed_ratio=0.1) <= 1 + 1e-4).all()
+    assert (chart["largest_floquet_modulus"].sel(speed_ratio=1.0) > 1.1).all()
 
 
 def test_every_figure_is_written_as_png_and_pdf(runs):

@@ -49,6 +49,7 @@ SUMMARY = {
     "first_natural_frequency": ("rad/s", "first natural frequency omega1 of the pinned-pinned coupler at rest"),
     "steps_per_cycle": ("1", "integration steps per crank revolution"),
     "failure_crank_angle": ("degree", "crank angle at which a failed case was stopped (NaN if ok)"),
+    "largest_floquet_modulus": ("1", "largest modulus of the Floquet multipliers of the linearised equations"),
 }
 
 
@@ -88,6 +89,7 @@ class Sweep:
     cases_per_job: int = 4096
     histories: dict = field(default_factory=dict)
     model: str = "nonlinear"
+    stability: bool = False
 
     @classmethod
     def from_config(cls, config: dict, name: str) -> "Sweep":
@@ -105,6 +107,7 @@ class Sweep:
             cases_per_job=spec.get("cases_per_job", 4096),
             histories=spec.get("histories", {}),
             model=integration.get("model", "nonlinear"),
+            stability=bool(spec.get("stability", False)),
         )
 
     def __post_init__(self):
@@ -244,11 +247,19 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
         "failure_crank_angle": angle,
         "status": status.astype(np.int8),
     }
+    if sweep.stability:
+        # One monodromy (2n + 1 linear runs) per case: a Python loop, unlike the summary.
+        from .stability import largest_modulus
+
+        data["largest_floquet_modulus"] = np.array(
+            [largest_modulus(sweep.mechanism_of({k: v[i] for k, v in values.items()})) for i in range(count)]
+        )
     coords = {k: ("case", np.asarray(v)) for k, v in values.items()}
     coords["case"] = np.arange(lo, hi, dtype=np.int64)
     ds = xr.Dataset({k: ("case", v) for k, v in data.items()}, coords=coords)
     for name, (units, long_name) in SUMMARY.items():
-        ds[name].attrs.update(units=units, long_name=long_name)
+        if name in ds:
+            ds[name].attrs.update(units=units, long_name=long_name)
     ds["case"].attrs.update(units="1", long_name="case index in the sweep's product order")
     return label(ds)
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import yaml
 
-from . import figures, study, sweep
+from . import figures, stability, study, sweep
 from .parameters import Mechanism
 from .solver import warm_up
 from .storage import read_dataset, write_dataset
@@ -91,7 +91,19 @@ def _design_map(smk):
     figures.save(figures.plot_design_map(read_dataset(smk.input[0]), smk.wildcards.sweep), [smk.output.png, smk.output.pdf])
 
 
+def _stability_chart(smk):
+    name = smk.wildcards.chart
+    write_dataset(stability.chart(name, smk.config["stability_charts"][name], smk.config["mechanism"]), smk.output[0])
+
+
+def _stability_figure(smk):
+    ds = read_dataset(smk.input[0])
+    figures.save(figures.plot_stability_chart(ds, smk.wildcards.chart), [smk.output.png, smk.output.pdf])
+
+
 STEPS = {
+    "stability_chart": _stability_chart,
+    "stability_figure": _stability_figure,
     "sweep_chunk": _sweep_chunk,
     "sweep_collect": _sweep_collect,
     "sweep_histories": _sweep_histories,

@@ -40,6 +40,17 @@ def sweep_files():
     return out
 
 
+CHARTS = list(config.get("stability_charts", {}))
+
+
+wildcard_constraints:
+    chart="|".join(CHARTS) or "no-chart",
+
+
+def stability_files():
+    return [f for c in CHARTS for f in (f"results/stability/{c}.nc", f"results/figures/stability_{c}.png", f"results/figures/stability_{c}.pdf")]
+
+
 def figure_files():
     return expand("results/figures/{fig}.{ext}", fig=FIGURES, ext=("png", "pdf"))
 

@@ -66,3 +66,39 @@ rule design_map:
         "../envs/flexmech.yaml"
     script:
         "../scripts/step.py"
+
+
+rule stability_chart:
+    input:
+        rules.warm_numba_cache.output,
+    output:
+        "results/stability/{chart}.nc",
+    params:
+        step="stability_chart",
+    log:
+        "results/logs/stability_{chart}.log",
+    conda:
+        "../envs/flexmech.yaml"
+    script:
+        "../scripts/step.py"
+
+
+rule stability_figure:
+    input:
+        "results/stability/{chart}.nc",
+    output:
+        png=report(
+            "results/figures/stability_{chart}.png",
+            caption="../report/stability.rst",
+            category="Dynamic stability",
+            labels={"chart": "{chart}"},
+        ),
+        pdf="results/figures/stability_{chart}.pdf",
+    params:
+        step="stability_figure",
+    log:
+        "results/logs/stability_figure_{chart}.log",
+    conda:
+        "../envs/flexmech.yaml"
+    script:
+        "../scripts/step.py"
