@@ -16,6 +16,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/sweeps.smk"
+include: "workflow/rules/validation.smk"
 
 
 rule all:
@@ -26,4 +27,5 @@ rule all:
         figure_files(),
         sweep_files(),
         stability_files(),
+        "results/datasets/validation.nc",
     default_target: True

@@ -28,6 +28,7 @@ def reduced_config():
         cases_per_job=5,
         histories=dict(omega2=[40.0], length_ratio=[0.5], mass_ratio=[0.25]),
     )
+    config["validation"] = {"grid": dict(omega2=[50.0], mass_ratio=[0.25], length_ratio=[0.5])}
     config["stability_charts"] = {
         "speed": dict(speed_ratio=[0.1, 1.0], length_ratio=[0.5], mass_ratio=[0.25, 0.5], n_masses=3),
         "axial_load": dict(speed_ratio=[0.1, 1.0], length_ratio=[0.5], axial_load=[0.1, 0.5], n_masses=3),
@@ -119,6 +120,17 @@ def test_sweep_summary_histories_and_design_map(runs):
     # Slow crank stable; omega2 = omega1 unstable (compression beyond the Euler load).
     assert (chart["largest_floquet_modulus"].sel(speed_ratio=0.1) <= 1 + 1e-4).all()
     assert (chart["largest_floquet_modulus"].sel(speed_ratio=1.0) > 1.1).all()
+
+
+def test_validation_report(runs):
+    _, results, _ = runs
+    ds = xr.open_dataset(results / "datasets" / "validation.nc")
+    assert float(ds["step_order_rk4"]) == pytest.approx(4.0, abs=0.2)
+    assert float(ds["step_order_generalized_alpha"]) == pytest.approx(2.0, abs=0.2)
+    assert float(ds["frequency_order"].isel(n_pair=-1, mode=0)) == pytest.approx(2.0, abs=0.1)
+    assert float(ds["galerkin_lumped_difference"].max()) < 1e-3
+    assert (results / "validation" / "summary.csv").read_text().startswith("check,value,expected")
+    assert (results / "figures" / "validation.png").stat().st_size > 1000
 
 
 def test_every_figure_is_written_as_png_and_pdf(runs):

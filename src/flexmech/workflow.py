@@ -14,7 +14,7 @@ from pathlib import Path
 
 import yaml
 
-from . import figures, stability, study, sweep
+from . import figures, stability, study, sweep, validation
 from .parameters import Mechanism
 from .solver import warm_up
 from .storage import read_dataset, write_dataset
@@ -101,7 +101,30 @@ def _stability_figure(smk):
     figures.save(figures.plot_stability_chart(ds, smk.wildcards.chart), [smk.output.png, smk.output.pdf])
 
 
+def _validation_convergence(smk):
+    write_dataset(validation.convergence(smk.config), smk.output[0])
+
+
+def _validation_galerkin(smk):
+    i = int(smk.wildcards.index)
+    base = {**smk.config["grid"], **smk.config.get("validation", {}).get("grid", {})}
+    grid = {**base, "omega2": [base["omega2"][i]]}
+    write_dataset(validation.galerkin_comparison(Mechanism(**smk.config["mechanism"]), grid), smk.output[0])
+
+
+def _validation(smk):
+    ds = validation.finish([read_dataset(p) for p in smk.input])
+    write_dataset(ds, smk.output.dataset)
+    tmp = Path(smk.output.table).with_name(f".{Path(smk.output.table).name}.part")
+    tmp.write_text(validation.table(ds))
+    tmp.replace(smk.output.table)
+    figures.save(figures.plot_validation(ds), [smk.output.png, smk.output.pdf])
+
+
 STEPS = {
+    "validation_convergence": _validation_convergence,
+    "validation_galerkin": _validation_galerkin,
+    "validation": _validation,
     "stability_chart": _stability_chart,
     "stability_figure": _stability_figure,
     "sweep_chunk": _sweep_chunk,

@@ -51,6 +51,11 @@ def stability_files():
     return [f for c in CHARTS for f in (f"results/stability/{c}.nc", f"results/figures/stability_{c}.png", f"results/figures/stability_{c}.pdf")]
 
 
+def validation_parts():
+    speeds = config.get("validation", {}).get("grid", {}).get("omega2", config["grid"]["omega2"])
+    return [f"results/validation/galerkin_{i}.nc" for i in range(len(speeds))]
+
+
 def figure_files():
     return expand("results/figures/{fig}.{ext}", fig=FIGURES, ext=("png", "pdf"))
 

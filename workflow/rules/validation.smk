@@ -1,0 +1,53 @@
+# The validation report: convergence in n and in the time step, and a Galerkin model.
+
+
+rule validation_convergence:
+    input:
+        rules.warm_numba_cache.output,
+    output:
+        "results/validation/convergence.nc",
+    params:
+        step="validation_convergence",
+    log:
+        "results/logs/validation_convergence.log",
+    conda:
+        "../envs/flexmech.yaml"
+    script:
+        "../scripts/step.py"
+
+
+rule validation_galerkin:
+    # One job per crank speed of the grid: the Galerkin model is plain scipy, ~1.4 s a case.
+    input:
+        rules.warm_numba_cache.output,
+    output:
+        "results/validation/galerkin_{index}.nc",
+    wildcard_constraints:
+        index=r"\d+",
+    params:
+        step="validation_galerkin",
+    log:
+        "results/logs/validation_galerkin_{index}.log",
+    conda:
+        "../envs/flexmech.yaml"
+    script:
+        "../scripts/step.py"
+
+
+rule validation:
+    input:
+        "results/validation/convergence.nc",
+        validation_parts(),
+    output:
+        dataset="results/datasets/validation.nc",
+        table=report("results/validation/summary.csv", caption="../report/validation_table.rst", category="Validation"),
+        png=report("results/figures/validation.png", caption="../report/validation.rst", category="Validation"),
+        pdf="results/figures/validation.pdf",
+    params:
+        step="validation",
+    log:
+        "results/logs/validation.log",
+    conda:
+        "../envs/flexmech.yaml"
+    script:
+        "../scripts/step.py"
