@@ -2,6 +2,10 @@
 
 __version__ = "0.1.0"
 
+from .kernel_cache import ensure_consistent as _ensure_consistent  # noqa: E402
+
+_ensure_consistent()
+
 from .parameters import Mechanism, ParameterError  # noqa: E402
 from .simulation import simulate  # noqa: E402
 from .solver import Settings, SolverError  # noqa: E402

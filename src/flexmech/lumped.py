@@ -44,16 +44,20 @@ from .kinematics import coupler_angle
 from .parameters import Mechanism
 
 # Layout of a row of the constants array p.
-P_L2, P_L3, P_OMEGA2, P_M, P_M4, P_EI, P_L, P_SIGMA, P_BOUND = range(9)
-N_CONSTANTS = 9
+P_L2, P_L3, P_OMEGA2, P_M, P_M4, P_EI, P_L, P_SIGMA, P_BOUND, P_ALPHA, P_BETA = range(11)
+N_CONSTANTS = 11
 
 
 def model_constants(mech: Mechanism) -> np.ndarray:
     """One row of kernel constants (layout: the P_* indices); P_SIGMA = (h/2)/I [1/m^3];
-    P_BOUND the |v| at which an integrator stops a case as diverged (L3 [m])."""
+    P_BOUND the |v| at which an integrator stops a case as diverged (L3 [m]); P_ALPHA,
+    P_BETA the Rayleigh damping coefficients [1/s], [s]."""
     n = mech.n_masses
     return np.array(
-        [mech.L2, mech.L3, mech.omega2, mech.M3 / n, mech.M4, mech.EI, mech.L3 / (2 * n), 0.5 * mech.h / mech.I, mech.L3],
+        [
+            mech.L2, mech.L3, mech.omega2, mech.M3 / n, mech.M4, mech.EI, mech.L3 / (2 * n),
+            0.5 * mech.h / mech.I, mech.L3, mech.rayleigh_alpha, mech.rayleigh_beta,
+        ],
         dtype=np.float64,
     )
 
@@ -245,6 +249,28 @@ def coupler_response(bank, tab, row, v, vd, p, nonlinear, vdd, work, acc, forces
             vdd[i, c] = wi - (acc[1, c] + acc[3, c] * xi - acc[2, c] * v[i, c])
             acc[13, c] += wi
             acc[14, c] += xi * wi
+
+    # Rayleigh damping, in the accelerations' own coordinates where the system at rest
+    # reads ddv + S v = ..., S = (EI/m) T W^-1 T: ddv -= (alpha + beta S) dv, so mode k
+    # has damping ratio alpha/(2 omega_k) + beta omega_k/2. Rows 0, 2, 4 are free now.
+    damped = False
+    for c in range(B):
+        if p[c, P_ALPHA] != 0.0 or p[c, P_BETA] != 0.0:
+            damped = True
+    if damped:
+        for i in range(n):
+            for c in range(B):
+                work[4, i, c] = vd[i, c]
+        apply_T(work, 4, 0, acc)
+        for i in range(n):
+            w_factor = end_weight if (i == 0 or i == n - 1) else 1.0
+            for c in range(B):
+                work[0, i, c] *= w_factor * acc[A_INV2L, c]
+        apply_T(work, 0, 2, acc)
+        for i in range(n):
+            for c in range(B):
+                s_dv = p[c, P_EI] * acc[A_INV_M, c] * work[2, i, c]
+                vdd[i, c] -= p[c, P_ALPHA] * vd[i, c] + p[c, P_BETA] * s_dv
 
     # Joint forces, with D_yj = -m w_j: 2.73, 2.74, 2.75 (corrected), 2.76.
     for c in range(B):

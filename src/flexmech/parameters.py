@@ -42,6 +42,14 @@ def positive(name: str, value, what: str) -> float:
     return value
 
 
+def non_negative(name: str, value, what: str) -> float:
+    """``value`` as a float, or a ParameterError unless it is finite and >= 0."""
+    value = _check_real(name, value, what)
+    if value < 0.0:
+        raise ParameterError(f"{name} = {value!r} is not allowed: {what} must be >= 0")
+    return value
+
+
 def in_open_unit_interval(name: str, value, what: str) -> float:
     """``value`` as a float, or a ParameterError unless 0 < value < 1."""
     value = _check_real(name, value, what)
@@ -80,6 +88,8 @@ FIELD_DESCRIPTIONS = {
     "h": "section height h [m]",
     "omega2": "crank speed omega2 [rad/s]",
     "n_masses": "number of lumped masses n [1]",
+    "rayleigh_alpha": "mass-proportional damping alpha [1/s]",
+    "rayleigh_beta": "stiffness-proportional damping beta [s]",
 }
 
 
@@ -98,6 +108,9 @@ class Mechanism:
     - ``h``: height of the section, in the plane of bending [m]
     - ``omega2``: constant crank speed [rad/s], counter-clockwise
     - ``n_masses``: number of equal lumped masses on the coupler [1]
+    - ``rayleigh_alpha``, ``rayleigh_beta``: Rayleigh damping [1/s], [s], default 0 (the
+      thesis is undamped); mode k then has damping ratio alpha/(2 omega_k) + beta omega_k/2
+      (see ``with_damping_ratio``)
     """
 
     L3: float = 0.3048
@@ -109,6 +122,8 @@ class Mechanism:
     h: float = 0.00206
     omega2: float = 50.0
     n_masses: int = 9
+    rayleigh_alpha: float = 0.0
+    rayleigh_beta: float = 0.0
 
     def __post_init__(self):
         for f in fields(self):
@@ -116,6 +131,8 @@ class Mechanism:
             value = getattr(self, f.name)
             if f.name == "length_ratio":
                 checked = in_open_unit_interval(f.name, value, what)
+            elif f.name.startswith("rayleigh_"):
+                checked = non_negative(f.name, value, what)
             elif f.name == "n_masses":
                 checked = positive_int(f.name, value, what)
             else:
@@ -177,6 +194,14 @@ class Mechanism:
     def omega1(self) -> float:
         """first natural frequency of the pinned-pinned coupler at rest [rad/s]"""
         return math.pi**2 * math.sqrt(self.EI / (self.rho * self.A * self.L3**4))
+
+    def with_damping_ratio(self, zeta: float) -> "Mechanism":
+        """Rayleigh damping giving damping ratio ``zeta`` to the first two modes of the
+        pinned beam: alpha = 2 zeta w1 w2/(w1 + w2), beta = 2 zeta/(w1 + w2), w2 = 4 w1
+        (Chopra, Dynamics of Structures, sec. 11.4)."""
+        zeta = non_negative("damping_ratio", zeta, "modal damping ratio [1]")
+        w1, w2 = self.omega1, 4.0 * self.omega1
+        return self.replace(rayleigh_alpha=2 * zeta * w1 * w2 / (w1 + w2), rayleigh_beta=2 * zeta / (w1 + w2))
 
     @property
     def cycle_time(self) -> float:

@@ -164,6 +164,8 @@ def _constants(sweep: Sweep, values: dict, count: int) -> tuple[np.ndarray, np.n
     p[:, 6] = col["L3"] / (2 * n)
     p[:, 7] = 0.5 * col["h"] / I
     p[:, 8] = col["L3"]
+    p[:, 9] = base.rayleigh_alpha
+    p[:, 10] = base.rayleigh_beta
     omega1 = math.pi**2 * np.sqrt(col["E"] * I / (col["rho"] * A * col["L3"] ** 4))
     return p, n, np.asarray(col["length_ratio"], float), omega1
 
