@@ -28,4 +28,5 @@ rule all:
         sweep_files(),
         stability_files(),
         "results/datasets/validation.nc",
+        steady_state_files(),
     default_target: True

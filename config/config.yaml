@@ -63,3 +63,11 @@ stability_charts:
     length_ratio: [0.5]
     axial_load: {linspace: [0.02, 1.0, 10]}
     n_masses: 5
+
+# Steady state of the damped coupler (the thesis's cases are undamped: this is beyond it).
+# Rayleigh damping giving damping_ratio to the first two modes; the periodic response is
+# found by shooting. Peak curve over peak_speeds for the example's mass ratio.
+steady_state:
+  damping_ratio: 0.02
+  n_masses: 9
+  peak_speeds: {linspace: [20.0, 100.0, 41]}

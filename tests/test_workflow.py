@@ -28,6 +28,7 @@ def reduced_config():
         cases_per_job=5,
         histories=dict(omega2=[40.0], length_ratio=[0.5], mass_ratio=[0.25]),
     )
+    config["steady_state"]["peak_speeds"] = [40.0, 60.0]
     config["validation"] = {"grid": dict(omega2=[50.0], mass_ratio=[0.25], length_ratio=[0.5])}
     config["stability_charts"] = {
         "speed": dict(speed_ratio=[0.1, 1.0], length_ratio=[0.5], mass_ratio=[0.25, 0.5], n_masses=3),
@@ -131,6 +132,16 @@ def test_validation_report(runs):
     assert float(ds["galerkin_lumped_difference"].max()) < 1e-3
     assert (results / "validation" / "summary.csv").read_text().startswith("check,value,expected")
     assert (results / "figures" / "validation.png").stat().st_size > 1000
+
+
+def test_steady_state_outputs(runs):
+    _, results, _ = runs
+    ds = xr.open_dataset(results / "datasets" / "steady_state.nc")
+    hist = ds["steady_midpoint_deflection"]
+    assert dict(hist.sizes) == dict(omega2=3, mass_ratio=2, length_ratio=2, crank_angle=361)
+    # periodic: the end of the revolution is its start
+    assert np.allclose(hist.isel(crank_angle=0), hist.isel(crank_angle=-1), atol=1e-9 * float(abs(hist).max()))
+    assert (results / "figures" / "steady_state.png").stat().st_size > 1000
 
 
 def test_every_figure_is_written_as_png_and_pdf(runs):

@@ -325,6 +325,39 @@ def plot_validation(ds: xr.Dataset):
     return fig
 
 
+def plot_steady_state(ds: xr.Dataset):
+    """Steady-state midpoint deflection over a revolution for the Chapter 3 cases, one
+    panel per mass ratio (speeds and length ratios as curves), and its peak against omega2."""
+    mus = ds["mass_ratio"].values
+    fig, axes = plt.subplots(1, len(mus) + 1, figsize=(4.2 * (len(mus) + 1), 4.2), squeeze=False)
+    styles = ["-", "--", ":"]
+    for k, mu in enumerate(mus):
+        ax = axes[0, k]
+        for i, w in enumerate(ds["omega2"].values):
+            for j, lam in enumerate(ds["length_ratio"].values):
+                ax.plot(ds["crank_angle"], 1e3 * ds["steady_midpoint_deflection"].sel(omega2=w, mass_ratio=mu, length_ratio=lam),
+                        ls=styles[j % 3], color=f"C{i}", lw=1.1, label=rf"$\omega_2$ = {w:g}, $L_2/L_3$ = {lam:g}")
+        ax.set_title(rf"$M_4/M_3$ = {mu:g}", fontsize=10)
+        ax.set_xlabel(r"crank angle $\theta_2$ [degree]")
+        ax.set_xticks(np.arange(0, 361, 90))
+        ax.grid(True, lw=0.3, alpha=0.5)
+        if k == 0:
+            ax.set_ylabel("steady-state midpoint deflection [mm]")
+            ax.legend(fontsize=6, ncol=1)
+    ax = axes[0, -1]
+    for j, lam in enumerate(ds["length_ratio"].values):
+        ax.plot(ds["peak_speed"], 1e3 * ds["steady_peak_midpoint_deflection"].sel(length_ratio=lam), label=rf"$L_2/L_3$ = {lam:g}")
+    ax.set_xlabel(r"crank speed $\omega_2$ [rad/s]")
+    ax.set_ylabel("peak steady-state |midpoint deflection| [mm]")
+    ax.set_title("peak against crank speed (mass ratio of the example)", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(True, lw=0.3, alpha=0.5)
+    fig.suptitle(f"Steady state of the damped coupler (damping ratio {ds.attrs['damping_ratio']:g}, "
+                 f"n = {int(ds['n_masses'])}), found by shooting", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
 def save(fig, paths) -> None:
     """Write ``fig`` to each path (.png, .pdf) atomically, with reproducible metadata."""
     for path in map(Path, paths):

@@ -162,8 +162,8 @@ def failed_run(mech: Mechanism, settings: Settings) -> Run:
     return Run(theta=theta, V=nan, VD=nan.copy(), steps_per_cycle=steps, dt=mech.cycle_time / steps)
 
 
-def run_case(mech: Mechanism, settings: Settings) -> Run:
-    """Integrate one case from rest at theta2 = 0 (2.84, 2.85)."""
+def run_case(mech: Mechanism, settings: Settings, v0=None, vd0=None) -> Run:
+    """Integrate one case from theta2 = 0: from rest (2.84, 2.85), or from (v0, vd0) [m, m/s]."""
     steps = resolve_steps(mech, settings)
     stride = steps // settings.samples_per_cycle
     n_samples = round(settings.cycles * settings.samples_per_cycle)
@@ -175,13 +175,15 @@ def run_case(mech: Mechanism, settings: Settings) -> Run:
     V = np.zeros((n_samples + 1, n, 1))
     VD = np.zeros((n_samples + 1, n, 1))
     zero = np.zeros((n, 1))
+    start_v = zero if v0 is None else np.asarray(v0, float).reshape(n, 1).copy()
+    start_vd = zero if vd0 is None else np.asarray(vd0, float).reshape(n, 1).copy()
     lam = mech.length_ratio
     if settings.integrator == "rk4":
         status, at = np.empty(1, np.int64), np.empty(1, np.int64)
         summary = np.empty((1, integrators.N_SUMMARY))
         bank = np.empty((1, 2 * steps, N_RIGID))
         rigid_table(0.0, math.pi / steps, lam, bank[0])
-        integrators.rk4(p, bank, ONE, nonlinear, zero, zero, steps, n_steps, stride, V, VD, status, at, summary)
+        integrators.rk4(p, bank, ONE, nonlinear, start_v, start_vd, steps, n_steps, stride, V, VD, status, at, summary)
         status, at = int(status[0]), int(at[0])
     else:
         coeffs = np.array(integrators.generalized_alpha_coefficients(settings.rho_inf))
@@ -190,7 +192,7 @@ def run_case(mech: Mechanism, settings: Settings) -> Run:
         S = mech.EI / (mech.M3 / n) * stiffness_operator(n, mech.L3 / (2 * n))
         J_chol = integrators.band_cholesky(np.eye(n) + bp * S)
         status, at = integrators.generalized_alpha(
-            p, lam, nonlinear, zero, zero, dt, n_steps, stride, V, VD, coeffs, J_chol, NEWTON_TOL, 50
+            p, lam, nonlinear, start_v, start_vd, dt, n_steps, stride, V, VD, coeffs, J_chol, NEWTON_TOL, 50
         )
     if status != integrators.OK:
         angle = math.degrees(mech.omega2 * at * dt)

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import yaml
 
-from . import figures, stability, study, sweep, validation
+from . import figures, stability, steady, study, sweep, validation
 from .parameters import Mechanism
 from .solver import warm_up
 from .storage import read_dataset, write_dataset
@@ -121,7 +121,14 @@ def _validation(smk):
     figures.save(figures.plot_validation(ds), [smk.output.png, smk.output.pdf])
 
 
+def _steady_state(smk):
+    ds = steady.chapter3(smk.config)
+    write_dataset(ds, smk.output.dataset)
+    figures.save(figures.plot_steady_state(ds), [smk.output.png, smk.output.pdf])
+
+
 STEPS = {
+    "steady_state": _steady_state,
     "validation_convergence": _validation_convergence,
     "validation_galerkin": _validation_galerkin,
     "validation": _validation,

@@ -56,6 +56,10 @@ def validation_parts():
     return [f"results/validation/galerkin_{i}.nc" for i in range(len(speeds))]
 
 
+def steady_state_files():
+    return ["results/datasets/steady_state.nc", "results/figures/steady_state.png"] if "steady_state" in config else []
+
+
 def figure_files():
     return expand("results/figures/{fig}.{ext}", fig=FIGURES, ext=("png", "pdf"))
 

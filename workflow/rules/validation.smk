@@ -51,3 +51,20 @@ rule validation:
         "../envs/flexmech.yaml"
     script:
         "../scripts/step.py"
+
+
+rule steady_state:
+    input:
+        rules.warm_numba_cache.output,
+    output:
+        dataset="results/datasets/steady_state.nc",
+        png=report("results/figures/steady_state.png", caption="../report/steady_state.rst", category="Steady state"),
+        pdf="results/figures/steady_state.pdf",
+    params:
+        step="steady_state",
+    log:
+        "results/logs/steady_state.log",
+    conda:
+        "../envs/flexmech.yaml"
+    script:
+        "../scripts/step.py"
