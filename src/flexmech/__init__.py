@@ -2,9 +2,10 @@
 
 __version__ = "0.1.0"
 
-from .kernel_cache import ensure_consistent as _ensure_consistent  # noqa: E402
+from .kernel_cache import kernel_cache_dir as _kernel_cache_dir  # noqa: E402
 
-_ensure_consistent()
+with _kernel_cache_dir():  # the kernels bind their numba cache folder as they are defined
+    from . import integrators, kinematics, lumped  # noqa: E402,F401
 
 from .parameters import Mechanism, ParameterError  # noqa: E402
 from .simulation import simulate  # noqa: E402

@@ -36,6 +36,8 @@ def _add_case_options(parser: argparse.ArgumentParser) -> None:
         "rho": "--rho",
         "b": "--b",
         "h": "--h",
+        "rayleigh_alpha": "--rayleigh-alpha",
+        "rayleigh_beta": "--rayleigh-beta",
     }
     for field, flag in flags.items():
         default = getattr(DEFAULTS, field)
@@ -151,6 +153,8 @@ def _simulate(args) -> int:
         rho=args.rho,
         b=args.b,
         h=args.h,
+        rayleigh_alpha=args.rayleigh_alpha,
+        rayleigh_beta=args.rayleigh_beta,
         cycles=args.cycles,
         integrator=args.integrator,
         steps_per_cycle=args.steps_per_cycle,

@@ -1,52 +1,40 @@
 """Keep numba's on-disk cache of the kernels consistent with their sources.
 
 numba's ``cache=True`` checks only the source file of the function it loads, not the
-files of the functions it calls: after an edit of ``lumped.py`` the cached ``rk4`` of
-``integrators.py`` would still run the old equation of motion. So the package stamps
-its cache folders with a digest of every kernel source and clears them when it changes.
+files of the functions it calls: after an edit of ``lumped.py`` a cached ``rk4`` of
+``integrators.py`` would still run the old equation of motion. So the kernels are cached
+in a folder named by a digest of all their sources: an edit moves them to a fresh folder,
+and nothing stale is ever loaded (nor deleted under a process that is loading it).
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
 from pathlib import Path
 
+import numba
+
 HERE = Path(__file__).resolve().parent
 KERNEL_SOURCES = ("kinematics.py", "lumped.py", "integrators.py")
-STAMP = "flexmech-kernels.sha256"
 
 
 def digest() -> str:
     h = hashlib.sha256()
     for name in KERNEL_SOURCES:
         h.update((HERE / name).read_bytes())
-    return h.hexdigest()
+    return h.hexdigest()[:16]
 
 
-def cache_folders() -> list[Path]:
-    folders = [HERE / "__pycache__"]
-    custom = os.environ.get("NUMBA_CACHE_DIR")
-    if custom and Path(custom).is_dir():
-        folders += [p for p in Path(custom).glob("*") if p.is_dir() and p.name.startswith("flexmech")]
-    return folders
-
-
-def ensure_consistent() -> None:
-    """Delete stale kernel caches (any whose stamp differs from the sources' digest)."""
-    current = digest()
-    for folder in cache_folders():
-        stamp = folder / STAMP
-        try:
-            if stamp.is_file() and stamp.read_text() == current:
-                continue
-            if folder.is_dir():
-                for stem in KERNEL_SOURCES:
-                    for f in folder.glob(f"{Path(stem).stem}.*.nb[ic]"):
-                        f.unlink(missing_ok=True)
-            folder.mkdir(parents=True, exist_ok=True)
-            tmp = folder / f".{STAMP}.{os.getpid()}"
-            tmp.write_text(current)
-            tmp.replace(stamp)
-        except OSError:  # a read-only install: numba then compiles in memory
-            continue
+@contextlib.contextmanager
+def kernel_cache_dir():
+    """While kernels are defined, point numba at <cache root>/flexmech-kernels-<digest>,
+    the cache root being NUMBA_CACHE_DIR if set, else the package's __pycache__."""
+    root = os.environ.get("NUMBA_CACHE_DIR") or str(HERE / "__pycache__")
+    before = numba.config.CACHE_DIR
+    numba.config.CACHE_DIR = os.path.join(root, f"flexmech-kernels-{digest()}")
+    try:
+        yield
+    finally:
+        numba.config.CACHE_DIR = before

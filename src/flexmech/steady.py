@@ -18,7 +18,7 @@ from . import integrators
 from .dataset import case_dataset, global_attributes, midpoint
 from .lumped import N_RIGID, model_constants, rigid_table
 from .parameters import Mechanism, ParameterError
-from .solver import Settings, resolve_steps, run_case
+from .solver import Settings, SolverError, resolve_steps, run_case
 
 
 def revolution(mech: Mechanism, v0: np.ndarray, vd0: np.ndarray, steps: int, nonlinear: bool = True):
@@ -105,17 +105,24 @@ def chapter3(config: dict) -> xr.Dataset:
     keys = ("omega2", "mass_ratio", "length_ratio")
     shape = [len(grid[k]) for k in keys]
     hist = np.empty((*shape, 361))
+    def periodic(mech):
+        # A case without a steady state (unstable, or shooting does not converge) is NaN:
+        # kept in place, never drawn as data.
+        try:
+            v0, vd0, _ = shoot(mech, s)
+            return midpoint(run_case(mech, s, v0, vd0).V)
+        except (ParameterError, SolverError):
+            return np.full(361, np.nan)
+
     for idx in np.ndindex(*shape):
         mech = base.replace(**{k: grid[k][i] for k, i in zip(keys, idx)}).with_damping_ratio(spec["damping_ratio"])
-        v0, vd0, _ = shoot(mech, s)
-        hist[idx] = midpoint(run_case(mech, s, v0, vd0).V)
+        hist[idx] = periodic(mech)
     speeds = axis("omega2", spec["peak_speeds"])
     peaks = np.empty((speeds.size, len(grid["length_ratio"])))
     for i, w in enumerate(speeds):
         for j, lam in enumerate(grid["length_ratio"]):
             mech = base.replace(omega2=float(w), length_ratio=lam).with_damping_ratio(spec["damping_ratio"])
-            v0, vd0, _ = shoot(mech, s)
-            peaks[i, j] = np.abs(midpoint(run_case(mech, s, v0, vd0).V)).max()
+            peaks[i, j] = np.abs(periodic(mech)).max()
     ds = xr.Dataset(
         {
             "steady_midpoint_deflection": ((*keys, "crank_angle"), hist),
