@@ -186,8 +186,9 @@ def stability_dataset(mech: Mechanism, steps_per_cycle: int | None = None) -> xr
         stable=np.int8(largest <= 1.0 + STABILITY_TOL),
         stability_tolerance=STABILITY_TOL,
         method="monodromy of the linearised equations about v = 0 over one revolution (trapezoidal rule)",
-        references="Floquet theory: e.g. Nayfeh & Mook (1979), Nonlinear Oscillations, ch. 5; "
-        "dynamic stability of slider-crank couplers: Badlani & Kleinhenz (1979), Tadjbakhsh & Younis (1986)",
+        references="Floquet theory: Nayfeh & Mook (1979), Nonlinear Oscillations, ch. 5; dynamic stability "
+        "of elastic linkages: Jasinski, Lee & Sandor (1970); Badlani & Kleinhenz (1979); Tadjbakhsh & Younis "
+        "(1986); Turhan (1993); Yang & Park (1998)",
     )
     return ds
 
