@@ -109,13 +109,25 @@ def scipy_comparison(n=9, target=1e-6):
         if err_sp <= target:
             break
     t_sp = best_of(lambda: scipy_run(rtol), 2)
+    # The same case inside a sweep: 64 cases (slightly different mass ratios) in one
+    # lockstep block, one thread, summary only, at the same steps per revolution.
+    import numba
+
+    from flexmech.sweep import Sweep, run_summary
+
+    batch = Sweep("b", axes={"mass_ratio": np.linspace(0.2, 0.3, 64), "n_masses": [n]}, steps_per_cycle=spc)
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    t_batch = best_of(lambda: run_summary(batch, 0, 64), 3) / 64
+    numba.set_num_threads(threads)
     table(
         f"Time per case, n = {n}, 2 revolutions, midpoint deflection within {target:g} relative "
         "(same run, same machine)",
         ["method", "setting", "error", "rhs calls", "time [ms]", "speed-up"],
         [
             ("scipy DOP853 + numpy rhs", f"rtol={rtol:g}", f"{err_sp:.1e}", sol.nfev, f"{t_sp * 1e3:.1f}", "1x"),
-            ("flexmech RK4 (numba)", f"{spc} steps/rev", f"{err_fm:.1e}", 2 * spc * 4, f"{t_fm * 1e3:.2f}", f"{t_sp / t_fm:.0f}x"),
+            ("flexmech RK4 (numba), one case", f"{spc} steps/rev", f"{err_fm:.1e}", 2 * spc * 4, f"{t_fm * 1e3:.2f}", f"{t_sp / t_fm:.0f}x"),
+            ("flexmech RK4, per case in a block of 64", f"{spc} steps/rev", f"{err_fm:.1e}", 2 * spc * 4, f"{t_batch * 1e3:.2f}", f"{t_sp / t_batch:.0f}x"),
         ],
     )
 

@@ -6,8 +6,6 @@ measurement, from the same run on the same machine.
 
 from __future__ import annotations
 
-import os
-import resource
 import subprocess
 import sys
 import tempfile
@@ -15,7 +13,6 @@ import time
 from pathlib import Path
 
 import numba
-import numpy as np
 import yaml
 
 from flexmech import sweep

@@ -75,11 +75,13 @@ def midpoint(V: np.ndarray) -> np.ndarray:
     return 0.5 * (V[..., n // 2 - 1] + V[..., n // 2])
 
 
-def label(ds: xr.Dataset) -> xr.Dataset:
-    """Attach units and long_name to every known variable and coordinate of ``ds``."""
+def label(ds: xr.Dataset, extra: dict | None = None) -> xr.Dataset:
+    """Attach units and long_name to every known variable and coordinate of ``ds``: those
+    of the data contract (VARIABLES) and a module's own ``extra`` {name: (units, long_name)}."""
+    known = {**VARIABLES, **(extra or {})}
     for name in list(ds.variables):
-        if name in VARIABLES:
-            units, long_name = VARIABLES[name]
+        if name in known:
+            units, long_name = known[name]
             ds[name].attrs.update(units=units, long_name=long_name)
     if "status" in ds.variables:
         ds["status"].attrs.update(

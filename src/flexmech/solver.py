@@ -13,7 +13,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from . import integrators
-from .lumped import N_RIGID, ONE, model_constants, rigid_table, stiffness_operator
+from .lumped import N_RIGID, ONE, P_BOUND, model_constants, rigid_table, stiffness_operator
 from .modes import highest_frequency
 from .parameters import Mechanism, ParameterError, positive, positive_int
 
@@ -200,6 +200,26 @@ def run_case(mech: Mechanism, settings: Settings, v0=None, vd0=None) -> Run:
     V, VD = V[:, :, 0], VD[:, :, 0]
     theta = np.linspace(0.0, 2.0 * np.pi * settings.cycles, n_samples + 1)
     return Run(theta=theta, V=V, VD=VD, steps_per_cycle=steps, dt=dt)
+
+
+def revolution(mech: Mechanism, v0: np.ndarray, vd0: np.ndarray, steps: int, nonlinear: bool = True,
+               bound: float | None = None):
+    """States (v, dv) after one revolution of RK4 from the columns (v0, vd0) (n, B) of one
+    case, all stepped in lockstep in one kernel call; ``bound`` overrides the |v| > L3 stop."""
+    n, B = v0.shape
+    p = np.repeat(model_constants(mech)[None, :], B, axis=0)
+    if bound is not None:
+        p[:, P_BOUND] = bound
+    bank = np.empty((1, 2 * steps, N_RIGID))
+    rigid_table(0.0, math.pi / steps, mech.length_ratio, bank[0])
+    V, VD = np.zeros((2, n, B)), np.zeros((2, n, B))
+    status, at = np.zeros(B, np.int64), np.zeros(B, np.int64)
+    summary = np.zeros((B, integrators.N_SUMMARY))
+    integrators.rk4(p, bank, np.zeros(B, np.int64), nonlinear, v0, vd0, steps, steps, steps, V, VD, status, at, summary)
+    if np.any(status != integrators.OK):
+        bad = int(status.max())
+        raise SolverError(f"a revolution failed: {integrators.REASONS[bad]}", bad, float("nan"))
+    return V[1], VD[1]
 
 
 def warm_up() -> None:

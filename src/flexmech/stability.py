@@ -22,9 +22,9 @@ import xarray as xr
 
 from . import integrators
 from .dataset import global_attributes, label
-from .lumped import N_RIGID, P_BOUND, coupler_dynamics, model_constants, rigid_table, stiffness_operator
+from .lumped import P_BOUND, coupler_dynamics, model_constants, stiffness_operator
 from .parameters import Mechanism, ParameterError
-from .solver import NEWTON_TOL, Settings, resolve_steps
+from .solver import NEWTON_TOL, Settings, SolverError, resolve_steps, revolution
 
 #: A multiplier counts as outside the unit circle beyond 1 + STABILITY_TOL. The
 #: trapezoidal rule keeps an undamped mode's multiplier on the unit circle (|R| = 1), so
@@ -74,16 +74,10 @@ def monodromy(mech: Mechanism, steps_per_cycle: int | None = None, method: str =
         vd0[k, 1 + n + k] = evd
     end_v, end_vd = np.zeros((n, B)), np.zeros((n, B))
     if method == "rk4":
-        pB = np.repeat(p, B, axis=0)
-        bank = np.empty((1, 2 * steps, N_RIGID))
-        rigid_table(0.0, math.pi / steps, mech.length_ratio, bank[0])
-        V, VD = np.zeros((2, n, B)), np.zeros((2, n, B))
-        status, at = np.zeros(B, np.int64), np.zeros(B, np.int64)
-        summary = np.zeros((B, integrators.N_SUMMARY))
-        integrators.rk4(pB, bank, np.zeros(B, np.int64), False, v0, vd0, steps, steps, steps, V, VD, status, at, summary)
-        if np.any(status != integrators.OK):
+        try:
+            end_v, end_vd = revolution(mech, v0, vd0, steps, nonlinear=False, bound=np.inf)
+        except SolverError:
             return np.full((2 * n, 2 * n), np.inf)
-        end_v, end_vd = V[1], VD[1]
     else:
         coeffs = np.array(integrators.generalized_alpha_coefficients(1.0))
         dt = mech.cycle_time / steps
@@ -178,9 +172,7 @@ def stability_dataset(mech: Mechanism, steps_per_cycle: int | None = None) -> xr
         "speed_ratio": ("1", "crank speed over the first natural frequency, omega2/omega1"),
         "multiplier": ("1", "multiplier index, largest modulus first"),
     }
-    label(ds)
-    for name, (u, long_name) in units.items():
-        ds[name].attrs.update(units=u, long_name=long_name)
+    label(ds, units)
     ds.attrs.update(global_attributes("flexmech stability: Floquet multipliers of the linearised coupler"))
     ds.attrs.update(
         stable=np.int8(largest <= 1.0 + STABILITY_TOL),
@@ -227,15 +219,14 @@ def chart(name: str, spec: dict, mechanism: dict) -> xr.Dataset:
         {"largest_floquet_modulus": (("speed_ratio", "length_ratio", second_name), out)},
         coords={"speed_ratio": ratio, "length_ratio": lams, second_name: second, "n_masses": np.int32(base.n_masses)},
     )
-    label(ds)
-    names = {
-        "largest_floquet_modulus": ("1", "largest modulus of the Floquet multipliers over one revolution"),
-        "speed_ratio": ("1", "crank speed over the first natural frequency, omega2/omega1"),
-        "axial_load": ("1", "slider inertia force amplitude over the Euler load, M4 L2 omega2^2 L3^2/(pi^2 EI)"),
-    }
-    for key, (u, long_name) in names.items():
-        if key in ds.variables:
-            ds[key].attrs.update(units=u, long_name=long_name)
+    label(
+        ds,
+        {
+            "largest_floquet_modulus": ("1", "largest modulus of the Floquet multipliers over one revolution"),
+            "speed_ratio": ("1", "crank speed over the first natural frequency, omega2/omega1"),
+            "axial_load": ("1", "slider inertia force amplitude over the Euler load, M4 L2 omega2^2 L3^2/(pi^2 EI)"),
+        },
+    )
     ds.attrs.update(global_attributes(f"flexmech stability chart {name!r}: largest Floquet modulus"))
     # Where the coupler's own inertia force M3 L2 omega2^2 reaches the Euler load, for the
     # largest L2/L3: beyond it the axial compression alone can buckle the coupler.

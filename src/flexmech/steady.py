@@ -9,31 +9,12 @@ RK4 call. The result is compared with simply integrating many revolutions from r
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import xarray as xr
 
-from . import integrators
-from .dataset import case_dataset, global_attributes, midpoint
-from .lumped import N_RIGID, model_constants, rigid_table
+from .dataset import case_dataset, global_attributes, label, midpoint
 from .parameters import Mechanism, ParameterError
-from .solver import Settings, SolverError, resolve_steps, run_case
-
-
-def revolution(mech: Mechanism, v0: np.ndarray, vd0: np.ndarray, steps: int, nonlinear: bool = True):
-    """States after one revolution from columns (v0, vd0) of shape (n, B), all one case."""
-    n, B = v0.shape
-    p = np.repeat(model_constants(mech)[None, :], B, axis=0)
-    bank = np.empty((1, 2 * steps, N_RIGID))
-    rigid_table(0.0, math.pi / steps, mech.length_ratio, bank[0])
-    V, VD = np.zeros((2, n, B)), np.zeros((2, n, B))
-    status, at = np.zeros(B, np.int64), np.zeros(B, np.int64)
-    summary = np.zeros((B, integrators.N_SUMMARY))
-    integrators.rk4(p, bank, np.zeros(B, np.int64), nonlinear, v0, vd0, steps, steps, steps, V, VD, status, at, summary)
-    if np.any(status != integrators.OK):
-        raise ParameterError(f"shooting: a revolution failed ({integrators.REASONS[int(status.max())]})")
-    return V[1], VD[1]
+from .solver import Settings, SolverError, resolve_steps, revolution, run_case
 
 
 def shoot(mech: Mechanism, settings: Settings | None = None, tol: float = 1e-10, max_iter: int = 20):
@@ -49,7 +30,10 @@ def shoot(mech: Mechanism, settings: Settings | None = None, tol: float = 1e-10,
     for _ in range(max_iter):
         cols = np.repeat(y[:, None], 2 * n + 1, axis=1)
         cols[np.arange(2 * n), np.arange(1, 2 * n + 1)] += eps
-        v, vd = revolution(mech, cols[:n] * sv, cols[n:] * svd, steps, settings.model == "nonlinear")
+        try:
+            v, vd = revolution(mech, cols[:n] * sv, cols[n:] * svd, steps, settings.model == "nonlinear")
+        except SolverError as exc:
+            raise ParameterError(f"shooting: {exc}") from None
         P = np.vstack([v / sv, vd / svd])
         r = P[:, 0] - y
         residuals.append(float(np.abs(r).max() / max(np.abs(P[:, 0]).max(), 1e-300)))
@@ -105,44 +89,44 @@ def chapter3(config: dict) -> xr.Dataset:
     keys = ("omega2", "mass_ratio", "length_ratio")
     shape = [len(grid[k]) for k in keys]
     hist = np.empty((*shape, 361))
+    iterations = np.zeros(shape, np.int32)
     def periodic(mech):
         # A case without a steady state (unstable, or shooting does not converge) is NaN:
-        # kept in place, never drawn as data.
+        # kept in place, never drawn as data; 0 iterations.
         try:
-            v0, vd0, _ = shoot(mech, s)
-            return midpoint(run_case(mech, s, v0, vd0).V)
+            v0, vd0, residuals = shoot(mech, s)
+            return midpoint(run_case(mech, s, v0, vd0).V), len(residuals)
         except (ParameterError, SolverError):
-            return np.full(361, np.nan)
+            return np.full(361, np.nan), 0
 
     for idx in np.ndindex(*shape):
         mech = base.replace(**{k: grid[k][i] for k, i in zip(keys, idx)}).with_damping_ratio(spec["damping_ratio"])
-        hist[idx] = periodic(mech)
+        hist[idx], iterations[idx] = periodic(mech)
     speeds = axis("omega2", spec["peak_speeds"])
     peaks = np.empty((speeds.size, len(grid["length_ratio"])))
     for i, w in enumerate(speeds):
         for j, lam in enumerate(grid["length_ratio"]):
             mech = base.replace(omega2=float(w), length_ratio=lam).with_damping_ratio(spec["damping_ratio"])
-            peaks[i, j] = np.abs(periodic(mech)).max()
+            peaks[i, j] = np.abs(periodic(mech)[0]).max()
     ds = xr.Dataset(
         {
             "steady_midpoint_deflection": ((*keys, "crank_angle"), hist),
             "steady_peak_midpoint_deflection": (("peak_speed", "length_ratio"), peaks),
+            "shooting_iterations": (keys, iterations),
         },
         coords={k: np.asarray(grid[k], float) for k in keys}
         | {"crank_angle": np.arange(0, 361, 1.0), "peak_speed": speeds, "n_masses": np.int32(base.n_masses)},
     )
-    names = {
-        "steady_midpoint_deflection": ("m", "midpoint deflection over one revolution of the periodic steady state"),
-        "steady_peak_midpoint_deflection": ("m", "peak |midpoint deflection| of the steady state, mass ratio of the example"),
-        "peak_speed": ("rad/s", "crank speed omega2 of the peak curve"),
-        "crank_angle": ("degree", "crank angle theta2"),
-        "omega2": ("rad/s", "crank speed omega2"),
-        "mass_ratio": ("1", "slider to coupler mass ratio M4/M3"),
-        "length_ratio": ("1", "crank to coupler length ratio L2/L3"),
-        "n_masses": ("1", "number of lumped masses n"),
-    }
-    for name, (u, long_name) in names.items():
-        ds[name].attrs.update(units=u, long_name=long_name)
+    label(
+        ds,
+        {
+            "steady_midpoint_deflection": ("m", "midpoint deflection over one revolution of the periodic steady state"),
+            "steady_peak_midpoint_deflection": ("m", "peak |midpoint deflection| of the steady state, mass ratio of the example"),
+            "peak_speed": ("rad/s", "crank speed omega2 of the peak curve"),
+            "shooting_iterations": ("1", "Newton iterations of the shooting to a residual of 1e-10 (0: no steady state)"),
+        },
+    )
+    ds["crank_angle"].attrs["long_name"] = "crank angle theta2 over one revolution of the steady state"
     ds.attrs.update(global_attributes("flexmech steady state of the damped Chapter 3 cases (shooting)"))
     ds.attrs.update(damping_ratio=float(spec["damping_ratio"]), rayleigh_alpha=base.rayleigh_alpha, rayleigh_beta=base.rayleigh_beta)
     return ds

@@ -259,11 +259,7 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
     coords = {k: ("case", np.asarray(v)) for k, v in values.items()}
     coords["case"] = np.arange(lo, hi, dtype=np.int64)
     ds = xr.Dataset({k: ("case", v) for k, v in data.items()}, coords=coords)
-    for name, (units, long_name) in SUMMARY.items():
-        if name in ds:
-            ds[name].attrs.update(units=units, long_name=long_name)
-    ds["case"].attrs.update(units="1", long_name="case index in the sweep's product order")
-    return label(ds)
+    return label(ds, {**SUMMARY, "case": ("1", "case index in the sweep's product order")})
 
 
 def chunk_summary(sweep: Sweep, index: int) -> xr.Dataset:

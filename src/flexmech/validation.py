@@ -150,10 +150,7 @@ def convergence(config: dict) -> xr.Dataset:
 def finish(parts: list[xr.Dataset]) -> xr.Dataset:
     """Merge the report's parts and label them."""
     ds = xr.merge([p.drop_attrs() for p in parts], compat="no_conflicts", join="outer")
-    label(ds)
-    for name, (units, long_name) in UNITS.items():
-        if name in ds.variables:
-            ds[name].attrs.update(units=units, long_name=long_name)
+    label(ds, UNITS)
     ds.attrs.update(global_attributes("flexmech validation: convergence and a second discretisation"))
     return ds
 
