@@ -158,8 +158,8 @@ def implicit_vs_explicit(target=1e-4):
 
 if __name__ == "__main__":
     table(
-        "RK4 cost per step, one case (4 right-hand sides, O(n) each, crank-angle terms tabulated, "
-        "summary measures at every step); one right-hand side called from Python (~100 ns of call overhead)",
+        "RK4 cost per step, one case, summary only (4 right-hand sides, O(n) each, crank-angle terms "
+        "tabulated, summary measures at every step); one right-hand side called from Python (~100 ns of call overhead)",
         ["n", "ns/step", "ns/step/mass", "ns/rhs (Python call)"],
         per_mass_cost(),
     )

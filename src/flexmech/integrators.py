@@ -92,8 +92,8 @@ def rk4(p, bank, tab, nonlinear, v0, vd0, period_steps, n_steps, stride, V, VD, 
     revolution for every case (dt = 2 pi / (omega2 period_steps) each); case c reads its
     crank-angle terms from bank[tab[c]], the ``rigid_table`` of its L2/L3 on the half-step
     grid k pi/period_steps, which repeats after one revolution. Stores (v, dv) every ``stride`` steps
-    into V, VD (samples, n, B) when V has rows (none: summary only). Writes status (B,),
-    at (B,) the step a case stopped, and summary (B, N_SUMMARY): peak |midpoint v|, the
+    into V, VD (samples, n, B) when V has rows; else (summary only) accumulates the summary.
+    Writes status (B,), at (B,) the step a case stopped, and summary (B, N_SUMMARY): peak |midpoint v|, the
     RMS of midpoint v over the last revolution, peak |bending stress| and its station,
     peak |joint force| at A and at B, all sampled at every step.
     """
@@ -127,10 +127,11 @@ def rk4(p, bank, tab, nonlinear, v0, vd0, period_steps, n_steps, stride, V, VD, 
     for step in range(n_steps):
         row = (2 * step) % rows
         coupler_response(bank, tab, row, v, vd, p, nonlinear, k1, work, acc, forces)
-        bending_moments(work, p, acc, moments)
-        for c in range(B):
-            if status[c] == OK:
-                _summarise(v, work, forces, p, c, step >= last_from, summary, moments)
+        if not store:  # histories carry everything; the summary is for summary-only runs
+            bending_moments(work, p, acc, moments)
+            for c in range(B):
+                if status[c] == OK:
+                    _summarise(v, work, forces, p, c, step >= last_from, summary, moments)
         for i in range(n):
             for c in range(B):
                 vt[i, c] = v[i, c] + 0.5 * dt[c] * vd[i, c]
@@ -167,14 +168,15 @@ def rk4(p, bank, tab, nonlinear, v0, vd0, period_steps, n_steps, stride, V, VD, 
         if store and (step + 1) % stride == 0:
             V[(step + 1) // stride] = v
             VD[(step + 1) // stride] = vd
-    coupler_response(bank, tab, (2 * n_steps) % rows, v, vd, p, nonlinear, k1, work, acc, forces)
-    bending_moments(work, p, acc, moments)
-    for c in range(B):
-        if status[c] == OK:
-            _summarise(v, work, forces, p, c, False, summary, moments)
-        summary[c, S_RMS_MID] = math.sqrt(summary[c, S_RMS_MID] / max(1, min(period_steps, n_steps)))
-        summary[c, S_PEAK_FA] = math.sqrt(summary[c, S_PEAK_FA])
-        summary[c, S_PEAK_FB] = math.sqrt(summary[c, S_PEAK_FB])
+    if not store:
+        coupler_response(bank, tab, (2 * n_steps) % rows, v, vd, p, nonlinear, k1, work, acc, forces)
+        bending_moments(work, p, acc, moments)
+        for c in range(B):
+            if status[c] == OK:
+                _summarise(v, work, forces, p, c, False, summary, moments)
+            summary[c, S_RMS_MID] = math.sqrt(summary[c, S_RMS_MID] / max(1, min(period_steps, n_steps)))
+            summary[c, S_PEAK_FA] = math.sqrt(summary[c, S_PEAK_FA])
+            summary[c, S_PEAK_FB] = math.sqrt(summary[c, S_PEAK_FB])
 
 
 @njit(cache=True, parallel=True)
