@@ -16,8 +16,9 @@ def test_stiff_limit_gives_no_deflection_and_the_rigid_joint_forces():
     with pytest.warns(flexmech.FlexmechWarning, match="does not resolve the first mode"):
         stiff = flexmech.simulate(E=6.9e10 * 1e6, cycles=1, integrator="generalized-alpha", rho_inf=0.5)
     ratio = float(np.abs(stiff["deflection"]).max() / np.abs(flexible["deflection"]).max())
-    # Quasi-static deflection is proportional to 1/E; the flexible case is also amplified
-    # dynamically (omega2/omega1 = 0.16), so the ratio is a little below 1e-6.
+    # Quasi-static deflection is proportional to 1/E, so the ratio is 1e-6 divided by the
+    # flexible case's dynamic amplification, which lies between 1 and 2 (2 is the dynamic
+    # load factor of a load applied suddenly from rest; the example's is gentler).
     assert 5e-7 < ratio < 1e-6
     mech = flexmech.Mechanism()
     n = mech.n_masses

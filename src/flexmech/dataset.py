@@ -9,7 +9,7 @@ from .lumped import model_constants, response_histories, stations
 from .parameters import THESIS_EXAMPLE_SOURCE, Mechanism
 from .provenance import provenance_attributes
 from .integrators import OK, REASONS
-from .solver import Run, Settings, SolverError
+from .solver import Run, Settings, SolverError, failed_run, run_case
 from .validity import input_warnings, response_warnings, step_warnings
 
 REFERENCES = (
@@ -155,6 +155,15 @@ def case_dataset(mech: Mechanism, settings: Settings, run: Run, failure: SolverE
     if doubts:
         ds.attrs["warnings"] = "; ".join(doubts)
     return label(ds)
+
+
+def case_or_failure(mech: Mechanism, settings: Settings) -> xr.Dataset:
+    """The case's dataset, or, if its integration failed, the same layout of NaN marked
+    with the status and the crank angle where it stopped: a grid keeps going."""
+    try:
+        return case_dataset(mech, settings, run_case(mech, settings))
+    except SolverError as failure:
+        return case_dataset(mech, settings, failed_run(mech, settings), failure)
 
 
 def global_attributes(title: str) -> dict:

@@ -127,7 +127,7 @@ def plot_histories(ds: xr.Dataset, spec: FigureSpec, n_masses: int):
         _history_axes(axes[0, 1], r"crank angle $\theta_2$ [degree]")
         axes[0, 1].set_title(f"against crank angle: {cycles:g} revolutions of every curve", fontsize=9)
         axes[0, 1].set_xticks(np.arange(0, 360 * cycles + 1, 90))
-    if spec.vary is None or spec.vary not in ("omega2",):
+    if spec.vary != "omega2":
         # One crank speed: crank angle and time are the same axis, as the thesis notes.
         omega2 = spec.fixed["omega2"]
         top = ax_t.secondary_xaxis(

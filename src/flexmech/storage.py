@@ -69,6 +69,15 @@ def write_dataset(ds: xr.Dataset, path, case_dims: tuple[str, ...] = ()) -> Path
     return path
 
 
+def write_text(path, text: str) -> Path:
+    """Write a small text file (a CSV, a YAML record) whole or not at all."""
+    path = check_writable(path)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.part")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+    return path
+
+
 def read_dataset(path) -> xr.Dataset:
     """Open a flexmech dataset, loaded into memory; a clear DatasetError otherwise."""
     path = Path(path)

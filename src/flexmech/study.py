@@ -18,10 +18,10 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .dataset import CASE_COORDS, CASE_SCALARS, STATUS_FLAGS, case_dataset, global_attributes, label
+from .dataset import CASE_COORDS, CASE_SCALARS, STATUS_FLAGS, case_or_failure, global_attributes, label
 from .parameters import Mechanism, ParameterError
-from .solver import Settings, SolverError, failed_run, resolve_steps, run_case
-from .storage import read_dataset, write_dataset
+from .solver import Settings, resolve_steps
+from .storage import read_dataset, write_dataset, write_text
 
 SCHEMA = Path(__file__).resolve().parent / "config.schema.json"
 
@@ -110,12 +110,7 @@ def run_chunk(config: dict, index: int) -> xr.Dataset:
     s = settings(config)
     parts = []
     for case in chunk_cases(config, index):
-        mech = mechanism(config, case)
-        try:
-            part = case_dataset(mech, s, run_case(mech, s))
-        except SolverError as failure:  # keep going: the case is marked, the rest still runs
-            part = case_dataset(mech, s, failed_run(mech, s), failure)
-        parts.append(part.drop_vars("x"))
+        parts.append(case_or_failure(mechanism(config, case), s).drop_vars("x"))
     ds = _stack_cases(parts)
     ds.attrs.update(chunk=np.int32(index), flexmech_config=config_attribute(config))
     return ds
@@ -157,13 +152,13 @@ def collect(parts: list[xr.Dataset], config: dict) -> xr.Dataset:
     ds = ds.assign_coords(x=(("n_masses", "station"), np.where(station[None, :] <= n[:, None], x, np.nan)))
     ds["n_masses"] = ds["n_masses"].astype(np.int32)
     ds["station"] = ds["station"].astype(np.int32)
-    doubts = sorted({w for p in parts for w in p.attrs.get("warnings", "").split("; ") if w})
+    doubts = ds.attrs.get("warnings")  # aggregated over the parts by _stack_cases
     ds.attrs = {
         **global_attributes("flexmech: elastic slider-crank coupler over the Chapter 3 grid of Çömen (2011)"),
         **{k: v for k, v in parts[0].attrs.items() if k not in ("chunk", "warnings")},
         "title": "flexmech: elastic slider-crank coupler over the Chapter 3 grid of Çömen (2011)",
         "flexmech_config": config_attribute(config),
-        **({"warnings": "; ".join(doubts)} if doubts else {}),
+        **({"warnings": doubts} if doubts else {}),
     }
     return label(ds)
 
@@ -191,10 +186,7 @@ def write_failures(ds: xr.Dataset, path) -> int:
     rows = failed_cases(ds)
     lines = [",".join([*CASE_COORDS, "reason", "failure_crank_angle_deg"])]
     lines += [",".join(str(r[k]) for k in [*CASE_COORDS, "reason", "failure_crank_angle"]) for r in rows]
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.part")
-    tmp.write_text("\n".join(lines) + "\n")
-    tmp.replace(path)
+    write_text(path, "\n".join(lines) + "\n")
     return len(rows)
 
 

@@ -24,11 +24,26 @@ import numpy as np
 import xarray as xr
 
 from . import integrators
-from .dataset import STATUS_FLAGS, case_dataset, global_attributes, label
-from .lumped import N_CONSTANTS, N_RIGID, model_constants, rigid_table
+from .dataset import STATUS_FLAGS, case_or_failure, global_attributes, label
+from .lumped import (
+    N_CONSTANTS,
+    N_RIGID,
+    P_ALPHA,
+    P_BETA,
+    P_BOUND,
+    P_EI,
+    P_L,
+    P_L2,
+    P_L3,
+    P_M,
+    P_M4,
+    P_OMEGA2,
+    P_SIGMA,
+    rigid_table,
+)
 from .parameters import Mechanism, ParameterError, positive, positive_int
-from .solver import Settings, SolverError, failed_run, run_case, rk4_step_limit
-from .storage import write_dataset
+from .solver import Settings, rk4_step_limit
+from .storage import write_dataset, write_text
 
 #: Parameters a sweep may range over: the case coordinates and the mechanism fields.
 SWEEP_PARAMETERS = ("omega2", "mass_ratio", "length_ratio", "n_masses", "L3", "E", "rho", "b", "h")
@@ -153,31 +168,30 @@ def _constants(sweep: Sweep, values: dict, count: int) -> tuple[np.ndarray, np.n
     A = col["b"] * col["h"]
     I = col["b"] * col["h"] ** 3 / 12
     M3 = col["rho"] * A * col["L3"]
+    # The columns of lumped.model_constants, for every case at once.
     p = np.empty((count, N_CONSTANTS))
-    p[:] = model_constants(base)
-    p[:, 0] = col["length_ratio"] * col["L3"]
-    p[:, 1] = col["L3"]
-    p[:, 2] = col["omega2"]
-    p[:, 3] = M3 / n
-    p[:, 4] = col["mass_ratio"] * M3
-    p[:, 5] = col["E"] * I
-    p[:, 6] = col["L3"] / (2 * n)
-    p[:, 7] = 0.5 * col["h"] / I
-    p[:, 8] = col["L3"]
-    p[:, 9] = base.rayleigh_alpha
-    p[:, 10] = base.rayleigh_beta
+    p[:, P_L2] = col["length_ratio"] * col["L3"]
+    p[:, P_L3] = col["L3"]
+    p[:, P_OMEGA2] = col["omega2"]
+    p[:, P_M] = M3 / n
+    p[:, P_M4] = col["mass_ratio"] * M3
+    p[:, P_EI] = col["E"] * I
+    p[:, P_L] = col["L3"] / (2 * n)
+    p[:, P_SIGMA] = 0.5 * col["h"] / I
+    p[:, P_BOUND] = col["L3"]
+    p[:, P_ALPHA] = base.rayleigh_alpha
+    p[:, P_BETA] = base.rayleigh_beta
     omega1 = math.pi**2 * np.sqrt(col["E"] * I / (col["rho"] * A * col["L3"] ** 4))
     return p, n, np.asarray(col["length_ratio"], float), omega1
 
 
-def _steps(sweep: Sweep, values: dict, count: int, n: np.ndarray) -> np.ndarray:
+def _steps(sweep: Sweep, values: dict, count: int) -> np.ndarray:
     """Steps per revolution of each case: RK4 at STEP_FRACTION of its limit, or the sweep's own."""
     base = Mechanism(**sweep.mechanism)
-    limit = {}
-    for key in set(zip(*(np.broadcast_to(values.get(k, getattr(base, k)), count) for k in ("n_masses", "L3", "E", "rho", "b", "h")))):
-        mech = base.replace(**dict(zip(("n_masses", "L3", "E", "rho", "b", "h"), key)))
-        limit[key] = rk4_step_limit(mech)
-    keys = zip(*(np.broadcast_to(values.get(k, getattr(base, k)), count) for k in ("n_masses", "L3", "E", "rho", "b", "h")))
+    # The RK4 limit depends on the beam alone: one eigenvalue problem per distinct beam.
+    beam = ("n_masses", "L3", "E", "rho", "b", "h")
+    keys = list(zip(*(np.broadcast_to(values.get(k, getattr(base, k)), count) for k in beam)))
+    limit = {key: rk4_step_limit(base.replace(**dict(zip(beam, key)))) for key in set(keys)}
     dt_max = np.array([limit[k] for k in keys])
     omega2 = np.broadcast_to(values.get("omega2", base.omega2), count)
     need = np.ceil(2 * np.pi / (omega2 * dt_max)).astype(np.int64)
@@ -206,7 +220,7 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
     count = hi - lo
     values = sweep.case_values(lo, hi)
     p, n, lam, omega1 = _constants(sweep, values, count)
-    steps = _steps(sweep, values, count, n)
+    steps = _steps(sweep, values, count)
     status = np.zeros(count, np.int64)
     at = np.zeros(count, np.int64)
     summary = np.zeros((count, integrators.N_SUMMARY))
@@ -235,7 +249,7 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
     summary[failed] = np.nan
     angle = np.where(failed, 360.0 * at / steps, np.nan)
     station = np.nan_to_num(summary[:, integrators.S_PEAK_STRESS_STATION], nan=1.0)
-    x_peak = np.where(failed, np.nan, (2 * station - 1) * p[:, 1] / (2 * n))
+    x_peak = np.where(failed, np.nan, (2 * station - 1) * p[:, P_L])
     data = {
         "peak_midpoint_deflection": summary[:, integrators.S_PEAK_MID],
         "rms_midpoint_deflection": summary[:, integrators.S_RMS_MID],
@@ -243,7 +257,7 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
         "peak_bending_stress_x": x_peak,
         "peak_joint_force_A": summary[:, integrators.S_PEAK_FA],
         "peak_joint_force_B": summary[:, integrators.S_PEAK_FB],
-        "speed_ratio": p[:, 2] / omega1,
+        "speed_ratio": p[:, P_OMEGA2] / omega1,
         "first_natural_frequency": omega1,
         "steps_per_cycle": steps.astype(np.int32),
         "failure_crank_angle": angle,
@@ -303,11 +317,7 @@ def chunk_histories(sweep: Sweep, index: int) -> xr.Dataset | None:
     settings = Settings(cycles=sweep.cycles, model=sweep.model, steps_per_cycle=sweep.steps_per_cycle)
     parts = []
     for i in np.flatnonzero(keep):
-        mech = sweep.mechanism_of({k: v[i] for k, v in values.items()})
-        try:
-            part = case_dataset(mech, settings, run_case(mech, settings))
-        except SolverError as failure:
-            part = case_dataset(mech, settings, failed_run(mech, settings), failure)
+        part = case_or_failure(sweep.mechanism_of({k: v[i] for k, v in values.items()}), settings)
         parts.append(part.drop_vars(["x", "time"]).expand_dims(case=[lo + i]))
     if not parts:
         return None
@@ -343,10 +353,7 @@ def write_failures(ds: xr.Dataset, path) -> int:
         c = bad.isel(case=i)
         row = [str(int(c["case"]))] + [f"{float(c[k]):.12g}" for k in names]
         lines.append(",".join(row + [STATUS_FLAGS[int(c["status"])], f"{float(c['failure_crank_angle']):g}"]))
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.part")
-    tmp.write_text("\n".join(lines) + "\n")
-    tmp.replace(path)
+    write_text(path, "\n".join(lines) + "\n")
     return len(lines) - 1
 
 

@@ -7,9 +7,7 @@ Each takes the ``snakemake`` object of its job; the logic lives in ``study``,
 from __future__ import annotations
 
 import contextlib
-import os
 import sys
-import tempfile
 from pathlib import Path
 
 import yaml
@@ -17,7 +15,7 @@ import yaml
 from . import figures, stability, steady, study, sweep, validation
 from .parameters import Mechanism
 from .solver import warm_up
-from .storage import read_dataset, write_dataset
+from .storage import read_dataset, write_dataset, write_text
 
 
 def _warm(smk):
@@ -46,12 +44,7 @@ def _check(smk):
 
 def write_config(config: dict, path) -> None:
     """The config as YAML, for the report and for a reader of results/."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    with os.fdopen(fd, "w") as f:
-        yaml.safe_dump(config, f, sort_keys=True)
-    os.chmod(tmp, 0o644)
-    os.replace(tmp, path)
+    write_text(path, yaml.safe_dump(config, sort_keys=True))
 
 
 def _config(smk):
@@ -115,9 +108,7 @@ def _validation_galerkin(smk):
 def _validation(smk):
     ds = validation.finish([read_dataset(p) for p in smk.input])
     write_dataset(ds, smk.output.dataset)
-    tmp = Path(smk.output.table).with_name(f".{Path(smk.output.table).name}.part")
-    tmp.write_text(validation.table(ds))
-    tmp.replace(smk.output.table)
+    write_text(smk.output.table, validation.table(ds))
     figures.save(figures.plot_validation(ds), [smk.output.png, smk.output.pdf])
 
 
