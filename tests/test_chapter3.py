@@ -3,7 +3,8 @@
 import pytest
 import yaml
 
-from flexmech import study
+from flexmech.studies import grid as study
+from flexmech.studies.config import validate_config
 
 from .test_workflow import REPO
 
@@ -11,8 +12,8 @@ from .test_workflow import REPO
 @pytest.fixture(scope="module")
 def peaks():
     config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
-    study.validate_config(config)
-    ds = study.collect([study.run_chunk(config, k) for k in range(study.n_chunks(config))], config)
+    validate_config(config)
+    ds = study.run(config)
     return abs(ds["midpoint_deflection"]).max("crank_angle").sel(n_masses=config["figure_n_masses"])
 
 

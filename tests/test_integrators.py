@@ -5,7 +5,7 @@ import pytest
 
 import flexmech
 from flexmech import ParameterError, Settings
-from flexmech.solver import resolve_steps, rk4_step_limit
+from flexmech.solve.settings import resolve_steps, rk4_step_limit
 
 
 def final_state(integrator, steps, n=5, **kw):
@@ -81,8 +81,8 @@ def test_nonlinear_and_linear_models_agree_as_deflection_vanishes():
 
 @pytest.mark.parametrize("n", [1, 2, 3, 8, 40])
 def test_band_cholesky_solves_the_iteration_matrix(n):
-    from flexmech.integrators import band_cholesky, band_solve
-    from flexmech.lumped import stiffness_operator
+    from flexmech.core.banded import band_cholesky, band_solve
+    from flexmech.model.lumped import stiffness_operator
 
     A = np.eye(n) + 1e-9 * stiffness_operator(n, 0.3048 / (2 * n))
     b = np.random.default_rng(n).normal(size=n)

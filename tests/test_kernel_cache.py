@@ -2,16 +2,19 @@
 
 import shutil
 
-from flexmech import kernel_cache
+from flexmech.core import cache
 
 
 def test_an_edit_of_any_kernel_source_moves_the_cache_folder(tmp_path, monkeypatch):
-    for name in kernel_cache.KERNEL_SOURCES:
-        shutil.copy(kernel_cache.HERE / name, tmp_path / name)
-    monkeypatch.setattr(kernel_cache, "HERE", tmp_path)
-    before = kernel_cache.digest()
-    (tmp_path / "lumped.py").write_text((tmp_path / "lumped.py").read_text() + "\n# edited\n")
-    assert kernel_cache.digest() != before
+    for path in cache.kernel_sources():
+        target = tmp_path / path.relative_to(cache.HERE)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy(path, target)
+    monkeypatch.setattr(cache, "HERE", tmp_path)
+    before = cache.digest()
+    coupler = tmp_path / "slider_crank" / "coupler.py"
+    coupler.write_text(coupler.read_text() + "\n# edited\n")
+    assert cache.digest() != before
 
 
 def test_the_cache_folder_is_under_numba_cache_dir_when_set(tmp_path, monkeypatch):
@@ -19,6 +22,6 @@ def test_the_cache_folder_is_under_numba_cache_dir_when_set(tmp_path, monkeypatc
 
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
     before = numba.config.CACHE_DIR
-    with kernel_cache.kernel_cache_dir():
-        assert numba.config.CACHE_DIR == str(tmp_path / f"flexmech-kernels-{kernel_cache.digest()}")
+    with cache.kernel_cache_dir():
+        assert numba.config.CACHE_DIR == str(tmp_path / f"flexmech-kernels-{cache.digest()}")
     assert numba.config.CACHE_DIR == before

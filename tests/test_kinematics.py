@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from flexmech.kinematics import (
+from flexmech.core.slider_crank.kinematics import (
     coupler_angle,
     coupler_centre_acceleration,
     crank_point_acceleration,

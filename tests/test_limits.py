@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 import flexmech
-from flexmech.dataset import JOINT_FORCES
-from flexmech.kinematics import rigid_joint_forces
-from flexmech.modes import lumped_frequencies
+from flexmech.io.case import JOINT_FORCES
+from flexmech.core.slider_crank.kinematics import rigid_joint_forces
+from flexmech.model.lumped import lumped_frequencies
 
 
 def test_stiff_limit_gives_no_deflection_and_the_rigid_joint_forces():

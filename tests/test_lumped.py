@@ -8,15 +8,17 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from flexmech import Mechanism
-from flexmech import reference
-from flexmech.kinematics import rigid_joint_forces
-from flexmech.lumped import A_INV2L, N_ACC, apply_T, coupler_dynamics, model_constants, stations
-from flexmech.lumped import bending_moments
-from flexmech.modes import highest_frequency, lumped_frequencies, pinned_beam_frequencies
+from flexmech.verification import reference
+from flexmech.core.slider_crank.kinematics import rigid_joint_forces
+from flexmech.core.beam import apply_T
+from flexmech.core.slider_crank.coupler import A_INV2L, N_ACC, bending_moments
+from flexmech.model.lumped import stations
+from flexmech.solve.drivers import case_constants, response
+from flexmech.model.lumped import highest_frequency, lumped_frequencies, pinned_beam_frequencies
 
 
 def kernel(mech, theta2, v, vd, nonlinear=True):
-    return coupler_dynamics(theta2, v, vd, mech, nonlinear)
+    return response(mech, theta2, v, vd, nonlinear)
 
 
 def T_times(columns, l):
@@ -26,7 +28,7 @@ def T_times(columns, l):
     work[0] = columns
     acc = np.zeros((N_ACC, B))
     acc[A_INV2L] = 0.5 / l
-    apply_T(work, 0, 1, acc)
+    apply_T(work, 0, 1, acc, A_INV2L)
     return work[1]
 
 
@@ -38,7 +40,7 @@ def moments_of(v, mech):
     acc = np.zeros((N_ACC, 1))
     acc[A_INV2L] = 0.5 / (mech.L3 / (2 * n))
     out = np.empty((n, 1))
-    bending_moments(work, model_constants(mech)[None, :], acc, out)
+    bending_moments(work, case_constants(mech), acc, out)
     return out[:, 0]
 
 

@@ -14,9 +14,11 @@ import xarray as xr
 import yaml
 
 import flexmech
-from flexmech import FlexmechWarning, ParameterError, study
+from flexmech import FlexmechWarning, ParameterError
+from flexmech.studies import grid as study
 from flexmech.cli import main
-from flexmech.storage import DatasetError, read_dataset
+from flexmech import DatasetError
+from flexmech.io.storage import read_dataset
 
 from .test_workflow import REPO, SNAKEMAKE, reduced_config
 
@@ -151,10 +153,10 @@ def test_a_failed_case_is_marked_and_the_rest_goes_on(tmp_path):
 
 
 def test_a_failed_case_is_named_not_drawn(tmp_path):
-    from flexmech import figures
+    from flexmech.plots import chapter3 as figures
 
     config, _ = failing_grid(tmp_path)
-    ds = study.collect([study.run_chunk(config, k) for k in range(study.n_chunks(config))], config)
+    ds = study.run(config)
     fig = figures.plot_histories(ds, figures.CHAPTER3["fig3_05"], 5)
     labels = fig.axes[0].get_legend_handles_labels()[1]
     assert any("900 rad/s: failed at" in label for label in labels)
@@ -177,7 +179,7 @@ def test_the_workflow_fails_after_listing_failed_cases(tmp_path):
 
 WRITER = """
 import sys, numpy as np, xarray as xr
-from flexmech.storage import write_dataset
+from flexmech.io.storage import write_dataset
 rng = np.random.default_rng(0)
 ds = xr.Dataset({"a": (("x", "y"), rng.normal(size=(4000, 4000)))}, attrs={"flexmech_version": "test"})
 write_dataset(ds, sys.argv[1])
@@ -223,7 +225,7 @@ def test_killed_workflow_reruns_to_the_clean_result_from_a_cold_numba_cache(tmp_
     assert rerun.returncode == 0, rerun.stderr[-3000:]
     assert not [p for p in (tmp_path / "results").rglob("*") if ".part" in p.name]
     got = read_dataset(tmp_path / "results" / "datasets" / "chapter3.nc")
-    clean = study.collect([study.run_chunk(config, k) for k in range(study.n_chunks(config))], config)
+    clean = study.run(config)
     assert got.drop_attrs().identical(clean.drop_attrs())
     # The cache was warmed once before the fan-out: no chunk job compiled anything.
     for log in (tmp_path / "results" / "logs").glob("simulate_chunk_*.log"):

@@ -12,7 +12,8 @@ import xarray as xr
 import flexmech
 from flexmech import ParameterError, Settings
 from flexmech.cli import main
-from flexmech.storage import DatasetError, read_dataset
+from flexmech import DatasetError
+from flexmech.io.storage import read_dataset
 
 FLEXMECH = str(Path(sys.executable).with_name("flexmech"))
 
@@ -118,7 +119,7 @@ def test_cli_help_gives_units_and_defaults():
 
 
 def test_files_are_written_whole_and_read_with_clear_errors(tmp_path):
-    from flexmech.storage import write_dataset
+    from flexmech.io.storage import write_dataset
 
     path = write_dataset(flexmech.simulate(cycles=0.25), tmp_path / "a.nc")
     assert [p.name for p in tmp_path.iterdir()] == ["a.nc"]  # no temporary left

@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 from flexmech import Mechanism
-from flexmech import stability as st
+from flexmech.solve import floquet as st
+from flexmech.studies import stability
 from flexmech.cli import main
-from flexmech.modes import lumped_frequencies
-from flexmech.storage import read_dataset
+from flexmech.model.lumped import lumped_frequencies
+from flexmech.io.storage import read_dataset
 
 TOL = st.STABILITY_TOL
 
@@ -94,7 +95,7 @@ def test_command_line_stability(tmp_path, capsys):
 
 
 def test_a_sweep_can_store_the_largest_modulus():
-    from flexmech import sweep
+    from flexmech.studies import sweep
 
     sw = sweep.Sweep("s", axes={"omega2": [50.0, 300.0], "n_masses": [5]}, stability=True)
     ds = sweep.run_summary(sw, 0, 2)
@@ -103,9 +104,9 @@ def test_a_sweep_can_store_the_largest_modulus():
 
 
 def test_axial_load_chart_sets_the_mass_ratio_for_the_load():
-    ds = st.chart("a", {"speed_ratio": [0.2], "length_ratio": [0.5], "axial_load": [0.3], "n_masses": 3}, {})
+    ds = stability.chart("a", {"speed_ratio": [0.2], "length_ratio": [0.5], "axial_load": [0.3], "n_masses": 3}, {})
     mech = Mechanism(n_masses=3)
     omega2 = 0.2 * mech.omega1
     m4 = 0.3 * math.pi**2 * mech.EI / mech.L3**2 / (mech.L2 * omega2**2)
-    assert st.axial_load_parameter(mech.replace(omega2=omega2, mass_ratio=m4 / mech.M3)) == pytest.approx(0.3)
+    assert stability.axial_load_parameter(mech.replace(omega2=omega2, mass_ratio=m4 / mech.M3)) == pytest.approx(0.3)
     assert ds["largest_floquet_modulus"].shape == (1, 1, 1)

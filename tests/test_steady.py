@@ -5,10 +5,14 @@ import math
 import numpy as np
 import pytest
 
-from flexmech import Mechanism, ParameterError, stability, steady
-from flexmech.dataset import midpoint
-from flexmech.modes import lumped_frequencies
-from flexmech.solver import Settings, run_case
+from flexmech import Mechanism, ParameterError
+from flexmech.solve import floquet as stability
+from flexmech.solve import shooting
+from flexmech.studies import steady
+from flexmech.solve.drivers import midpoint
+from flexmech.model.lumped import lumped_frequencies
+from flexmech.solve.drivers import run_case
+from flexmech.solve.settings import Settings
 
 
 def test_rayleigh_coefficients_give_the_asked_ratio_at_two_modes():
@@ -31,7 +35,7 @@ def test_damped_multipliers_shrink_by_the_modal_damping():
 
 def test_shooting_converges_quadratically_and_is_periodic():
     m = Mechanism(n_masses=9).with_damping_ratio(0.02)
-    v0, vd0, residuals = steady.shoot(m)
+    v0, vd0, residuals = shooting.shoot(m)
     assert residuals[-1] <= 1e-10 and len(residuals) <= 5
     # Newton on a nearly affine map: each residual at most the square of the one before
     # (times a modest constant), here 1 -> 2.5e-4 -> 5e-12.
@@ -43,9 +47,9 @@ def test_shooting_converges_quadratically_and_is_periodic():
 
 def test_shooting_agrees_with_integrating_until_the_transient_dies():
     m = Mechanism(n_masses=9).with_damping_ratio(0.02)
-    v0, vd0, _ = steady.shoot(m)
+    v0, vd0, _ = shooting.shoot(m)
     shot = midpoint(run_case(m, Settings(cycles=1.0), v0, vd0).V)
-    settled, revolutions = steady.settled(m)
+    settled, revolutions = shooting.settled(m)
     # The transient decays by exp(-zeta omega1 T) = 0.45 a revolution: ~27 to reach 1e-9.
     assert 15 < revolutions < 60
     assert np.abs(shot - settled).max() <= 1e-8 * np.abs(settled).max()
@@ -53,4 +57,4 @@ def test_shooting_agrees_with_integrating_until_the_transient_dies():
 
 def test_settling_gives_up_after_max_cycles_without_damping():
     with pytest.raises(ParameterError, match="no steady state"):
-        steady.settled(Mechanism(n_masses=5), max_cycles=5)
+        shooting.settled(Mechanism(n_masses=5), max_cycles=5)

@@ -8,7 +8,10 @@ import numpy as np
 import pytest
 
 import flexmech
-from flexmech import ParameterError, sweep
+from flexmech import ParameterError
+from flexmech.io.storage import read_dataset, write_dataset
+from flexmech.solve import batch
+from flexmech.studies import distributed, sweep
 from flexmech.cli import main, parse_range
 
 FLEXMECH = str(Path(sys.executable).with_name("flexmech"))
@@ -66,7 +69,7 @@ def test_summary_equals_the_single_case_run_step_by_step(summary):
 
 def test_lockstep_blocks_equal_one_case_blocks(summary, monkeypatch):
     sw, ds = summary
-    monkeypatch.setattr(sweep, "BLOCK", 1)
+    monkeypatch.setattr(batch, "BLOCK", 1)
     alone = sweep.run_summary(sw, 0, sw.n_cases)
     # A case's step depends on the case alone, and the arithmetic of each case is the same
     # in a block of 64 as alone: the results are identical, bit for bit.
@@ -90,11 +93,11 @@ def test_a_failed_case_is_marked_and_the_rest_goes_on(tmp_path):
 
 def test_dask_local_cluster_gives_the_in_process_result(tmp_path):
     sw = small()
-    got = sweep.run(sw, tmp_path / "s.nc", workers=2, progress=False)
+    got = distributed.run(sw, tmp_path / "s.nc", workers=2, progress=False)
     ref = sweep.run_summary(sw, 0, sw.n_cases)
     for name in ("peak_midpoint_deflection", "peak_bending_stress", "status"):
         assert np.array_equal(got[name].values, ref[name].values)
-    assert flexmech.storage.read_dataset(tmp_path / "s.nc").sizes["case"] == sw.n_cases
+    assert read_dataset(tmp_path / "s.nc").sizes["case"] == sw.n_cases
 
 
 def test_collect_merges_parts_lazily(tmp_path):
@@ -102,9 +105,9 @@ def test_collect_merges_parts_lazily(tmp_path):
     paths = []
     for k in range(sw.n_chunks):
         paths.append(tmp_path / f"chunk_{k:04d}.nc")
-        flexmech.storage.write_dataset(sweep.chunk_summary(sw, k), paths[-1])
-    sweep.collect(paths, tmp_path / "all.nc")
-    ds = flexmech.storage.read_dataset(tmp_path / "all.nc")
+        write_dataset(sweep.chunk_summary(sw, k), paths[-1])
+    sweep.write_collected(paths, tmp_path / "all.nc")
+    ds = read_dataset(tmp_path / "all.nc")
     g = sweep.grid(ds)
     assert dict(g["peak_midpoint_deflection"].sizes) == dict(omega2=3, mass_ratio=2, length_ratio=2, n_masses=2)
 
@@ -126,7 +129,7 @@ def test_command_line_sweep_ad_hoc(tmp_path):
     )
     assert proc.returncode == 0, proc.stderr
     assert "30/30 cases" in proc.stderr and "cases/s" in proc.stderr  # the progress line
-    ds = flexmech.storage.read_dataset(out)
+    ds = read_dataset(out)
     assert ds.sizes["case"] == 30 and int((ds["status"] != 0).sum()) == 0
 
 

@@ -4,9 +4,13 @@ import numpy as np
 import pytest
 
 import flexmech
-from flexmech import Mechanism, galerkin, validation
-from flexmech.dataset import midpoint
-from flexmech.solver import Settings, run_case
+from flexmech import Mechanism
+from flexmech.model.lumped import pinned_beam_frequencies
+from flexmech.studies import validation
+from flexmech.verification import galerkin
+from flexmech.solve.drivers import midpoint
+from flexmech.solve.drivers import run_case
+from flexmech.solve.settings import Settings
 
 
 def test_galerkin_at_rest_has_the_pinned_beam_frequencies():
@@ -15,7 +19,7 @@ def test_galerkin_at_rest_has_the_pinned_beam_frequencies():
     mech = Mechanism(omega2=1e-6)
     model = galerkin.GalerkinModel(mech, modes=3)
     omega = np.sqrt(model.stiff / (mech.rho * mech.A))
-    assert np.allclose(omega, flexmech.modes.pinned_beam_frequencies(mech, 3), rtol=1e-12)
+    assert np.allclose(omega, pinned_beam_frequencies(mech, 3), rtol=1e-12)
 
 
 def test_galerkin_agrees_with_the_lumped_limit():

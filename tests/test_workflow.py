@@ -104,7 +104,7 @@ def test_datasets_pass_the_cf_checker(runs):
 
 
 def test_sweep_summary_histories_and_design_map(runs):
-    from flexmech import sweep
+    from flexmech.studies import sweep
 
     _, results, _ = runs
     summary = xr.open_dataset(results / "sweeps" / "design" / "summary.nc")

@@ -1,15 +1,23 @@
-"""flexmech: dynamics of planar mechanisms with elastic links."""
+"""flexmech: dynamics of planar mechanisms with elastic links.
 
-__version__ = "0.1.0"
+The public API: ``simulate`` one case, the ``Mechanism`` and ``Settings`` it is made of,
+the errors and the warning category. The layers beneath are described in
+``docs/architecture.md``; names, frames and units in ``docs/conventions.md``.
+"""
 
-from .kernel_cache import kernel_cache_dir as _kernel_cache_dir  # noqa: E402
+from ._version import __version__
+from .errors import DatasetError, FlexmechWarning, ParameterError, SolverError
+from .io.case import simulate
+from .model.mechanism import Mechanism
+from .solve.settings import Settings
 
-with _kernel_cache_dir():  # the kernels bind their numba cache folder as they are defined
-    from . import integrators, kinematics, lumped  # noqa: E402,F401
-
-from .parameters import Mechanism, ParameterError  # noqa: E402
-from .simulation import simulate  # noqa: E402
-from .solver import Settings, SolverError  # noqa: E402
-from .validity import FlexmechWarning  # noqa: E402
-
-__all__ = ["FlexmechWarning", "Mechanism", "ParameterError", "Settings", "SolverError", "simulate", "__version__"]
+__all__ = [
+    "DatasetError",
+    "FlexmechWarning",
+    "Mechanism",
+    "ParameterError",
+    "Settings",
+    "SolverError",
+    "simulate",
+    "__version__",
+]

@@ -6,9 +6,18 @@ import argparse
 import sys
 import warnings
 
-from .parameters import FIELD_DESCRIPTIONS, Mechanism, ParameterError, positive_int
-from .solver import INTEGRATORS, MODELS, SolverError
-from .storage import DatasetError
+from pathlib import Path
+
+from ._version import __version__
+from .errors import DatasetError, ParameterError, SolverError
+from .io.case import simulate
+from .io.storage import check_writable, read_dataset, write_dataset
+from .model.checks import positive_int
+from .model.mechanism import FIELD_DESCRIPTIONS, Mechanism
+from .solve.settings import INTEGRATORS, MODELS
+from .studies import grid, stability, sweep
+from .studies.chunks import write_failures
+from .studies.config import load_config
 
 DEFAULTS = Mechanism()
 
@@ -84,12 +93,13 @@ def build_parser() -> argparse.ArgumentParser:
         description="Dynamics of the slider-crank mechanism with an elastic coupler (Çömen 2011). "
         "All quantities in SI units.",
     )
+    parser.add_argument("--version", action="version", version=f"flexmech {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     sim = sub.add_parser(
         "simulate",
         help="simulate one case from rest and write its NetCDF dataset",
         description="Simulate one case from rest at theta2 = 0 and write its dataset (NetCDF-4, "
-        "names and units of CONVENTIONS.md).",
+        "names and units of docs/conventions.md).",
     )
     _add_case_options(sim)
     _add_integration_options(sim)
@@ -139,9 +149,6 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _simulate(args) -> int:
-    from .simulation import simulate
-    from .storage import check_writable, write_dataset
-
     check_writable(args.output)  # before computing
     ds = simulate(
         omega2=args.omega2,
@@ -170,25 +177,13 @@ def _simulate(args) -> int:
 
 
 def _grid(args) -> int:
-    from pathlib import Path
-
-    import yaml
-
-    from . import study
-    from .storage import check_writable, write_dataset
-
-    path = Path(args.config)
-    try:
-        config = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as exc:
-        raise ParameterError(f"cannot read config {path}: {exc.__class__.__name__}: {exc}".splitlines()[0]) from None
-    study.validate_config(config)
+    config = load_config(args.config)
     out = check_writable(args.output)
-    ds = study.collect([study.run_chunk(config, k) for k in range(study.n_chunks(config))], config)
-    write_dataset(ds, out, case_dims=study.CASE_COORDS)
+    ds = grid.run(config)
+    write_dataset(ds, out, case_dims=grid.CASE_COORDS)
     listing = out.with_name(out.stem + "_failed_cases.csv")
-    failed = study.write_failures(ds, listing)
-    print(f"wrote {out}: {len(study.cases(config))} cases")
+    failed = write_failures(ds, list(grid.CASE_COORDS), listing)
+    print(f"wrote {out}: {len(grid.cases(config))} cases")
     if failed:
         print(f"flexmech: {failed} case(s) failed, listed in {listing}", file=sys.stderr)
         return 1
@@ -209,13 +204,6 @@ def parse_range(name: str, text: str):
 
 
 def _sweep(args) -> int:
-    from pathlib import Path
-
-    import yaml
-
-    from . import sweep
-    from .storage import check_writable
-
     out = check_writable(args.output)
     ranges = {f: parse_range(f, getattr(args, f)) for f in sweep.SWEEP_PARAMETERS if getattr(args, f) is not None}
     if args.config:
@@ -223,17 +211,16 @@ def _sweep(args) -> int:
             raise ParameterError("--config needs --name: the sweep to run")
         if ranges:
             raise ParameterError("give the ranges in the config or on the command line, not both")
-        config = yaml.safe_load(Path(args.config).read_text())
-        from .study import validate_config
-
-        validate_config(config)
-        sw = sweep.Sweep.from_config(config, args.name)
+        sw = sweep.Sweep.from_config(load_config(args.config), args.name)
     else:
         if not ranges:
             raise ParameterError("no sweep given: use --config FILE --name NAME, or ranges such as --omega2 30:70:40")
         sw = sweep.Sweep(name=Path(out).stem, axes=ranges, cycles=args.cycles, cases_per_job=args.cases_per_job)
     workers = positive_int("workers", args.workers, "number of workers") if args.workers is not None else None
-    ds = sweep.run(sw, out, scheduler=args.scheduler, workers=workers)
+    # dask.distributed takes about a second to import: only this command needs it.
+    from .studies import distributed
+
+    ds = distributed.run(sw, out, scheduler=args.scheduler, workers=workers)
     failed = sweep.failed(ds)
     print(f"wrote {out}: {sw.n_cases} cases")
     if failed:
@@ -245,12 +232,9 @@ def _sweep(args) -> int:
 
 
 def _stability(args) -> int:
-    from .stability import stability_dataset
-    from .storage import check_writable, write_dataset
-
     out = check_writable(args.output)
     mech = Mechanism(**{f: getattr(args, f) for f in Mechanism.field_names()})
-    ds = stability_dataset(mech, args.steps_per_cycle)
+    ds = stability.stability_dataset(mech, args.steps_per_cycle)
     write_dataset(ds, out)
     verdict = "stable" if ds.attrs["stable"] else "UNSTABLE"
     print(f"wrote {out}: largest |Floquet multiplier| {float(ds['largest_floquet_modulus']):.6g} ({verdict})")
@@ -258,8 +242,6 @@ def _stability(args) -> int:
 
 
 def _info(args) -> int:
-    from .storage import read_dataset
-
     ds = read_dataset(args.dataset)
     print(f"{args.dataset}: {ds.attrs.get('title', '')}")
     print(f"  dimensions: {', '.join(f'{k}={v}' for k, v in ds.sizes.items())}")

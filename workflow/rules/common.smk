@@ -1,9 +1,10 @@
 # Helpers shared by the rules: config validation, the chunks of the grid, the figures.
 from snakemake.utils import validate
 
-from flexmech.figures import CHAPTER3
-from flexmech.study import n_chunks, validate_config
-from flexmech.sweep import Sweep
+from flexmech.plots.chapter3 import CHAPTER3
+from flexmech.studies.config import validate_config
+from flexmech.studies.grid import n_chunks
+from flexmech.studies.sweep import Sweep
 
 validate(config, schema="../schemas/config.schema.json")
 validate_config(config)

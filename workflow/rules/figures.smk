@@ -11,14 +11,13 @@ rule figure_mechanism:
         ),
         pdf="results/figures/fig3_01.pdf",
     params:
-        step="figure",
         caption="Figure 3.1. Mechanism with significant properties",
     log:
         "results/logs/figure_fig3_01.log",
     conda:
         "../envs/flexmech.yaml"
     script:
-        "../scripts/step.py"
+        "../scripts/figure_mechanism.py"
 
 
 rule figure_response:
@@ -35,11 +34,10 @@ rule figure_response:
     wildcard_constraints:
         fig=r"fig3_(0[2-9]|1[0-5])",
     params:
-        step="figure",
         caption=figure_caption,
     log:
         "results/logs/figure_{fig}.log",
     conda:
         "../envs/flexmech.yaml"
     script:
-        "../scripts/step.py"
+        "../scripts/figure_response.py"

@@ -6,14 +6,12 @@ rule warm_numba_cache:
     # numba's cache) at the same time.
     output:
         "results/logs/numba_cache.warm",
-    params:
-        step="warm",
     log:
         "results/logs/warm_numba_cache.log",
     conda:
         "../envs/flexmech.yaml"
     script:
-        "../scripts/step.py"
+        "../scripts/warm_numba_cache.py"
 
 
 rule simulate_chunk:
@@ -21,14 +19,12 @@ rule simulate_chunk:
         rules.warm_numba_cache.output,
     output:
         "results/cases/chunk_{chunk}.nc",
-    params:
-        step="chunk",
     log:
         "results/logs/simulate_chunk_{chunk}.log",
     conda:
         "../envs/flexmech.yaml"
     script:
-        "../scripts/step.py"
+        "../scripts/simulate_chunk.py"
 
 
 rule collect:
@@ -37,14 +33,12 @@ rule collect:
     output:
         dataset="results/datasets/chapter3.nc",
         failures="results/datasets/chapter3_failed_cases.csv",
-    params:
-        step="collect",
     log:
         "results/logs/collect.log",
     conda:
         "../envs/flexmech.yaml"
     script:
-        "../scripts/step.py"
+        "../scripts/collect.py"
 
 
 rule check_cases:
@@ -54,24 +48,20 @@ rule check_cases:
         "results/datasets/chapter3_failed_cases.csv",
     output:
         "results/logs/all_cases_ok",
-    params:
-        step="check",
     log:
         "results/logs/check_cases.log",
     conda:
         "../envs/flexmech.yaml"
     script:
-        "../scripts/step.py"
+        "../scripts/check_cases.py"
 
 
 rule config_record:
     output:
         report("results/config.yaml", caption="../report/config.rst", category="Configuration"),
-    params:
-        step="config",
     log:
         "results/logs/config_record.log",
     conda:
         "../envs/flexmech.yaml"
     script:
-        "../scripts/step.py"
+        "../scripts/config_record.py"

@@ -7,14 +7,12 @@ rule sweep_chunk:
     output:
         "results/sweeps/{sweep}/parts/chunk_{chunk}.nc",
     threads: 2
-    params:
-        step="sweep_chunk",
     log:
         "results/logs/sweep_{sweep}_chunk_{chunk}.log",
     conda:
         "../envs/flexmech.yaml"
     script:
-        "../scripts/step.py"
+        "../scripts/sweep_chunk.py"
 
 
 rule sweep_collect:
@@ -22,14 +20,12 @@ rule sweep_collect:
         sweep_parts,
     output:
         "results/sweeps/{sweep}/summary.nc",
-    params:
-        step="sweep_collect",
     log:
         "results/logs/sweep_{sweep}_collect.log",
     conda:
         "../envs/flexmech.yaml"
     script:
-        "../scripts/step.py"
+        "../scripts/sweep_collect.py"
 
 
 rule sweep_histories:
@@ -37,14 +33,12 @@ rule sweep_histories:
         rules.warm_numba_cache.output,
     output:
         "results/sweeps/{sweep}/histories.nc",
-    params:
-        step="sweep_histories",
     log:
         "results/logs/sweep_{sweep}_histories.log",
     conda:
         "../envs/flexmech.yaml"
     script:
-        "../scripts/step.py"
+        "../scripts/sweep_histories.py"
 
 
 rule design_map:
@@ -58,14 +52,12 @@ rule design_map:
             labels={"sweep": "{sweep}"},
         ),
         pdf="results/figures/design_map_{sweep}.pdf",
-    params:
-        step="design_map",
     log:
         "results/logs/design_map_{sweep}.log",
     conda:
         "../envs/flexmech.yaml"
     script:
-        "../scripts/step.py"
+        "../scripts/design_map.py"
 
 
 rule stability_chart:
@@ -73,14 +65,12 @@ rule stability_chart:
         rules.warm_numba_cache.output,
     output:
         "results/stability/{chart}.nc",
-    params:
-        step="stability_chart",
     log:
         "results/logs/stability_{chart}.log",
     conda:
         "../envs/flexmech.yaml"
     script:
-        "../scripts/step.py"
+        "../scripts/stability_chart.py"
 
 
 rule stability_figure:
@@ -94,11 +84,9 @@ rule stability_figure:
             labels={"chart": "{chart}"},
         ),
         pdf="results/figures/stability_{chart}.pdf",
-    params:
-        step="stability_figure",
     log:
         "results/logs/stability_figure_{chart}.log",
     conda:
         "../envs/flexmech.yaml"
     script:
-        "../scripts/step.py"
+        "../scripts/stability_figure.py"

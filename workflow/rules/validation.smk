@@ -6,14 +6,12 @@ rule validation_convergence:
         rules.warm_numba_cache.output,
     output:
         "results/validation/convergence.nc",
-    params:
-        step="validation_convergence",
     log:
         "results/logs/validation_convergence.log",
     conda:
         "../envs/flexmech.yaml"
     script:
-        "../scripts/step.py"
+        "../scripts/validation_convergence.py"
 
 
 rule validation_galerkin:
@@ -24,14 +22,12 @@ rule validation_galerkin:
         "results/validation/galerkin_{index}.nc",
     wildcard_constraints:
         index=r"\d+",
-    params:
-        step="validation_galerkin",
     log:
         "results/logs/validation_galerkin_{index}.log",
     conda:
         "../envs/flexmech.yaml"
     script:
-        "../scripts/step.py"
+        "../scripts/validation_galerkin.py"
 
 
 rule validation:
@@ -43,14 +39,12 @@ rule validation:
         table=report("results/validation/summary.csv", caption="../report/validation_table.rst", category="Validation"),
         png=report("results/figures/validation.png", caption="../report/validation.rst", category="Validation"),
         pdf="results/figures/validation.pdf",
-    params:
-        step="validation",
     log:
         "results/logs/validation.log",
     conda:
         "../envs/flexmech.yaml"
     script:
-        "../scripts/step.py"
+        "../scripts/validation.py"
 
 
 rule steady_state:
@@ -60,11 +54,9 @@ rule steady_state:
         dataset="results/datasets/steady_state.nc",
         png=report("results/figures/steady_state.png", caption="../report/steady_state.rst", category="Steady state"),
         pdf="results/figures/steady_state.pdf",
-    params:
-        step="steady_state",
     log:
         "results/logs/steady_state.log",
     conda:
         "../envs/flexmech.yaml"
     script:
-        "../scripts/step.py"
+        "../scripts/steady_state.py"

@@ -1,0 +1,67 @@
+"""Banded Cholesky factorisation and solve for the pentadiagonal iteration matrices. O(n)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def band_cholesky(A):
+    """Cholesky factor of a symmetric positive definite pentadiagonal matrix, as bands.
+
+    Parameters
+    ----------
+    A : ndarray, shape (n, n)
+        Symmetric positive definite, zero beyond the second off-diagonals.
+
+    Returns
+    -------
+    L : ndarray, shape (n, 3)
+        Row i holds L[i, i], L[i, i-1], L[i, i-2] of A = L L^T.
+    """
+    n = A.shape[0]
+    L = np.zeros((n, 3))
+    for i in range(n):
+        for k in (2, 1):  # L[i, i-k]
+            j = i - k
+            if j < 0:
+                continue
+            acc = A[i, j]
+            if k == 1 and j - 1 >= 0:
+                acc -= L[i, 2] * L[j, 1]  # L[i, i-2] L[i-1, i-2]
+            L[i, k] = acc / L[j, 0]
+        L[i, 0] = math.sqrt(A[i, i] - L[i, 1] ** 2 - L[i, 2] ** 2)
+    return L
+
+
+@njit(cache=True)
+def band_solve(L, b, x):
+    """Solve (L L^T) x = b for the bands L (n, 3) of ``band_cholesky``.
+
+    Parameters
+    ----------
+    L : ndarray, shape (n, 3)
+        Bands of the factor.
+    b : ndarray, shape (n,)
+        Right-hand side.
+    x : ndarray, shape (n,)
+        Output; may be ``b`` itself.
+    """
+    n = b.shape[0]
+    for i in range(n):  # L y = b
+        acc = b[i]
+        if i >= 1:
+            acc -= L[i, 1] * x[i - 1]
+        if i >= 2:
+            acc -= L[i, 2] * x[i - 2]
+        x[i] = acc / L[i, 0]
+    for i in range(n - 1, -1, -1):  # L^T x = y
+        acc = x[i]
+        if i + 1 < n:
+            acc -= L[i + 1, 1] * x[i + 1]
+        if i + 2 < n:
+            acc -= L[i + 2, 2] * x[i + 2]
+        x[i] = acc / L[i, 0]

@@ -1,0 +1,58 @@
+"""The lumped pinned-pinned beam: the tridiagonal operator T = G^-1 on its stations.
+
+n masses at x_i = (2i - 1) l, l = L3/(2n) (Çömen 2011, 2.66, 2.67): spacing l from the
+pin A to x_1, 2l between masses, l from x_n to the pin B. T is the stiffness of linear
+elements on the stations 0, x_1 .. x_n, L3, the inverse of the pinned beam's Green's
+matrix G_ij = x_<(L3 - x_>)/L3; the difference operator of 2.82 is K = -W^-1 T, W_i the
+half-sum of the spacings either side of station i. Any pinned elastic link of any
+linkage uses these (``docs/model.md``, "The O(n) evaluation").
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+
+@njit(cache=True)
+def apply_T(work, src, dst, acc, inv2l_row):
+    """work[dst] = T work[src] for every case of a block.
+
+    Parameters
+    ----------
+    work : ndarray, shape (rows, n, B)
+        Per-station scratch; rows ``src`` and ``dst`` are read and written [any unit].
+    src, dst : int
+        Rows of ``work``: the operand and the result (distinct).
+    acc : ndarray, shape (rows, B)
+        Per-case scratch whose row ``inv2l_row`` holds 1/(2l) of each case [1/m].
+    inv2l_row : int
+        That row.
+
+    Notes
+    -----
+    Rows are indexed in place: at small n a view would cost more than the arithmetic.
+    """
+    n = work.shape[1]
+    B = work.shape[2]
+    for c in range(B):
+        inv2l = acc[inv2l_row, c]
+        if n == 1:
+            work[dst, 0, c] = 4.0 * inv2l * work[src, 0, c]
+            continue
+        work[dst, 0, c] = inv2l * (3.0 * work[src, 0, c] - work[src, 1, c])
+        work[dst, n - 1, c] = inv2l * (3.0 * work[src, n - 1, c] - work[src, n - 2, c])
+    for k in range(1, n - 1):
+        for c in range(B):
+            work[dst, k, c] = acc[inv2l_row, c] * (2.0 * work[src, k, c] - work[src, k - 1, c] - work[src, k + 1, c])
+
+
+@njit(cache=True)
+def midpoint(v, c):
+    """Deflection of case c at x = L3/2 from the stations of v (n, B) [m].
+
+    The middle mass for odd n; for even n the mean of the two middle masses.
+    """
+    n = v.shape[0]
+    if n % 2:
+        return v[n // 2, c]
+    return 0.5 * (v[n // 2 - 1, c] + v[n // 2, c])

@@ -1,0 +1,30 @@
+"""The array layouts the kernels share with their callers: plain integers, no code.
+
+A case's constants travel as one row of a float64 array ``p`` (cases, N_CONSTANTS), its
+summary measures as one row of ``summary`` (cases, N_SUMMARY), its fate as a status code.
+The row of ``p`` is built by ``flexmech.solve.constants.kernel_constants``; the summary
+columns are read by ``flexmech.studies.sweep``. Units are SI.
+"""
+
+from __future__ import annotations
+
+#: Columns of a row of the constants array ``p``:
+#: L2 crank length [m], L3 coupler length [m], omega2 crank speed [rad/s], m = M3/n the
+#: lumped mass [kg], M4 the slider mass [kg], EI [N m^2], l = L3/(2n) half the mass
+#: spacing [m], sigma = (h/2)/I the stress per bending moment [1/m^3], bound the |v| at
+#: which a case is stopped as diverged [m], alpha and beta of Rayleigh damping [1/s], [s].
+P_L2, P_L3, P_OMEGA2, P_M, P_M4, P_EI, P_L, P_SIGMA, P_BOUND, P_ALPHA, P_BETA = range(11)
+N_CONSTANTS = 11
+
+#: Columns of the per-case summary of a summary-only run: peak |midpoint v| [m], RMS of
+#: the midpoint v over the last revolution [m], peak |bending stress| [Pa] and its station
+#: (1-based), peak |joint force| at A and at B [N].
+S_PEAK_MID, S_RMS_MID, S_PEAK_STRESS, S_PEAK_STRESS_STATION, S_PEAK_FA, S_PEAK_FB = range(6)
+N_SUMMARY = 6
+
+#: Status of a case: integrated to the end, or stopped because its state became
+#: non-finite, Newton did not converge, or |v| grew beyond the bound.
+OK, NONFINITE, NEWTON_FAILED, DIVERGED = 0, 1, 2, 3
+
+#: The linkages the kernels know, by code (``flexmech.core.eom`` dispatches on it).
+SLIDER_CRANK = 0

@@ -1,0 +1,178 @@
+"""Classical fourth-order Runge-Kutta for the elastic coordinates, on blocks of cases.
+
+RK4 marches the second-order system ddv = f(t, v, dv) of a linkage's equation of motion
+(``flexmech.core.eom``) from theta2 = 0 with a constant step, for a block of B cases in
+lockstep: a common number of steps per revolution, each case its own dt. That is how
+sweeps vectorise, and a single case is a block of one. Each case ends with a status
+(``flexmech.core.layout``): OK, or NONFINITE / DIVERGED with the step at which its state
+stopped being usable, so that a caller can mark it failed while the other cases go on.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from . import eom
+from .layout import N_SUMMARY, OK, P_BOUND, P_OMEGA2
+from .status import check_state
+
+#: |lambda h| bound of classical RK4 on the imaginary axis: 2 sqrt(2).
+RK4_STABILITY_BOUND = 2.0 * math.sqrt(2.0)
+
+
+@njit(cache=True)
+def rk4(
+    linkage, p, rigid_tables, table_of_case, nonlinear, v0, vd0, period_steps, n_steps, stride,
+    V, VD, status, stop_step, summary,
+):
+    """Integrate a block of B cases of n masses in lockstep; store histories or summaries.
+
+    Parameters
+    ----------
+    linkage : int
+        Linkage code (``flexmech.core.layout``).
+    p : ndarray, shape (B, N_CONSTANTS)
+        Constants of each case.
+    rigid_tables : ndarray, shape (tables, >= 2 period_steps, N_RIGID)
+        Crank-angle terms on the half-step grid k pi/period_steps, which repeats after
+        one revolution (``eom.rigid_table``).
+    table_of_case : ndarray of int64, shape (B,)
+        The table of each case.
+    nonlinear : bool
+        All terms, or the linearised variant.
+    v0, vd0 : ndarray, shape (n, B)
+        State at theta2 = 0 [m, m/s].
+    period_steps : int
+        Steps per revolution of every case: dt = 2 pi / (omega2 period_steps) each.
+    n_steps : int
+        Steps to take.
+    stride : int
+        Store the state every ``stride`` steps.
+    V, VD : ndarray, shape (samples, n, B)
+        Output histories of (v, dv), sample 0 at theta2 = 0; with no rows (shape
+        (0, n, B)) the run is summary-only.
+    status, stop_step : ndarray of int64, shape (B,)
+        Output: each case's status and the step it stopped at (n_steps if OK).
+    summary : ndarray, shape (B, N_SUMMARY)
+        Output of a summary-only run (``flexmech.core.layout``), sampled at every step:
+        peaks over the run, the RMS over the last revolution.
+    """
+    n = v0.shape[0]
+    B = v0.shape[1]
+    rows = 2 * period_steps
+    work, acc, forces = eom.scratch(linkage, n, B)
+    moments = np.empty((n, B))
+    dt = np.empty(B)
+    for c in range(B):
+        dt[c] = 2.0 * math.pi / (p[c, P_OMEGA2] * period_steps)
+        status[c] = OK
+        stop_step[c] = n_steps
+        for k in range(N_SUMMARY):
+            summary[c, k] = 0.0
+    v = v0.copy()
+    vd = vd0.copy()
+    vt = np.empty((n, B))
+    vdt = np.empty((n, B))
+    k1 = np.empty((n, B))
+    k2 = np.empty((n, B))
+    k3 = np.empty((n, B))
+    k4 = np.empty((n, B))
+    store = V.shape[0] > 0
+    if store:
+        V[0] = v
+        VD[0] = vd
+    last_from = n_steps - period_steps
+    for step in range(n_steps):
+        row = (2 * step) % rows
+        eom.response(linkage, rigid_tables, table_of_case, row, v, vd, p, nonlinear, k1, work, acc, forces)
+        if not store:  # histories carry everything; the summary is for summary-only runs
+            eom.moments(linkage, work, p, acc, moments)
+            for c in range(B):
+                if status[c] == OK:
+                    eom.summarise(linkage, v, forces, p, c, step >= last_from, summary, moments)
+        for i in range(n):
+            for c in range(B):
+                vt[i, c] = v[i, c] + 0.5 * dt[c] * vd[i, c]
+                vdt[i, c] = vd[i, c] + 0.5 * dt[c] * k1[i, c]
+        eom.response(linkage, rigid_tables, table_of_case, row + 1, vt, vdt, p, nonlinear, k2, work, acc, forces)
+        for i in range(n):
+            for c in range(B):
+                h2 = 0.5 * dt[c]
+                vt[i, c] = v[i, c] + h2 * (vd[i, c] + h2 * k1[i, c])
+                vdt[i, c] = vd[i, c] + h2 * k2[i, c]
+        eom.response(linkage, rigid_tables, table_of_case, row + 1, vt, vdt, p, nonlinear, k3, work, acc, forces)
+        for i in range(n):
+            for c in range(B):
+                vt[i, c] = v[i, c] + dt[c] * (vd[i, c] + 0.5 * dt[c] * k2[i, c])
+                vdt[i, c] = vd[i, c] + dt[c] * k3[i, c]
+        eom.response(
+            linkage, rigid_tables, table_of_case, (row + 2) % rows, vt, vdt, p, nonlinear, k4, work, acc, forces
+        )
+        for i in range(n):
+            for c in range(B):
+                h = dt[c]
+                # Position stage velocities are vd + c h k_prev, so the position update
+                # collapses to v + h vd + h^2/6 (k1 + k2 + k3).
+                v[i, c] += h * vd[i, c] + h * h / 6.0 * (k1[i, c] + k2[i, c] + k3[i, c])
+                vd[i, c] += h / 6.0 * (k1[i, c] + 2.0 * k2[i, c] + 2.0 * k3[i, c] + k4[i, c])
+        for c in range(B):
+            if status[c] == OK:
+                state = check_state(v, vd, c, p[c, P_BOUND])
+                if state != OK:
+                    status[c] = state
+                    stop_step[c] = step + 1
+            if status[c] != OK:  # a stopped case rests at zero; its results are discarded
+                for i in range(n):
+                    v[i, c] = 0.0
+                    vd[i, c] = 0.0
+        if store and (step + 1) % stride == 0:
+            V[(step + 1) // stride] = v
+            VD[(step + 1) // stride] = vd
+    if not store:
+        eom.response(linkage, rigid_tables, table_of_case, (2 * n_steps) % rows, v, vd, p, nonlinear, k1, work, acc, forces)
+        eom.moments(linkage, work, p, acc, moments)
+        for c in range(B):
+            if status[c] == OK:
+                eom.summarise(linkage, v, forces, p, c, False, summary, moments)
+            eom.finish_summary(linkage, summary, c, max(1, min(period_steps, n_steps)))
+
+
+@njit(cache=True, parallel=True)
+def rk4_blocks(linkage, p, rigid_tables, table_of_case, block_start, block_steps, nonlinear, n, cycles, status, stop_step, summary):
+    """Summary-only RK4 over many blocks in parallel (prange), no Python per case.
+
+    Parameters
+    ----------
+    linkage : int
+        Linkage code.
+    p : ndarray, shape (cases, N_CONSTANTS)
+        Constants of every case, blocks contiguous.
+    rigid_tables, table_of_case
+        As in ``rk4``, ``table_of_case`` of shape (cases,).
+    block_start : ndarray of int64, shape (blocks + 1,)
+        Block b holds the cases block_start[b]:block_start[b + 1].
+    block_steps : ndarray of int64, shape (blocks,)
+        Steps per revolution of each block.
+    nonlinear : bool
+        All terms, or the linearised variant.
+    n : int
+        Masses of every case.
+    cycles : float
+        Revolutions from rest.
+    status, stop_step, summary
+        Outputs per case, as in ``rk4``.
+    """
+    for b in prange(block_start.shape[0] - 1):
+        lo = block_start[b]
+        hi = block_start[b + 1]
+        B = hi - lo
+        zero = np.zeros((n, B))
+        none = np.empty((0, n, B))
+        steps = block_steps[b]
+        rk4(
+            linkage, p[lo:hi], rigid_tables, table_of_case[lo:hi], nonlinear, zero, zero, steps,
+            round(cycles * steps), 1, none, none, status[lo:hi], stop_step[lo:hi], summary[lo:hi],
+        )

@@ -1,0 +1,1 @@
+"""Labelled datasets and files: the variable registry, case datasets, storage, provenance."""

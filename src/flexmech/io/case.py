@@ -1,0 +1,165 @@
+"""The labelled, self-describing dataset of one case (the data contract of docs/conventions.md)."""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from ..core.layout import OK
+from ..errors import ParameterError, SolverError
+from ..model.mechanism import THESIS_EXAMPLE_SOURCE, Mechanism
+from ..model.validity import input_warnings, issue, response_warnings, step_warnings
+from ..model.lumped import stations
+from ..solve.drivers import Run, failed_run, histories, midpoint, run_case
+from ..solve.settings import Settings
+from .provenance import global_attributes
+from .variables import label
+
+#: Per-case variables without a crank_angle dimension.
+CASE_SCALARS = ("steps_per_cycle", "time_step", "status", "failure_crank_angle")
+
+CASE_COORDS = ("omega2", "mass_ratio", "length_ratio", "n_masses")
+JOINT_FORCES = (
+    "joint_force_A_axial",
+    "joint_force_A_transverse",
+    "joint_force_B_axial",
+    "joint_force_B_transverse",
+)
+
+
+def case_dataset(mech: Mechanism, settings: Settings, run: Run, failure: SolverError | None = None) -> xr.Dataset:
+    """Dataset of one case: histories on crank_angle, stations, case and mechanism labels.
+
+    A failed case (``failure`` given, ``run`` of NaN) keeps the same layout, with its
+    status and the crank angle where it was stopped.
+    """
+    n = mech.n_masses
+    forces, moments = histories(mech, run, settings.model == "nonlinear")
+    hist = ("crank_angle",)
+    per_station = ("crank_angle", "station")
+    data = {
+        "deflection": (per_station, run.V),
+        "midpoint_deflection": (hist, midpoint(run.V)),
+        "bending_moment": (per_station, moments),
+        "bending_stress": (per_station, moments * (0.5 * mech.h) / mech.I),
+    }
+    data.update({name: (hist, forces[:, k]) for k, name in enumerate(JOINT_FORCES)})
+    data.update(
+        coupler_length=((), mech.L3),
+        youngs_modulus=((), mech.E),
+        density=((), mech.rho),
+        section_width=((), mech.b),
+        section_height=((), mech.h),
+        first_natural_frequency=((), mech.omega1),
+        steps_per_cycle=((), np.int32(run.steps_per_cycle)),
+        time_step=((), run.dt),
+        status=((), np.int8(OK if failure is None else failure.status)),
+        failure_crank_angle=((), np.nan if failure is None else failure.crank_angle_deg),
+    )
+    coords = {
+        "crank_angle": ("crank_angle", np.degrees(run.theta)),
+        "time": ("crank_angle", run.theta / mech.omega2),
+        "station": ("station", np.arange(1, n + 1, dtype=np.int32)),
+        "x": ("station", stations(n, mech.L3)),
+        "omega2": mech.omega2,
+        "mass_ratio": mech.mass_ratio,
+        "length_ratio": mech.length_ratio,
+        "n_masses": np.int32(n),
+    }
+    ds = xr.Dataset(data, coords=coords)
+    ds.attrs.update(global_attributes("flexmech case: elastic slider-crank coupler, one case"))
+    ds.attrs.update(
+        integrator=settings.integrator,
+        model=settings.model,
+        cycles=settings.cycles,
+        samples_per_cycle=np.int32(settings.samples_per_cycle),
+        initial_conditions="from rest, v = dv/dt = 0 at theta2 = 0 (eqs. 2.84, 2.85)",
+        mechanism_source=THESIS_EXAMPLE_SOURCE,
+    )
+    if settings.integrator == "generalized-alpha":
+        ds.attrs["rho_inf"] = settings.rho_inf
+    doubts = input_warnings(mech) + step_warnings(mech, run.dt)
+    if failure is None:
+        doubts += response_warnings(mech, float(np.max(np.abs(run.V))))
+    if doubts:
+        ds.attrs["warnings"] = "; ".join(doubts)
+    return label(ds)
+
+
+def case_or_failure(mech: Mechanism, settings: Settings) -> xr.Dataset:
+    """The case's dataset, or, if its integration failed, the same layout of NaN marked
+    with the status and the crank angle where it stopped: a grid keeps going."""
+    try:
+        return case_dataset(mech, settings, run_case(mech, settings))
+    except SolverError as failure:
+        return case_dataset(mech, settings, failed_run(mech, settings), failure)
+
+
+def simulate(
+    omega2: float = 50.0,
+    mass_ratio: float = 0.25,
+    length_ratio: float = 0.5,
+    n_masses: int = 9,
+    cycles: float = 2.0,
+    integrator: str = "rk4",
+    steps_per_cycle: int | None = None,
+    dt: float | None = None,
+    samples_per_cycle: int = 360,
+    model: str = "nonlinear",
+    rho_inf: float = 0.9,
+    **mechanism,
+) -> xr.Dataset:
+    """Simulate the flexible slider-crank from rest at theta2 = 0 and return its dataset.
+
+    Parameters
+    ----------
+    omega2 : float
+        Crank speed [rad/s].
+    mass_ratio : float
+        Slider to coupler mass ratio M4/M3 [1].
+    length_ratio : float
+        Crank to coupler length ratio L2/L3 [1], in (0, 1).
+    n_masses : int
+        Lumped masses on the coupler [1].
+    cycles, integrator, steps_per_cycle, dt, samples_per_cycle, model, rho_inf
+        How the case is integrated: see ``flexmech.Settings``.
+    **mechanism
+        L3 [m], E [Pa], rho [kg/m^3], b [m], h [m], rayleigh_alpha [1/s],
+        rayleigh_beta [s]; defaults: the thesis example mechanism.
+
+    Returns
+    -------
+    xarray.Dataset
+        Histories on ``crank_angle`` (and ``station``), named and in the units of
+        ``docs/conventions.md``; doubtful input is warned about (FlexmechWarning) and
+        recorded in the ``warnings`` attribute.
+
+    Raises
+    ------
+    ParameterError
+        For a value outside what the model allows (one line: field and allowed range).
+    SolverError
+        If the integration stopped early.
+    """
+    allowed = set(Mechanism.field_names()) - {"omega2", "mass_ratio", "length_ratio", "n_masses"}
+    unknown = sorted(set(mechanism) - allowed)
+    if unknown:
+        raise ParameterError(
+            f"unknown keyword {unknown[0]!r}: mechanism keywords are {', '.join(sorted(allowed))}"
+        )
+    mech = Mechanism(
+        omega2=omega2, mass_ratio=mass_ratio, length_ratio=length_ratio, n_masses=n_masses, **mechanism
+    )
+    settings = Settings(
+        cycles=cycles,
+        integrator=integrator,
+        steps_per_cycle=steps_per_cycle,
+        dt=dt,
+        samples_per_cycle=samples_per_cycle,
+        model=model,
+        rho_inf=rho_inf,
+    )
+    ds = case_dataset(mech, settings, run_case(mech, settings))
+    if "warnings" in ds.attrs:
+        issue(ds.attrs["warnings"].split("; "))
+    return ds

@@ -1,0 +1,149 @@
+"""Typed, validated description of the flexible slider-crank mechanism.
+
+Every field is in SI units, named as in ``docs/conventions.md``. The defaults are the
+example mechanism of Çömen (2011), Section 3.3.1 (after Sadler & Sandor 1973).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+
+from ..errors import ParameterError
+from .checks import in_open_unit_interval, non_negative, positive, positive_int
+
+THESIS_EXAMPLE_SOURCE = (
+    "Çömen, D. (2011), Dynamic Analysis of Planar Flexible Mechanisms, MSc thesis, "
+    "Izmir Institute of Technology, Section 3.3.1 (example mechanism of Sadler & Sandor 1973)"
+)
+
+
+FIELD_DESCRIPTIONS = {
+    "L3": "coupler length L3 [m]",
+    "length_ratio": "length ratio L2/L3 [1]",
+    "mass_ratio": "mass ratio M4/M3 [1]",
+    "E": "Young's modulus E [Pa]",
+    "rho": "density rho [kg/m^3]",
+    "b": "section width b [m]",
+    "h": "section height h [m]",
+    "omega2": "crank speed omega2 [rad/s]",
+    "n_masses": "number of lumped masses n [1]",
+    "rayleigh_alpha": "mass-proportional damping alpha [1/s]",
+    "rayleigh_beta": "stiffness-proportional damping beta [s]",
+}
+
+
+@dataclass(frozen=True)
+class Mechanism:
+    """In-line slider-crank with a rigid crank and an elastic pin-ended coupler.
+
+    Fields (defaults: the thesis example mechanism, see ``THESIS_EXAMPLE_SOURCE``):
+
+    - ``L3``: coupler length [m]
+    - ``length_ratio``: crank to coupler length ratio L2/L3 [1], in (0, 1)
+    - ``mass_ratio``: slider to coupler mass ratio M4/M3 [1], > 0
+    - ``E``: Young's modulus of the coupler [Pa]
+    - ``rho``: density of the coupler [kg/m^3]
+    - ``b``: width of the coupler's rectangular section [m]
+    - ``h``: height of the section, in the plane of bending [m]
+    - ``omega2``: constant crank speed [rad/s], counter-clockwise
+    - ``n_masses``: number of equal lumped masses on the coupler [1]
+    - ``rayleigh_alpha``, ``rayleigh_beta``: Rayleigh damping [1/s], [s], default 0 (the
+      thesis is undamped); mode k then has damping ratio alpha/(2 omega_k) + beta omega_k/2
+      (see ``with_damping_ratio``)
+    """
+
+    L3: float = 0.3048
+    length_ratio: float = 0.5
+    mass_ratio: float = 0.25
+    E: float = 6.9e10
+    rho: float = 2770.0
+    b: float = 0.0254
+    h: float = 0.00206
+    omega2: float = 50.0
+    n_masses: int = 9
+    rayleigh_alpha: float = 0.0
+    rayleigh_beta: float = 0.0
+
+    def __post_init__(self):
+        for f in fields(self):
+            what = FIELD_DESCRIPTIONS[f.name]
+            value = getattr(self, f.name)
+            if f.name == "length_ratio":
+                checked = in_open_unit_interval(f.name, value, what)
+            elif f.name.startswith("rayleigh_"):
+                checked = non_negative(f.name, value, what)
+            elif f.name == "n_masses":
+                checked = positive_int(f.name, value, what)
+            else:
+                checked = positive(f.name, value, what)
+            object.__setattr__(self, f.name, checked)
+
+    @classmethod
+    def field_names(cls) -> tuple[str, ...]:
+        return tuple(f.name for f in fields(cls))
+
+    @classmethod
+    def describe(cls, name: str) -> str:
+        """The field's meaning with its unit, e.g. ``'coupler length L3 [m]'``."""
+        return FIELD_DESCRIPTIONS[name]
+
+    def replace(self, **changes) -> "Mechanism":
+        unknown = sorted(set(changes) - set(self.field_names()))
+        if unknown:
+            raise ParameterError(
+                f"unknown mechanism parameter {unknown[0]!r}: allowed are {', '.join(self.field_names())}"
+            )
+        return Mechanism(**{**asdict(self), **changes})
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+    # Derived quantities -------------------------------------------------------------
+    @property
+    def L2(self) -> float:
+        """crank length [m]"""
+        return self.length_ratio * self.L3
+
+    @property
+    def A(self) -> float:
+        """section area b*h [m^2]"""
+        return self.b * self.h
+
+    @property
+    def I(self) -> float:  # noqa: E743 - the symbol of beam theory
+        """second moment of area b*h^3/12 about the bending axis [m^4]"""
+        return self.b * self.h**3 / 12.0
+
+    @property
+    def EI(self) -> float:
+        """bending stiffness [N m^2]"""
+        return self.E * self.I
+
+    @property
+    def M3(self) -> float:
+        """coupler mass rho*A*L3 [kg]"""
+        return self.rho * self.A * self.L3
+
+    @property
+    def M4(self) -> float:
+        """slider mass [kg]"""
+        return self.mass_ratio * self.M3
+
+    @property
+    def omega1(self) -> float:
+        """first natural frequency of the pinned-pinned coupler at rest [rad/s]"""
+        return math.pi**2 * math.sqrt(self.EI / (self.rho * self.A * self.L3**4))
+
+    def with_damping_ratio(self, zeta: float) -> "Mechanism":
+        """Rayleigh damping giving damping ratio ``zeta`` to the first two modes of the
+        pinned beam: alpha = 2 zeta w1 w2/(w1 + w2), beta = 2 zeta/(w1 + w2), w2 = 4 w1
+        (Chopra, Dynamics of Structures, sec. 11.4)."""
+        zeta = non_negative("damping_ratio", zeta, "modal damping ratio [1]")
+        w1, w2 = self.omega1, 4.0 * self.omega1
+        return self.replace(rayleigh_alpha=2 * zeta * w1 * w2 / (w1 + w2), rayleigh_beta=2 * zeta / (w1 + w2))
+
+    @property
+    def cycle_time(self) -> float:
+        """duration of one crank revolution 2*pi/omega2 [s]"""
+        return 2.0 * math.pi / self.omega2

@@ -1,0 +1,77 @@
+"""Summary measures of many cases in one kernel call: lockstep blocks, run in parallel.
+
+Cases that share n and a step per revolution are grouped into blocks of ``BLOCK``
+stepped in lockstep (cases innermost); the blocks run in parallel (``rk4_blocks``,
+prange). The crank-angle tables are built once per (geometry, step) present and shared
+by the cases that have them, so a case's result depends on that case alone: not on
+the cases it shares a block with, nor on how a sweep is chunked.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..core import eom, layout
+from ..core.rk4 import rk4_blocks
+from .linkages import SLIDER_CRANK
+
+#: Cases stepped in lockstep by one kernel block.
+BLOCK = 64
+
+
+def summaries(p: np.ndarray, n: np.ndarray, geometry: np.ndarray, steps: np.ndarray, nonlinear: bool,
+              cycles: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Run many cases from rest, summary only.
+
+    Parameters
+    ----------
+    p : ndarray, shape (cases, N_CONSTANTS)
+        Kernel constants (``linkages.kernel_constants``).
+    n : ndarray of int, shape (cases,)
+        Masses of each case.
+    geometry : ndarray, shape (cases, g)
+        The linkage's geometry of each case (slider-crank: L2/L3).
+    steps : ndarray of int, shape (cases,)
+        Steps per revolution of each case.
+    nonlinear : bool
+        All terms, or the linearised variant.
+    cycles : float
+        Revolutions from rest.
+
+    Returns
+    -------
+    status, stop_step : ndarray of int64, shape (cases,)
+        Status of each case and the step it stopped at.
+    summary : ndarray, shape (cases, N_SUMMARY)
+        Summary measures (``flexmech.core.layout``).
+    """
+    code = SLIDER_CRANK.code
+    count = p.shape[0]
+    status = np.zeros(count, np.int64)
+    stop_step = np.zeros(count, np.int64)
+    summary = np.zeros((count, layout.N_SUMMARY))
+    keys, table_of_case = np.unique(
+        np.column_stack([geometry, steps.astype(float)]), axis=0, return_inverse=True
+    )
+    table_of_case = table_of_case.ravel().astype(np.int64)
+    tables = np.zeros((len(keys), 2 * int(steps.max()), eom.table_width(code)))
+    for t, key in enumerate(keys):
+        steps_t = int(key[-1])
+        eom.rigid_table(code, 0.0, math.pi / key[-1], np.ascontiguousarray(key[:-1]), tables[t, : 2 * steps_t])
+    for key in np.unique(np.stack([n, steps], axis=1), axis=0):
+        idx = np.flatnonzero((n == key[0]) & (steps == key[1]))
+        starts = np.r_[np.arange(0, idx.size, BLOCK), idx.size].astype(np.int64)
+        block_steps = np.full(starts.size - 1, key[1], np.int64)
+        s_status = np.zeros(idx.size, np.int64)
+        s_stop = np.zeros(idx.size, np.int64)
+        s_summary = np.zeros((idx.size, layout.N_SUMMARY))
+        rk4_blocks(
+            code, np.ascontiguousarray(p[idx]), tables, table_of_case[idx], starts, block_steps, nonlinear,
+            int(key[0]), float(cycles), s_status, s_stop, s_summary,
+        )
+        status[idx] = s_status
+        stop_step[idx] = s_stop
+        summary[idx] = s_summary
+    return status, stop_step, summary

@@ -1,0 +1,250 @@
+"""The drivers that run the kernels on one case: arrays in, arrays out.
+
+One driver per integrator, in the table ``METHODS`` (as scipy's ``solve_ivp`` keeps
+its methods), each taking the case's constants, geometry and start and returning the
+stored states with a status; ``MESSAGES`` says why a status stopped a run. ``run_case``
+chooses the step (``settings.resolve_steps``), calls the driver and raises SolverError
+for a run that stopped early. Nothing here labels data (that is ``flexmech.io``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core import eom, layout
+from ..core.banded import band_cholesky
+from ..core.generalized_alpha import generalized_alpha
+from ..core.rk4 import rk4
+from ..errors import SolverError
+from ..model.lumped import stiffness_operator
+from ..model.mechanism import Mechanism
+from .linkages import SLIDER_CRANK, kernel_constants
+from .settings import NEWTON_TOL, Settings, generalized_alpha_coefficients, resolve_steps
+
+#: Why a run stopped, by status.
+MESSAGES = {
+    layout.NONFINITE: "the state became non-finite",
+    layout.NEWTON_FAILED: "Newton iterations did not converge",
+    layout.DIVERGED: "the deflection grew beyond the coupler length L3",
+}
+
+#: Newton iterations allowed per generalized-alpha step.
+MAX_NEWTON_ITERATIONS = 50
+
+
+@dataclass(frozen=True)
+class Run:
+    """Raw result of one case.
+
+    Attributes
+    ----------
+    theta : ndarray, shape (samples,)
+        Crank angle of each sample [rad].
+    V, VD : ndarray, shape (samples, n)
+        Deflections [m] and rates [m/s].
+    steps_per_cycle : int
+        Integration steps per revolution.
+    dt : float
+        Time step [s].
+    """
+
+    theta: np.ndarray
+    V: np.ndarray
+    VD: np.ndarray
+    steps_per_cycle: int
+    dt: float
+
+
+def midpoint(V: np.ndarray) -> np.ndarray:
+    """Deflection at x = L3/2 from station histories V (..., n) [m]: the middle mass for
+    odd n, the mean of the two middle masses for even n."""
+    n = V.shape[-1]
+    if n % 2:
+        return V[..., n // 2]
+    return 0.5 * (V[..., n // 2 - 1] + V[..., n // 2])
+
+
+def case_constants(mech: Mechanism) -> np.ndarray:
+    """Kernel constants (1, N_CONSTANTS) of one case (``linkages.kernel_constants``)."""
+    return kernel_constants(mech.as_dict(), 1)
+
+
+def rigid_tables(mech: Mechanism, steps: int) -> np.ndarray:
+    """One table (1, 2 steps, width) of crank-angle terms on the half-step grid of RK4."""
+    table = np.empty((1, 2 * steps, eom.table_width(SLIDER_CRANK.code)))
+    eom.rigid_table(SLIDER_CRANK.code, 0.0, math.pi / steps, SLIDER_CRANK.geometry(mech.as_dict()), table[0])
+    return table
+
+
+def _rk4(mech, settings, p, start_v, start_vd, steps, n_steps, stride, V, VD):
+    status, stop_step = np.empty(1, np.int64), np.empty(1, np.int64)
+    summary = np.empty((1, layout.N_SUMMARY))
+    rk4(
+        SLIDER_CRANK.code, p, rigid_tables(mech, steps), np.zeros(1, np.int64), settings.model == "nonlinear",
+        start_v, start_vd, steps, n_steps, stride, V, VD, status, stop_step, summary,
+    )
+    return int(status[0]), int(stop_step[0])
+
+
+def iteration_matrix(mech: Mechanism, dt: float, coeffs) -> np.ndarray:
+    """Band Cholesky factor (n, 3) of I + dt^2 beta (1 - af)/(1 - am) S, the constant
+    Newton matrix of generalized-alpha; S = (EI/m) T W^-1 T [1/s^2]."""
+    am, af, _, beta = coeffs
+    n = mech.n_masses
+    bp = dt * dt * beta * (1.0 - af) / (1.0 - am)
+    S = mech.EI / (mech.M3 / n) * stiffness_operator(n, mech.L3 / (2 * n))
+    return band_cholesky(np.eye(n) + bp * S)
+
+
+def _generalized_alpha(mech, settings, p, start_v, start_vd, steps, n_steps, stride, V, VD):
+    dt = mech.cycle_time / steps
+    coeffs = np.array(generalized_alpha_coefficients(settings.rho_inf))
+    status, step = generalized_alpha(
+        SLIDER_CRANK.code, p, SLIDER_CRANK.geometry(mech.as_dict()), settings.model == "nonlinear", start_v,
+        start_vd, dt, n_steps, stride, V, VD, coeffs, iteration_matrix(mech, dt, coeffs), NEWTON_TOL,
+        MAX_NEWTON_ITERATIONS,
+    )
+    return int(status), int(step)
+
+
+#: The integrators, by name: each driver fills V, VD (samples, n, 1) and returns
+#: (status, step reached).
+METHODS = {"rk4": _rk4, "generalized-alpha": _generalized_alpha}
+
+
+def sample_angles(settings: Settings) -> np.ndarray:
+    """Crank angles [rad] of the stored samples of a run from theta2 = 0."""
+    n_samples = round(settings.cycles * settings.samples_per_cycle)
+    return np.linspace(0.0, 2.0 * np.pi * settings.cycles, n_samples + 1)
+
+
+def failed_run(mech: Mechanism, settings: Settings) -> Run:
+    """A Run of NaN, the shape of a completed one: a failed case keeps its place in a grid."""
+    steps = resolve_steps(mech, settings)
+    theta = sample_angles(settings)
+    nan = np.full((theta.size, mech.n_masses), np.nan)
+    return Run(theta=theta, V=nan, VD=nan.copy(), steps_per_cycle=steps, dt=mech.cycle_time / steps)
+
+
+def run_case(mech: Mechanism, settings: Settings, v0=None, vd0=None) -> Run:
+    """Integrate one case from theta2 = 0.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+    settings : Settings
+        Integrator, step, samples, model.
+    v0, vd0 : array_like, shape (n,), optional
+        Start [m, m/s]; default from rest (2.84, 2.85).
+
+    Returns
+    -------
+    Run
+
+    Raises
+    ------
+    SolverError
+        If the state became non-finite, Newton failed, or |v| grew beyond L3.
+    """
+    steps = resolve_steps(mech, settings)
+    stride = steps // settings.samples_per_cycle
+    theta = sample_angles(settings)
+    n_steps = (theta.size - 1) * stride
+    dt = mech.cycle_time / steps
+    n = mech.n_masses
+    V = np.zeros((theta.size, n, 1))
+    VD = np.zeros((theta.size, n, 1))
+    zero = np.zeros((n, 1))
+    start_v = zero if v0 is None else np.asarray(v0, float).reshape(n, 1).copy()
+    start_vd = zero if vd0 is None else np.asarray(vd0, float).reshape(n, 1).copy()
+    driver = METHODS[settings.integrator]
+    status, step = driver(mech, settings, case_constants(mech), start_v, start_vd, steps, n_steps, stride, V, VD)
+    if status != layout.OK:
+        angle = math.degrees(mech.omega2 * step * dt)
+        raise SolverError(f"{MESSAGES[status]} at crank angle {angle:.2f} degrees", status, angle)
+    return Run(theta=theta, V=V[:, :, 0], VD=VD[:, :, 0], steps_per_cycle=steps, dt=dt)
+
+
+def revolution(mech: Mechanism, v0: np.ndarray, vd0: np.ndarray, steps: int, nonlinear: bool = True,
+               bound: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """States after one revolution of RK4 from many starts of one case, in lockstep.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+    v0, vd0 : ndarray, shape (n, B)
+        B starts [m, m/s], stepped together in one kernel call.
+    steps : int
+        Steps per revolution.
+    nonlinear : bool
+        All terms, or the linearised variant.
+    bound : float, optional
+        Overrides the |v| > L3 stop [m].
+
+    Returns
+    -------
+    v, vd : ndarray, shape (n, B)
+    """
+    n, B = v0.shape
+    p = np.repeat(case_constants(mech), B, axis=0)
+    if bound is not None:
+        p[:, layout.P_BOUND] = bound
+    V, VD = np.zeros((2, n, B)), np.zeros((2, n, B))
+    status, stop_step = np.zeros(B, np.int64), np.zeros(B, np.int64)
+    summary = np.zeros((B, layout.N_SUMMARY))
+    rk4(
+        SLIDER_CRANK.code, p, rigid_tables(mech, steps), np.zeros(B, np.int64), nonlinear, v0, vd0, steps, steps,
+        steps, V, VD, status, stop_step, summary,
+    )
+    if np.any(status != layout.OK):
+        bad = int(status.max())
+        raise SolverError(f"a revolution failed: {MESSAGES[bad]}", bad, float("nan"))
+    return V[1], VD[1]
+
+
+def response(mech: Mechanism, theta2: float, v, vd, nonlinear: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """The equation of motion of one case at one crank angle, from Python.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+    theta2 : float
+        Crank angle [rad].
+    v, vd : array_like, shape (n,)
+        Deflections [m] and rates [m/s].
+    nonlinear : bool
+        All terms, or the linearised variant.
+
+    Returns
+    -------
+    vdd : ndarray, shape (n,)
+        Accelerations [m/s^2].
+    forces : ndarray, shape (4,)
+        F23_x, F23_y, F43_x, F43_y on the coupler in its frame [N].
+    """
+    code = SLIDER_CRANK.code
+    table = np.empty((1, 1, eom.table_width(code)))
+    eom.rigid_table(code, theta2, 0.0, SLIDER_CRANK.geometry(mech.as_dict()), table[0])
+    v2 = np.ascontiguousarray(np.asarray(v, float)[:, None])
+    vd2 = np.ascontiguousarray(np.asarray(vd, float)[:, None])
+    vdd = np.zeros((mech.n_masses, 1))
+    work, acc, forces = eom.scratch(code, mech.n_masses, 1)
+    eom.response(code, table, np.zeros(1, np.int64), 0, v2, vd2, case_constants(mech), nonlinear, vdd, work, acc, forces)
+    return vdd[:, 0].copy(), forces[0].copy()
+
+
+def histories(mech: Mechanism, run: Run, nonlinear: bool) -> tuple[np.ndarray, np.ndarray]:
+    """Joint forces (samples, 4) [N] and bending moments (samples, n) [N m] along a run."""
+    forces = np.empty((run.theta.size, 4, 1))
+    moments = np.empty((*run.V.shape, 1))
+    eom.histories(
+        SLIDER_CRANK.code, run.theta, SLIDER_CRANK.geometry(mech.as_dict()), run.V[:, :, None],
+        run.VD[:, :, None], case_constants(mech), nonlinear, forces, moments,
+    )
+    return forces[:, :, 0], moments[:, :, 0]

@@ -1,0 +1,71 @@
+"""The linkages the solvers know, and the kernel constants of their cases.
+
+The one table at solver level (``LINKAGES``), as ``flexmech.core.eom`` is at kernel
+level: a linkage's name, its kernel code, and the fields of its dimensionless geometry
+that the kernels tabulate their crank-angle terms from. Drivers, studies and datasets
+reach a linkage through this table and never name it otherwise.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core import layout
+
+
+@dataclass(frozen=True)
+class Linkage:
+    """One linkage: its name, its code in ``flexmech.core.layout``, its geometry fields."""
+
+    name: str
+    code: int
+    geometry_fields: tuple[str, ...]
+
+    def geometry(self, columns: Mapping) -> np.ndarray:
+        """The kernels' geometry row (g,) of one case, from its mechanism fields."""
+        return np.array([float(columns[k]) for k in self.geometry_fields], dtype=np.float64)
+
+
+LINKAGES = {"slider-crank": Linkage("slider-crank", layout.SLIDER_CRANK, ("length_ratio",))}
+#: The linkage of ``flexmech.Mechanism`` (the only one so far).
+SLIDER_CRANK = LINKAGES["slider-crank"]
+
+
+def kernel_constants(columns: Mapping, count: int) -> np.ndarray:
+    """Rows of kernel constants (layout: ``flexmech.core.layout.P_*``) for many cases at once.
+
+    Parameters
+    ----------
+    columns : mapping
+        Every field of ``flexmech.Mechanism``, each a scalar or an array of ``count``
+        values (SI units).
+    count : int
+        Number of cases.
+
+    Returns
+    -------
+    ndarray, shape (count, N_CONSTANTS)
+        L2, L3, omega2, m = M3/n, M4, EI, l = L3/(2n), (h/2)/I, the divergence bound L3,
+        and the Rayleigh alpha, beta of each case.
+    """
+    col = {k: np.broadcast_to(np.asarray(v), count) for k, v in columns.items()}
+    n = col["n_masses"].astype(np.int64)
+    A = col["b"] * col["h"]
+    I = col["b"] * col["h"] ** 3 / 12  # noqa: E741 - the symbol of beam theory
+    M3 = col["rho"] * A * col["L3"]
+    p = np.empty((count, layout.N_CONSTANTS))
+    p[:, layout.P_L2] = col["length_ratio"] * col["L3"]
+    p[:, layout.P_L3] = col["L3"]
+    p[:, layout.P_OMEGA2] = col["omega2"]
+    p[:, layout.P_M] = M3 / n
+    p[:, layout.P_M4] = col["mass_ratio"] * M3
+    p[:, layout.P_EI] = col["E"] * I
+    p[:, layout.P_L] = col["L3"] / (2 * n)
+    p[:, layout.P_SIGMA] = 0.5 * col["h"] / I
+    p[:, layout.P_BOUND] = col["L3"]
+    p[:, layout.P_ALPHA] = col["rayleigh_alpha"]
+    p[:, layout.P_BETA] = col["rayleigh_beta"]
+    return p

@@ -1,0 +1,24 @@
+"""Compile (or load from numba's cache) every kernel once, before jobs fan out."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..model.mechanism import Mechanism
+from .batch import summaries
+from .drivers import case_constants, histories, run_case
+from .settings import INTEGRATORS, Settings
+
+
+def warm_up() -> None:
+    """Run a tiny case of each integrator, its response histories, and a summary batch.
+
+    Many processes compiling at once race on numba's cache; after this one call they
+    all load it.
+    """
+    mech = Mechanism(n_masses=3)
+    for integrator in INTEGRATORS:
+        settings = Settings(cycles=0.05, integrator=integrator, samples_per_cycle=20, steps_per_cycle=200)
+        histories(mech, run_case(mech, settings), True)
+    steps = np.array([64])
+    summaries(case_constants(mech), np.array([3]), np.array([[mech.length_ratio]]), steps, True, 0.05)

@@ -1,0 +1,1 @@
+"""Studies: the Chapter 3 grid, design sweeps, stability charts, steady state, validation."""

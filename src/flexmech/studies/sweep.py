@@ -1,0 +1,286 @@
+"""Design-space sweeps: summary measures of many cases, in numba-parallel lockstep blocks.
+
+A sweep names ranges for any of ``SWEEP_PARAMETERS`` (each a list, a linspace or a
+logspace, ``axes.axis``); its cases are the product of the ranges, in that order. A
+chunk of cases is run in one kernel call (``flexmech.solve.batch.summaries``). Only
+summary measures are kept per case; full histories only for the cases a ``histories``
+filter selects. The dask runner is ``distributed``.
+
+Datasets are NetCDF: a summary is a few numbers a case (1e6 cases are ~100 MB), so one
+file is the archive format users already read; the parts of a sweep are combined lazily
+with dask (``chunks.collect``) and streamed to disk.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from ..core import layout
+from ..errors import ParameterError
+from ..io.case import case_or_failure
+from ..io.provenance import global_attributes
+from ..io.storage import write_dataset
+from ..io.variables import label
+from ..model.checks import positive_int
+from ..model.mechanism import Mechanism
+from ..solve.batch import summaries
+from ..solve.floquet import largest_modulus
+from ..solve.linkages import SLIDER_CRANK, kernel_constants
+from ..solve.settings import Settings, rk4_step_limit
+from . import chunks
+from .axes import axis
+
+#: Parameters a sweep may range over: the case coordinates and the mechanism fields.
+SWEEP_PARAMETERS = ("omega2", "mass_ratio", "length_ratio", "n_masses", "L3", "E", "rho", "b", "h")
+#: Default sweep step as a fraction of the RK4 limit: keeps the peak midpoint deflection
+#: within 1e-4 of its converged value (benchmarks/sweep.py measures it).
+STEP_FRACTION = 0.5
+
+@dataclass
+class Sweep:
+    """A named sweep: the ranges, the fixed mechanism fields and how to run it."""
+
+    name: str
+    axes: dict
+    mechanism: dict = field(default_factory=dict)
+    cycles: float = 2.0
+    steps_per_cycle: int | None = None
+    cases_per_job: int = 4096
+    histories: dict = field(default_factory=dict)
+    model: str = "nonlinear"
+    stability: bool = False
+
+    @classmethod
+    def from_config(cls, config: dict, name: str) -> "Sweep":
+        sweeps = config.get("sweeps", {})
+        if name not in sweeps:
+            raise ParameterError(f"sweep {name!r} is not in the config: its sweeps are {', '.join(sweeps) or 'none'}")
+        spec = sweeps[name]
+        integration = spec.get("integration", {})
+        return cls(
+            name=name,
+            axes={k: axis(k, v) for k, v in spec["parameters"].items()},
+            mechanism=dict(config.get("mechanism", {})),
+            cycles=integration.get("cycles", 2.0),
+            steps_per_cycle=integration.get("steps_per_cycle"),
+            cases_per_job=spec.get("cases_per_job", 4096),
+            histories=spec.get("histories", {}),
+            model=integration.get("model", "nonlinear"),
+            stability=bool(spec.get("stability", False)),
+        )
+
+    def __post_init__(self):
+        unknown = sorted(set(self.axes) - set(SWEEP_PARAMETERS))
+        if unknown:
+            raise ParameterError(f"sweep axis {unknown[0]!r} is not allowed: choose from {', '.join(SWEEP_PARAMETERS)}")
+        self.axes = {k: axis(k, v) if not isinstance(v, np.ndarray) else v for k, v in self.axes.items()}
+        checked = Settings(cycles=self.cycles, model=self.model, steps_per_cycle=self.steps_per_cycle)
+        self.cycles, self.steps_per_cycle = checked.cycles, checked.steps_per_cycle
+        self.cases_per_job = positive_int("cases_per_job", self.cases_per_job, "cases per job")
+        # Every value must make a valid mechanism: checked before anything runs.
+        for name, values in self.axes.items():
+            for value in values:
+                self.mechanism_of({name: value})
+
+    @property
+    def names(self) -> list[str]:
+        return [k for k in SWEEP_PARAMETERS if k in self.axes]
+
+    @property
+    def n_cases(self) -> int:
+        return math.prod(len(self.axes[k]) for k in self.names)
+
+    @property
+    def n_chunks(self) -> int:
+        return chunks.n_chunks(self.n_cases, self.cases_per_job)
+
+    def mechanism_of(self, values: dict) -> Mechanism:
+        return Mechanism(**{**self.mechanism, **values})
+
+    def case_values(self, lo: int, hi: int) -> dict:
+        """Columns of parameter values for cases lo..hi-1 (product order, last axis fastest)."""
+        shape = [len(self.axes[k]) for k in self.names]
+        idx = np.unravel_index(np.arange(lo, hi), shape)
+        return {k: self.axes[k][i] for k, i in zip(self.names, idx)}
+
+
+def columns(sweep: Sweep, values: dict, count: int) -> dict:
+    """Every Mechanism field for cases of ``values``: the swept columns, else the fixed value."""
+    base = Mechanism(**sweep.mechanism)
+    return {k: np.broadcast_to(np.asarray(values[k]) if k in values else getattr(base, k), count)
+            for k in Mechanism.field_names()}
+
+
+def _steps(sweep: Sweep, values: dict, count: int) -> np.ndarray:
+    """Steps per revolution of each case: RK4 at STEP_FRACTION of its limit, or the sweep's own."""
+    base = Mechanism(**sweep.mechanism)
+    # The RK4 limit depends on the beam alone: one eigenvalue problem per distinct beam.
+    beam = ("n_masses", "L3", "E", "rho", "b", "h")
+    keys = list(zip(*(np.broadcast_to(values.get(k, getattr(base, k)), count) for k in beam)))
+    limit = {key: rk4_step_limit(base.replace(**dict(zip(beam, key)))) for key in set(keys)}
+    dt_max = np.array([limit[k] for k in keys])
+    omega2 = np.broadcast_to(values.get("omega2", base.omega2), count)
+    need = np.ceil(2 * np.pi / (omega2 * dt_max)).astype(np.int64)
+    if sweep.steps_per_cycle is None:
+        return ladder(np.ceil(2 * np.pi / (omega2 * STEP_FRACTION * dt_max)))
+    steps = np.full(count, int(sweep.steps_per_cycle))
+    if np.any(steps < need):
+        k = int(np.argmax(need - steps))
+        raise ParameterError(
+            f"steps_per_cycle = {sweep.steps_per_cycle} is above the RK4 stability limit for some cases of "
+            f"sweep {sweep.name!r}: use at least {int(need.max())} (case {k})"
+        )
+    return steps
+
+
+def ladder(needed) -> np.ndarray:
+    """Steps per revolution on a ladder of rungs 2^(1/4) apart (multiples of 4), at or above
+    ``needed``: a case's step depends on the case alone (not on the cases it shares a block
+    with), and cases of nearby speeds share a rung, so blocks fill up."""
+    rung = np.ceil(4 * np.log2(np.maximum(np.asarray(needed, float), 1.0) / 64.0) - 1e-9)
+    return (4 * np.ceil(16 * 2.0 ** (np.maximum(rung, 0) / 4))).astype(np.int64)
+
+
+def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
+    """Summary measures of cases lo..hi-1: one kernel call per (n, step), no Python per case.
+
+    Parameters
+    ----------
+    sweep : Sweep
+        The sweep.
+    lo, hi : int
+        The range of cases, in the sweep's product order.
+
+    Returns
+    -------
+    xarray.Dataset
+        One value of each summary measure per case, on a ``case`` dimension.
+    """
+    count = hi - lo
+    values = sweep.case_values(lo, hi)
+    col = columns(sweep, values, count)
+    p = kernel_constants(col, count)
+    n = col["n_masses"].astype(np.int64)
+    A = col["b"] * col["h"]
+    I = col["b"] * col["h"] ** 3 / 12  # noqa: E741 - the symbol of beam theory
+    omega1 = math.pi**2 * np.sqrt(col["E"] * I / (col["rho"] * A * col["L3"] ** 4))
+    steps = _steps(sweep, values, count)
+    geometry = np.column_stack([np.asarray(col[k], float) for k in SLIDER_CRANK.geometry_fields])
+    status, stop_step, summary = summaries(p, n, geometry, steps, sweep.model == "nonlinear", sweep.cycles)
+    failed = status != layout.OK
+    summary[failed] = np.nan
+    angle = np.where(failed, 360.0 * stop_step / steps, np.nan)
+    station = np.nan_to_num(summary[:, layout.S_PEAK_STRESS_STATION], nan=1.0)
+    x_peak = np.where(failed, np.nan, (2 * station - 1) * p[:, layout.P_L])
+    data = {
+        "peak_midpoint_deflection": summary[:, layout.S_PEAK_MID],
+        "rms_midpoint_deflection": summary[:, layout.S_RMS_MID],
+        "peak_bending_stress": summary[:, layout.S_PEAK_STRESS],
+        "peak_bending_stress_x": x_peak,
+        "peak_joint_force_A": summary[:, layout.S_PEAK_FA],
+        "peak_joint_force_B": summary[:, layout.S_PEAK_FB],
+        "speed_ratio": p[:, layout.P_OMEGA2] / omega1,
+        "first_natural_frequency": omega1,
+        "steps_per_cycle": steps.astype(np.int32),
+        "failure_crank_angle": angle,
+        "status": status.astype(np.int8),
+    }
+    if sweep.stability:
+        # One monodromy (2n + 1 linear runs) per case: a Python loop, unlike the summary.
+        data["largest_floquet_modulus"] = np.array(
+            [largest_modulus(sweep.mechanism_of({k: v[i] for k, v in values.items()})) for i in range(count)]
+        )
+    coords = {k: ("case", np.asarray(v)) for k, v in values.items()}
+    coords["case"] = np.arange(lo, hi, dtype=np.int64)
+    ds = xr.Dataset({k: ("case", v) for k, v in data.items()}, coords=coords)
+    return label(ds)
+
+
+def chunk_range(sweep: Sweep, index: int) -> tuple[int, int]:
+    """Cases lo..hi-1 of chunk ``index`` of the sweep."""
+    return chunks.case_range(sweep.n_cases, sweep.cases_per_job, index, f"sweep {sweep.name!r}")
+
+
+def chunk_summary(sweep: Sweep, index: int) -> xr.Dataset:
+    """The summary part of chunk ``index``, with the sweep's attributes."""
+    ds = run_summary(sweep, *chunk_range(sweep, index))
+    ds.attrs.update(sweep_attributes(sweep))
+    return ds
+
+
+def sweep_attributes(sweep: Sweep) -> dict:
+    """Global attributes of a sweep's datasets: provenance, and the sweep as JSON."""
+    spec = {
+        "parameters": {k: [float(x) for x in v] for k, v in sweep.axes.items()},
+        "mechanism": sweep.mechanism,
+        "cycles": sweep.cycles,
+        "steps_per_cycle": sweep.steps_per_cycle,
+        "model": sweep.model,
+    }
+    return {
+        **global_attributes(f"flexmech sweep {sweep.name!r}: summary measures of the elastic slider-crank coupler"),
+        "sweep_name": sweep.name,
+        "sweep": json.dumps(spec, sort_keys=True),
+        "integrator": "rk4",
+    }
+
+
+def chunk_histories(sweep: Sweep, index: int) -> xr.Dataset | None:
+    """Full histories of the chunk's cases selected by ``sweep.histories``, or None."""
+    if not sweep.histories:
+        return None
+    lo, hi = chunk_range(sweep, index)
+    values = sweep.case_values(lo, hi)
+    keep = np.ones(hi - lo, bool)
+    for k, wanted in sweep.histories.items():
+        keep &= np.isin(values[k], np.asarray(wanted, dtype=float))
+    settings = Settings(cycles=sweep.cycles, model=sweep.model, steps_per_cycle=sweep.steps_per_cycle)
+    parts = []
+    for i in np.flatnonzero(keep):
+        part = case_or_failure(sweep.mechanism_of({k: v[i] for k, v in values.items()}), settings)
+        parts.append(part.drop_vars(["x", "time"]).expand_dims(case=[lo + i]))
+    if not parts:
+        return None
+    return label(xr.concat(parts, dim="case", join="outer", combine_attrs="override"))
+
+
+def histories(sweep: Sweep) -> xr.Dataset | None:
+    """The selected histories of every chunk in one dataset, or None if none is selected."""
+    parts = [h for k in range(sweep.n_chunks) if (h := chunk_histories(sweep, k)) is not None]
+    if not parts:
+        return None
+    ds = label(xr.concat(parts, dim="case", join="outer", combine_attrs="override"))
+    ds.attrs.update(sweep_attributes(sweep))
+    return ds
+
+
+def write_collected(parts, path) -> Path:
+    """Collect the summary parts (files) lazily and stream them to ``path``."""
+    ds = chunks.collect(parts)
+    try:
+        return write_dataset(ds, path)
+    finally:
+        ds.close()
+
+
+def grid(ds: xr.Dataset) -> xr.Dataset:
+    """A summary on the sweep's own axes (unstacked), for maps and selections."""
+    names = [k for k in SWEEP_PARAMETERS if k in ds.coords and ds[k].dims == ("case",)]
+    return ds.set_index(case=names).unstack("case")
+
+
+def failed(ds: xr.Dataset) -> int:
+    """Number of failed cases of a summary."""
+    return int((ds["status"] != 0).sum())
+
+
+def write_failures(ds: xr.Dataset, path) -> int:
+    """List the failed cases of a summary as CSV; returns their number."""
+    names = ["case", *(k for k in SWEEP_PARAMETERS if k in ds.coords)]
+    return chunks.write_failures(ds, names, path)

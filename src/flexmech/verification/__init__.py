@@ -1,0 +1,1 @@
+"""Independent implementations that check the kernels: the dense reference, Galerkin."""

@@ -1,0 +1,118 @@
+"""A second, independent implementation of the lumped model in plain dense numpy.
+
+It follows the thesis's own route literally and shares no code with ``lumped``: the
+acceleration of each mass from the vector formula 2.41 projected on the coupler frame,
+the D'Alembert forces 2.71/2.72, the joint forces 2.73-2.77 (as corrected in
+CONVENTIONS), the bending moment 2.78 as explicit sums, and the difference matrix 2.82
+built from the node spacings. The moment is affine in the unknown accelerations, so its
+matrix is assembled column by column and solved densely (O(n^3)). The linearised model
+replaces, wherever a force multiplies a deflection, that force by its rigid-body value
+(v, dv, ddv = 0): exactly "products of v with v, dv, ddv dropped".
+
+Slow by design: it checks the fast kernel and is the baseline of the benchmarks.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..model.mechanism import Mechanism
+
+
+def difference_matrix(n: int, L3: float) -> np.ndarray:
+    """(d2v/dx2)_i on the nodes 0, x_1..x_n, L3 (2.82) with v = 0 at both pins [1/m^2]."""
+    nodes = np.concatenate([[0.0], (2.0 * np.arange(1, n + 1) - 1.0) * L3 / (2 * n), [L3]])
+    K = np.zeros((n, n))
+    for i in range(1, n + 1):
+        dl = nodes[i] - nodes[i - 1]
+        dr = nodes[i + 1] - nodes[i]
+        den = dl * dr * (dl + dr)
+        if i - 1 >= 1:
+            K[i - 1, i - 2] = 2.0 * dr / den
+        K[i - 1, i - 1] = -2.0 * (dl + dr) / den
+        if i + 1 <= n:
+            K[i - 1, i] = 2.0 * dl / den
+    return K
+
+
+def _rigid_state(mech: Mechanism, theta2: float):
+    L2, L3, w = mech.L2, mech.L3, mech.omega2
+    th3 = np.arcsin(-L2 * np.sin(theta2) / L3)  # from 2.13
+    # First and second time derivatives of 2.13, solved for omega3 and alpha3.
+    om3 = -L2 * w * np.cos(theta2) / (L3 * np.cos(th3))
+    al3 = (L2 * w**2 * np.sin(theta2) + L3 * om3**2 * np.sin(th3)) / (L3 * np.cos(th3))
+    aA = -L2 * w**2 * np.array([np.cos(theta2), np.sin(theta2)])
+    ex = np.array([np.cos(th3), np.sin(th3)])
+    ey = np.array([-np.sin(th3), np.cos(th3)])
+    dds4 = -L2 * w**2 * np.cos(theta2) - L3 * al3 * np.sin(th3) - L3 * om3**2 * np.cos(th3)  # d2/dt2 of 2.12
+    return th3, om3, al3, aA @ ex, aA @ ey, dds4
+
+
+def _moment(mech: Mechanism, theta2, v, vd, vdd, linear=False):
+    """Bending moments M_i (2.78) and joint forces (F23x, F23y, F43x, F43y), local frame."""
+    n, L3 = mech.n_masses, mech.L3
+    m = mech.M3 / n
+    x = (2.0 * np.arange(1, n + 1) - 1.0) * L3 / (2 * n)
+    th3, om3, al3, aAx, aAy, dds4 = _rigid_state(mech, theta2)
+
+    def dalembert(v, vd, vdd):
+        # 2.41 with s = x i, u = v j, k x i = j, k x j = -i, projected on (i, j).
+        ax = aAx + al3 * (-v) - om3**2 * x + 2.0 * om3 * (-vd)
+        ay = aAy + al3 * x - om3**2 * v + vdd
+        return -m * ax, -m * ay  # 2.71, 2.72
+
+    def joint_forces(v, Dx, Dy, Dx_v):
+        F43y = -np.sum(x * Dy) / L3 + np.sum(v * Dx_v) / L3  # 2.73
+        F23y = -F43y - np.sum(Dy)  # 2.74
+        F43X = -mech.M4 * dds4  # 2.77: the force on the coupler
+        F43x = F43X / np.cos(th3) + F43y * np.tan(th3)  # 2.75, corrected
+        F23x = -F43x - np.sum(Dx)  # 2.76
+        return F23x, F23y, F43x, F43y
+
+    Dx, Dy = dalembert(v, vd, vdd)
+    zero = 0.0 * v
+    # The forces that multiply a deflection: the full ones, or their rigid part.
+    Dx_v, Dy_v = dalembert(zero, zero, zero) if linear else (Dx, Dy)
+    F23x, F23y, F43x, F43y = joint_forces(v, Dx, Dy, Dx_v)
+    F23x_v = joint_forces(zero, Dx_v, Dy_v, Dx_v)[0] if linear else F23x
+    M = np.empty(n)
+    for i in range(n):
+        s = F23y * x[i] - F23x_v * v[i]
+        for j in range(i + 1):
+            s += (x[i] - x[j]) * Dy[j] - (v[i] - v[j]) * Dx_v[j]  # 2.78
+        M[i] = s
+    return M, (F23x, F23y, F43x, F43y)
+
+
+def accelerations(mech: Mechanism, theta2: float, v, vd, linear: bool = False):
+    """ddv of the lumped model, and the joint forces, from EI K v = M by a dense solve."""
+    n = mech.n_masses
+    v, vd = np.asarray(v, dtype=float), np.asarray(vd, dtype=float)
+    zero = np.zeros(n)
+    M0, _ = _moment(mech, theta2, v, vd, zero, linear)
+    # M is affine in ddv. Its matrix, column by column, from a central difference with a
+    # large step: exact for an affine map, and the step makes the rounding of M0 negligible.
+    big = 1e10
+    A = np.empty((n, n))
+    for k in range(n):
+        e = zero.copy()
+        e[k] = big
+        A[:, k] = (_moment(mech, theta2, v, vd, e, linear)[0] - _moment(mech, theta2, v, vd, -e, linear)[0]) / (2 * big)
+    vdd = np.linalg.solve(A, mech.EI * (difference_matrix(n, mech.L3) @ v) - M0)
+    return vdd, _moment(mech, theta2, v, vd, vdd, linear)[1]
+
+
+def joint_forces(mech: Mechanism, theta2: float, v, vd, vdd, linear: bool = False):
+    """(F23x, F23y, F43x, F43y) [N] for given deflections, rates and accelerations."""
+    return _moment(mech, theta2, np.asarray(v, float), np.asarray(vd, float), np.asarray(vdd, float), linear)[1]
+
+
+def first_order_rhs(mech: Mechanism, nonlinear: bool = True):
+    """f(t, y) for y = (v, dv), for scipy.integrate.solve_ivp."""
+    n = mech.n_masses
+
+    def f(t, y):
+        vdd, _ = accelerations(mech, mech.omega2 * t, y[:n], y[n:], linear=not nonlinear)
+        return np.concatenate([y[n:], vdd])
+
+    return f
