@@ -16,14 +16,24 @@ from scipy.integrate import solve_ivp
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from numpy_baseline import make_rhs  # noqa: E402
+from flexmech.dataset import midpoint  # noqa: E402
+from flexmech.integrators import (
+    N_SUMMARY,  # noqa: E402
+    rk4,  # noqa: E402
+)
+from flexmech.lumped import (
+    N_ACC,
+    N_RIGID,
+    N_WORK,
+    coupler_dynamics,
+    coupler_response,
+    model_constants,
+    rigid_table,
+)  # noqa: E402
+from flexmech.solver import resolve_steps, rk4_step_limit, run_case  # noqa: E402
 
 from flexmech import Mechanism, Settings  # noqa: E402
-from flexmech.dataset import midpoint  # noqa: E402
-from flexmech.integrators import rk4  # noqa: E402
-from flexmech.integrators import N_SUMMARY  # noqa: E402
-from flexmech.lumped import N_ACC, N_RIGID, N_WORK, coupler_dynamics, coupler_response, model_constants, rigid_table  # noqa: E402
-from flexmech.solver import resolve_steps, rk4_step_limit, run_case  # noqa: E402
+from numpy_baseline import make_rhs  # noqa: E402
 
 
 def best_of(fn, repeat=5):
@@ -58,11 +68,20 @@ def per_mass_cost():
         bank = np.empty((1, 2 * period, N_RIGID))
         rigid_table(0.0, math.pi / period, 0.5, bank[0])
         tab = np.zeros(1, np.int64)
-        t_rk4 = best_of(lambda: rk4(p, bank, tab, True, zero, zero, period, steps, 1, none, none, status, at, summary))
+        t_rk4 = best_of(
+            lambda: rk4(
+                p, bank, tab, True, zero, zero, period, steps, 1, none, none, status, at, summary
+            )
+        )
         v = 1e-3 * np.sin(np.linspace(0.3, 3.0, n))[:, None]
         table = np.empty((1, 1, N_RIGID))
         rigid_table(0.7, 0.0, 0.5, table[0])
-        vdd, work, acc, forces = np.empty((n, 1)), np.empty((N_WORK, n, 1)), np.empty((N_ACC, 1)), np.empty((1, 4))
+        vdd, work, acc, forces = (
+            np.empty((n, 1)),
+            np.empty((N_WORK, n, 1)),
+            np.empty((N_ACC, 1)),
+            np.empty((1, 4)),
+        )
         reps = 20000
 
         def many_rhs():
@@ -71,7 +90,12 @@ def per_mass_cost():
 
         t_rhs = best_of(many_rhs, 3) / reps
         rows.append(
-            (n, f"{t_rk4 / steps * 1e9:.0f}", f"{t_rk4 / steps / n * 1e9:.1f}", f"{t_rhs * 1e9:.0f}")
+            (
+                n,
+                f"{t_rk4 / steps * 1e9:.0f}",
+                f"{t_rk4 / steps / n * 1e9:.1f}",
+                f"{t_rhs * 1e9:.0f}",
+            )
         )
     return rows
 
@@ -101,7 +125,9 @@ def scipy_comparison(n=9, target=1e-6):
     t_eval = np.linspace(0, 2 * T, 721)
 
     def scipy_run(rtol):
-        return solve_ivp(rhs, (0, 2 * T), y0, method="DOP853", t_eval=t_eval, rtol=rtol, atol=rtol * 1e-3)
+        return solve_ivp(
+            rhs, (0, 2 * T), y0, method="DOP853", t_eval=t_eval, rtol=rtol, atol=rtol * 1e-3
+        )
 
     for rtol in (1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 1e-10):
         sol = scipy_run(rtol)
@@ -112,10 +138,11 @@ def scipy_comparison(n=9, target=1e-6):
     # The same case inside a sweep: 64 cases (slightly different mass ratios) in one
     # lockstep block, one thread, summary only, at the same steps per revolution.
     import numba
-
     from flexmech.sweep import Sweep, run_summary
 
-    batch = Sweep("b", axes={"mass_ratio": np.linspace(0.2, 0.3, 64), "n_masses": [n]}, steps_per_cycle=spc)
+    batch = Sweep(
+        "b", axes={"mass_ratio": np.linspace(0.2, 0.3, 64), "n_masses": [n]}, steps_per_cycle=spc
+    )
     threads = numba.get_num_threads()
     numba.set_num_threads(1)
     t_batch = best_of(lambda: run_summary(batch, 0, 64), 3) / 64
@@ -125,9 +152,30 @@ def scipy_comparison(n=9, target=1e-6):
         "(same run, same machine)",
         ["method", "setting", "error", "rhs calls", "time [ms]", "speed-up"],
         [
-            ("scipy DOP853 + numpy rhs", f"rtol={rtol:g}", f"{err_sp:.1e}", sol.nfev, f"{t_sp * 1e3:.1f}", "1x"),
-            ("flexmech RK4 (numba), one case", f"{spc} steps/rev", f"{err_fm:.1e}", 2 * spc * 4, f"{t_fm * 1e3:.2f}", f"{t_sp / t_fm:.0f}x"),
-            ("flexmech RK4, per case in a block of 64", f"{spc} steps/rev", f"{err_fm:.1e}", 2 * spc * 4, f"{t_batch * 1e3:.2f}", f"{t_sp / t_batch:.0f}x"),
+            (
+                "scipy DOP853 + numpy rhs",
+                f"rtol={rtol:g}",
+                f"{err_sp:.1e}",
+                sol.nfev,
+                f"{t_sp * 1e3:.1f}",
+                "1x",
+            ),
+            (
+                "flexmech RK4 (numba), one case",
+                f"{spc} steps/rev",
+                f"{err_fm:.1e}",
+                2 * spc * 4,
+                f"{t_fm * 1e3:.2f}",
+                f"{t_sp / t_fm:.0f}x",
+            ),
+            (
+                "flexmech RK4, per case in a block of 64",
+                f"{spc} steps/rev",
+                f"{err_fm:.1e}",
+                2 * spc * 4,
+                f"{t_batch * 1e3:.2f}",
+                f"{t_sp / t_batch:.0f}x",
+            ),
         ],
     )
 
@@ -138,7 +186,9 @@ def implicit_vs_explicit(target=1e-4):
         mech = Mechanism(n_masses=n)
         limit_steps = 360 * math.ceil(mech.cycle_time / rk4_step_limit(mech) / 360)
         ref = midpoint(run_case(mech, Settings(steps_per_cycle=2 * limit_steps)).V)
-        err_rk = midpoint_error(midpoint(run_case(mech, Settings(steps_per_cycle=limit_steps)).V), ref)
+        err_rk = midpoint_error(
+            midpoint(run_case(mech, Settings(steps_per_cycle=limit_steps)).V), ref
+        )
         t_rk = best_of(lambda: run_case(mech, Settings(steps_per_cycle=limit_steps)), 3)
         spc = 720
         ga = Settings(integrator="generalized-alpha", steps_per_cycle=spc)
@@ -147,8 +197,18 @@ def implicit_vs_explicit(target=1e-4):
             ga = Settings(integrator="generalized-alpha", steps_per_cycle=spc)
         err_ga = midpoint_error(midpoint(run_case(mech, ga).V), ref)
         t_ga = best_of(lambda: run_case(mech, ga), 3)
-        rows.append((n, f"RK4 at its limit, {limit_steps}/rev", f"{err_rk:.1e}", f"{t_rk * 1e3:.1f}", "1x"))
-        rows.append((n, f"generalized-alpha, {spc}/rev", f"{err_ga:.1e}", f"{t_ga * 1e3:.1f}", f"{t_rk / t_ga:.1f}x"))
+        rows.append(
+            (n, f"RK4 at its limit, {limit_steps}/rev", f"{err_rk:.1e}", f"{t_rk * 1e3:.1f}", "1x")
+        )
+        rows.append(
+            (
+                n,
+                f"generalized-alpha, {spc}/rev",
+                f"{err_ga:.1e}",
+                f"{t_ga * 1e3:.1f}",
+                f"{t_rk / t_ga:.1f}x",
+            )
+        )
     table(
         f"Implicit against explicit: time to a midpoint deflection within {target:g} relative, 2 revolutions",
         ["n", "method", "error", "time [ms]", "speed-up"],

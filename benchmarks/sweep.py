@@ -14,9 +14,9 @@ from pathlib import Path
 
 import numba
 import yaml
+from flexmech.solver import Settings, run_case
 
 from flexmech import sweep
-from flexmech.solver import Settings, run_case
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -50,8 +50,12 @@ def accuracy():
     worst = 0.0
     for i in range(sw.n_cases):
         c = ds.isel(case=i)
-        fine = sweep.Sweep("fine", axes={k: [float(c[k])] for k in ("omega2", "length_ratio", "mass_ratio")} | {"n_masses": [9]},
-                           steps_per_cycle=8 * int(c["steps_per_cycle"]))
+        fine = sweep.Sweep(
+            "fine",
+            axes={k: [float(c[k])] for k in ("omega2", "length_ratio", "mass_ratio")}
+            | {"n_masses": [9]},
+            steps_per_cycle=8 * int(c["steps_per_cycle"]),
+        )
         ref = float(sweep.run_summary(fine, 0, 1)["peak_midpoint_deflection"][0])
         worst = max(worst, abs(float(c["peak_midpoint_deflection"]) - ref) / ref)
     steps = ds["steps_per_cycle"].values
@@ -68,8 +72,22 @@ def throughput():
         block, sweep.BLOCK = sweep.BLOCK, 1
         t_one, _ = timed(lambda: sweep.run_summary(sw, 0, sw.n_cases))
         sweep.BLOCK = block
-        rows.append((threads, "one case per block (the one-case kernel, prange over cases)", f"{sw.n_cases / t_one:,.0f}", "1x"))
-        rows.append((threads, f"lockstep blocks of {sweep.BLOCK} cases, cases innermost", f"{sw.n_cases / t_lock:,.0f}", f"{t_one / t_lock:.1f}x"))
+        rows.append(
+            (
+                threads,
+                "one case per block (the one-case kernel, prange over cases)",
+                f"{sw.n_cases / t_one:,.0f}",
+                "1x",
+            )
+        )
+        rows.append(
+            (
+                threads,
+                f"lockstep blocks of {sweep.BLOCK} cases, cases innermost",
+                f"{sw.n_cases / t_lock:,.0f}",
+                f"{t_one / t_lock:.1f}x",
+            )
+        )
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     return sw.n_cases, rows
 
@@ -79,7 +97,12 @@ def one_case_python_loop(count=50):
     sw = design()
     values = sw.case_values(0, count)
     settings = Settings(cycles=2.0, samples_per_cycle=4)
-    t, _ = timed(lambda: [run_case(sw.mechanism_of({k: v[i] for k, v in values.items()}), settings) for i in range(count)])
+    t, _ = timed(
+        lambda: [
+            run_case(sw.mechanism_of({k: v[i] for k, v in values.items()}), settings)
+            for i in range(count)
+        ]
+    )
     return count / t
 
 
@@ -93,7 +116,13 @@ def memory():
     )
     rows = []
     for n in (20, 200):
-        out = subprocess.run([sys.executable, "-c", code, str(n)], cwd=REPO, capture_output=True, text=True, check=True)
+        out = subprocess.run(
+            [sys.executable, "-c", code, str(n)],
+            cwd=REPO,
+            capture_output=True,
+            text=True,
+            check=True,
+        )
         cases, kb = out.stdout.split()
         rows.append((cases, f"{int(kb) / 1024:.0f}"))
     return rows
@@ -106,29 +135,73 @@ def overheads():
     with tempfile.TemporaryDirectory() as tmp:
         t_dask, _ = timed(lambda: sweep.run(sw, Path(tmp) / "s.nc", workers=2, progress=False))
         config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
-        config["sweeps"] = {"bench": {"parameters": {k: (v.tolist() if k != "n_masses" else [9]) for k, v in sw.axes.items()},
-                                      "cases_per_job": 1000, "integration": {"cycles": 2.0}}}
+        config["sweeps"] = {
+            "bench": {
+                "parameters": {
+                    k: (v.tolist() if k != "n_masses" else [9]) for k, v in sw.axes.items()
+                },
+                "cases_per_job": 1000,
+                "integration": {"cycles": 2.0},
+            }
+        }
         (Path(tmp) / "c.yaml").write_text(yaml.safe_dump(config))
-        cmd = [str(Path(sys.executable).with_name("snakemake")), "results/sweeps/bench/summary.nc", "-s",
-               str(REPO / "Snakefile"), "--directory", tmp, "--configfile", str(Path(tmp) / "c.yaml"), "--cores", "2"]
+        cmd = [
+            str(Path(sys.executable).with_name("snakemake")),
+            "results/sweeps/bench/summary.nc",
+            "-s",
+            str(REPO / "Snakefile"),
+            "--directory",
+            tmp,
+            "--configfile",
+            str(Path(tmp) / "c.yaml"),
+            "--cores",
+            "2",
+        ]
         t_smk, proc = timed(lambda: subprocess.run(cmd, capture_output=True, text=True))
         if proc.returncode != 0:
             print(proc.stderr[-2000:])
     return sw.n_cases, [
-        ("one numba batch, this process (2 threads)", f"{t_batch:.2f}", f"{sw.n_cases / t_batch:,.0f}"),
-        ("dask LocalCluster, 2 processes, chunks of 1000", f"{t_dask:.2f}", f"{sw.n_cases / t_dask:,.0f}"),
-        ("Snakemake --cores 2, chunks of 1000 (incl. start-up, cache load)", f"{t_smk:.2f}", f"{sw.n_cases / t_smk:,.0f}"),
+        (
+            "one numba batch, this process (2 threads)",
+            f"{t_batch:.2f}",
+            f"{sw.n_cases / t_batch:,.0f}",
+        ),
+        (
+            "dask LocalCluster, 2 processes, chunks of 1000",
+            f"{t_dask:.2f}",
+            f"{sw.n_cases / t_dask:,.0f}",
+        ),
+        (
+            "Snakemake --cores 2, chunks of 1000 (incl. start-up, cache load)",
+            f"{t_smk:.2f}",
+            f"{sw.n_cases / t_smk:,.0f}",
+        ),
     ]
 
 
 if __name__ == "__main__":
     worst, lo, hi = accuracy()
-    print(f"\nDefault sweep step (RK4 at {sweep.STEP_FRACTION:.0%} of its limit, on the 2^(1/4) ladder): {lo}-{hi} steps per "
-          f"revolution; peak midpoint deflection within {worst:.1e} of a run at 8x the steps.")
+    print(
+        f"\nDefault sweep step (RK4 at {sweep.STEP_FRACTION:.0%} of its limit, on the 2^(1/4) ladder): {lo}-{hi} steps per "
+        f"revolution; peak midpoint deflection within {worst:.1e} of a run at 8x the steps."
+    )
     n_cases, rows = throughput()
-    table(f"Throughput, n = 9, 2 revolutions, summary only, {n_cases} cases (cases/s)",
-          ["cores", "kernel layout", "cases/s", "gain"], rows)
-    print(f"\nBaseline without batching: run_case from Python, one case at a time: {one_case_python_loop():,.0f} cases/s (1 core)")
-    table("Peak resident memory of a chunked sweep (fresh process, chunks of 2000 cases)", ["cases", "max RSS [MiB]"], memory())
+    table(
+        f"Throughput, n = 9, 2 revolutions, summary only, {n_cases} cases (cases/s)",
+        ["cores", "kernel layout", "cases/s", "gain"],
+        rows,
+    )
+    print(
+        f"\nBaseline without batching: run_case from Python, one case at a time: {one_case_python_loop():,.0f} cases/s (1 core)"
+    )
+    table(
+        "Peak resident memory of a chunked sweep (fresh process, chunks of 2000 cases)",
+        ["cases", "max RSS [MiB]"],
+        memory(),
+    )
     n_cases, rows = overheads()
-    table(f"Cost of the orchestration: the same {n_cases}-case sweep three ways", ["how", "wall [s]", "cases/s"], rows)
+    table(
+        f"Cost of the orchestration: the same {n_cases}-case sweep three ways",
+        ["how", "wall [s]", "cases/s"],
+        rows,
+    )

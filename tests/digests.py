@@ -15,7 +15,11 @@ import numpy as np
 import xarray as xr
 
 PROVENANCE = {
-    "flexmech_git_commit", "flexmech_version", "numpy_version", "numba_version", "xarray_version",
+    "flexmech_git_commit",
+    "flexmech_version",
+    "numpy_version",
+    "numba_version",
+    "xarray_version",
     "flexmech_config",
 }
 
@@ -35,9 +39,15 @@ def dataset_digest(path) -> str:
         for name in sorted(ds.variables):
             var = ds.variables[name]
             values = np.ascontiguousarray(var.values)
-            h.update(json.dumps([name, list(var.dims), values.dtype.str, list(values.shape)]).encode())
+            h.update(
+                json.dumps([name, list(var.dims), values.dtype.str, list(values.shape)]).encode()
+            )
             h.update(values.tobytes())
-            h.update(json.dumps({k: _plain(v) for k, v in sorted(var.attrs.items())}, default=str).encode())
+            h.update(
+                json.dumps(
+                    {k: _plain(v) for k, v in sorted(var.attrs.items())}, default=str
+                ).encode()
+            )
         attrs = {k: _plain(v) for k, v in sorted(ds.attrs.items()) if k not in PROVENANCE}
         h.update(json.dumps(attrs, default=str).encode())
     return h.hexdigest()[:16]

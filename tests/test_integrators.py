@@ -10,7 +10,12 @@ from flexmech.solve.settings import resolve_steps, rk4_step_limit
 
 def final_state(integrator, steps, n=5, **kw):
     ds = flexmech.simulate(
-        n_masses=n, cycles=0.5, integrator=integrator, steps_per_cycle=steps, samples_per_cycle=4, **kw
+        n_masses=n,
+        cycles=0.5,
+        integrator=integrator,
+        steps_per_cycle=steps,
+        samples_per_cycle=4,
+        **kw,
     )
     return ds["deflection"].values[-1]
 
@@ -48,7 +53,9 @@ def test_rk4_step_above_its_stability_limit_is_refused_with_the_limit():
     limit = rk4_step_limit(mech)
     # 2 sqrt(2) / omega_max with omega_max = 10922 rad/s for n = 9 (modes.highest_frequency).
     assert limit == pytest.approx(2 * np.sqrt(2) / 10922.0, rel=1e-4)
-    with pytest.raises(ParameterError, match=r"above its stability limit 0\.000259 s.*at least 720 steps"):
+    with pytest.raises(
+        ParameterError, match=r"above its stability limit 0\.000259 s.*at least 720 steps"
+    ):
         resolve_steps(mech, Settings(steps_per_cycle=360))
     assert resolve_steps(mech, Settings(steps_per_cycle=720)) == 720
 
@@ -60,7 +67,9 @@ def test_rk4_limit_grows_like_n_squared():
 
 
 def test_implicit_scheme_takes_steps_rk4_cannot():
-    ds = flexmech.simulate(n_masses=31, cycles=0.5, integrator="generalized-alpha", steps_per_cycle=1440)
+    ds = flexmech.simulate(
+        n_masses=31, cycles=0.5, integrator="generalized-alpha", steps_per_cycle=1440
+    )
     assert np.all(np.isfinite(ds["deflection"].values))
     with pytest.raises(ParameterError, match="stability limit"):
         flexmech.simulate(n_masses=31, cycles=0.5, steps_per_cycle=1440)

@@ -55,7 +55,9 @@ def test_loop_closure_and_its_derivatives(theta2, lam):
     assert L2 * s2 + L3 * s3 == pytest.approx(0, abs=tol)  # 2.13
     assert -L2 * w * s2 - L3 * om3 * s3 - ds4 == pytest.approx(0, abs=tol)  # 2.15
     assert L2 * w * c2 + L3 * om3 * c3 == pytest.approx(0, abs=tol)  # 2.16 as corrected
-    assert -L2 * w * w * c2 - L3 * al3 * s3 - L3 * om3**2 * c3 - dds4 == pytest.approx(0, abs=tol)  # 2.21
+    assert -L2 * w * w * c2 - L3 * al3 * s3 - L3 * om3**2 * c3 - dds4 == pytest.approx(
+        0, abs=tol
+    )  # 2.21
     assert -L2 * w * w * s2 + L3 * al3 * c3 - L3 * om3**2 * s3 == pytest.approx(0, abs=tol)  # 2.22
 
 
@@ -72,7 +74,9 @@ def test_centre_acceleration_matches_second_difference_of_position():
     def pos(t):
         th2 = w * t
         th3 = math.asin(-L2 / L3 * math.sin(th2))
-        return np.array([L2 * math.cos(th2) + g3 * math.cos(th3), L2 * math.sin(th2) + g3 * math.sin(th3)])
+        return np.array(
+            [L2 * math.cos(th2) + g3 * math.cos(th3), L2 * math.sin(th2) + g3 * math.sin(th3)]
+        )
 
     t = theta2 / w
     fd = (pos(t + h) - 2 * pos(t) + pos(t - h)) / h**2

@@ -6,15 +6,17 @@ import numpy as np
 import pytest
 
 import flexmech
-from flexmech.io.case import JOINT_FORCES
 from flexmech.core.slider_crank.kinematics import rigid_joint_forces
+from flexmech.io.case import JOINT_FORCES
 from flexmech.model.lumped import lumped_frequencies
 
 
 def test_stiff_limit_gives_no_deflection_and_the_rigid_joint_forces():
     flexible = flexmech.simulate(cycles=1)
     with pytest.warns(flexmech.FlexmechWarning, match="does not resolve the first mode"):
-        stiff = flexmech.simulate(E=6.9e10 * 1e6, cycles=1, integrator="generalized-alpha", rho_inf=0.5)
+        stiff = flexmech.simulate(
+            E=6.9e10 * 1e6, cycles=1, integrator="generalized-alpha", rho_inf=0.5
+        )
     ratio = float(np.abs(stiff["deflection"]).max() / np.abs(flexible["deflection"]).max())
     # Quasi-static deflection is proportional to 1/E, so the ratio is 1e-6 divided by the
     # flexible case's dynamic amplification, which lies between 1 and 2 (2 is the dynamic
@@ -24,7 +26,9 @@ def test_stiff_limit_gives_no_deflection_and_the_rigid_joint_forces():
     n = mech.n_masses
     IG = mech.M3 * mech.L3**2 * (1 - 1 / n**2) / 12  # the lumped bar's centroidal inertia
     theta = np.radians(stiff["crank_angle"].values)
-    rigid = np.array([rigid_joint_forces(t, mech.L2, mech.L3, mech.omega2, mech.M3, mech.M4, IG) for t in theta])
+    rigid = np.array(
+        [rigid_joint_forces(t, mech.L2, mech.L3, mech.omega2, mech.M3, mech.M4, IG) for t in theta]
+    )
     got = np.stack([stiff[k].values for k in JOINT_FORCES], axis=1)
     scale = np.abs(rigid).max()
     # Deviation of order (v/L3) ~ 1e-8 plus the decaying start-up transient of the stiff modes.
@@ -48,7 +52,13 @@ def quasi_static_midpoint(mech, theta2):
     aAy = L2 * w**2 * (np.cos(theta2) * np.sin(th3) - np.sin(theta2) * np.cos(th3))
     q0, q1 = -mech.rho * mech.A * aAy, -mech.rho * mech.A * al3
     coeff = {1: -(q0 * L / 2 + q1 * L**2 / 6), 2: q0 / 2, 3: q1 / 6}
-    return sum(c * ((L / 2) ** (k + 2) - L ** (k + 2) / 2) / ((k + 1) * (k + 2)) for k, c in coeff.items()) / mech.EI
+    return (
+        sum(
+            c * ((L / 2) ** (k + 2) - L ** (k + 2) / 2) / ((k + 1) * (k + 2))
+            for k, c in coeff.items()
+        )
+        / mech.EI
+    )
 
 
 def test_quasi_static_limit_matches_the_continuous_beam():
@@ -70,7 +80,10 @@ def test_quasi_static_limit_matches_the_continuous_beam():
 
 
 def test_peak_deflection_grows_like_omega2_squared_far_below_omega1():
-    peaks = {w: float(np.abs(flexmech.simulate(omega2=w, cycles=1)["midpoint_deflection"]).max()) for w in (2.0, 4.0)}
+    peaks = {
+        w: float(np.abs(flexmech.simulate(omega2=w, cycles=1)["midpoint_deflection"]).max())
+        for w in (2.0, 4.0)
+    }
     omega1 = flexmech.Mechanism().omega1
     # Loads scale as omega2^2; the start-up vibration adds a relative c omega2/omega1 (c = 1.9,
     # see above), so the ratio is 4 within 2 c (4 - 2)/omega1 = 2.4 %.

@@ -8,13 +8,17 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from flexmech import Mechanism
-from flexmech.verification import reference
-from flexmech.core.slider_crank.kinematics import rigid_joint_forces
 from flexmech.core.beam import apply_T
 from flexmech.core.slider_crank.coupler import A_INV2L, N_ACC, bending_moments
-from flexmech.model.lumped import stations
+from flexmech.core.slider_crank.kinematics import rigid_joint_forces
+from flexmech.model.lumped import (
+    highest_frequency,
+    lumped_frequencies,
+    pinned_beam_frequencies,
+    stations,
+)
 from flexmech.solve.drivers import case_constants, response
-from flexmech.model.lumped import highest_frequency, lumped_frequencies, pinned_beam_frequencies
+from flexmech.verification import reference
 
 
 def kernel(mech, theta2, v, vd, nonlinear=True):
@@ -110,7 +114,9 @@ def test_natural_frequencies_converge_to_the_pinned_beam_at_order_2(mode):
     err = []
     for n in ns:
         mech = Mechanism(n_masses=n)
-        err.append(abs(lumped_frequencies(mech)[mode - 1] / pinned_beam_frequencies(mech, mode)[-1] - 1))
+        err.append(
+            abs(lumped_frequencies(mech)[mode - 1] / pinned_beam_frequencies(mech, mode)[-1] - 1)
+        )
     orders = np.log2(np.array(err[:-1]) / np.array(err[1:]))
     assert np.all(np.diff(err) < 0)
     # Observed order on the finest pair: second-order difference operator (2.82).

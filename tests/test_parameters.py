@@ -10,7 +10,13 @@ from flexmech import Mechanism, ParameterError
 def test_defaults_are_the_thesis_example(thesis):
     # Çömen (2011), Section 3.3.1.
     assert (thesis.L3, thesis.length_ratio, thesis.mass_ratio) == (0.3048, 0.5, 0.25)
-    assert (thesis.E, thesis.rho, thesis.b, thesis.h, thesis.omega2) == (6.9e10, 2770.0, 0.0254, 0.00206, 50.0)
+    assert (thesis.E, thesis.rho, thesis.b, thesis.h, thesis.omega2) == (
+        6.9e10,
+        2770.0,
+        0.0254,
+        0.00206,
+        50.0,
+    )
 
 
 def test_derived_quantities_by_hand(thesis):
@@ -22,7 +28,8 @@ def test_derived_quantities_by_hand(thesis):
     assert thesis.M3 == pytest.approx(0.04417694, rel=1e-6)
     assert thesis.M4 == pytest.approx(0.25 * 0.04417694, rel=1e-6)
     assert thesis.L2 == pytest.approx(0.1524)
-    # omega1 = pi^2 sqrt(EI/(rho A L3^4)) = 9.8696 * sqrt(1.276742/(0.144937 * 0.0086309)) = 315.31 rad/s.
+    # omega1 = pi^2 sqrt(EI/(rho A L3^4))
+    #        = 9.8696 * sqrt(1.276742/(0.144937 * 0.0086309)) = 315.31 rad/s.
     assert thesis.omega1 == pytest.approx(315.305, rel=1e-5)
     assert thesis.cycle_time == pytest.approx(2 * math.pi / 50)
 

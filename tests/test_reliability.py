@@ -14,11 +14,10 @@ import xarray as xr
 import yaml
 
 import flexmech
-from flexmech import FlexmechWarning, ParameterError
-from flexmech.studies import grid as study
+from flexmech import DatasetError, FlexmechWarning, ParameterError
 from flexmech.cli import main
-from flexmech import DatasetError
 from flexmech.io.storage import read_dataset
+from flexmech.studies import grid as study
 
 from .test_workflow import REPO, SNAKEMAKE, reduced_config
 
@@ -32,19 +31,59 @@ BAD = {
     "zero length": (dict(L3=0.0), ["--L3", "0"], ("mechanism", {"L3": 0.0}), "L3"),
     "negative section": (dict(b=-0.01), ["--b", "-0.01"], ("mechanism", {"b": -0.01}), "b"),
     "negative modulus": (dict(E=-1.0), ["--E", "-1"], ("mechanism", {"E": -1.0}), "E"),
-    "L2/L3 >= 1": (dict(length_ratio=1.0), ["--length-ratio", "1"], ("grid", {"length_ratio": [1.0]}), "length_ratio"),
-    "L2/L3 <= 0": (dict(length_ratio=0.0), ["--length-ratio", "0"], ("grid", {"length_ratio": [0.0]}), "length_ratio"),
+    "L2/L3 >= 1": (
+        dict(length_ratio=1.0),
+        ["--length-ratio", "1"],
+        ("grid", {"length_ratio": [1.0]}),
+        "length_ratio",
+    ),
+    "L2/L3 <= 0": (
+        dict(length_ratio=0.0),
+        ["--length-ratio", "0"],
+        ("grid", {"length_ratio": [0.0]}),
+        "length_ratio",
+    ),
     "n < 1": (dict(n_masses=0), ["--n-masses", "0"], ("grid", {"n_masses": [0]}), "n_masses"),
-    "fractional n": (dict(n_masses=2.5), ["--n-masses", "2.5"], ("grid", {"n_masses": [2.5]}), "n_masses"),
-    "cycles <= 0": (dict(cycles=0.0), ["--cycles", "0"], ("integration", {"cycles": 0.0}), "cycles"),
-    "RK4 step too large": (dict(steps_per_cycle=360), ["--steps-per-cycle", "360"], ("integration", {"steps_per_cycle": 90}), "stability limit"),
+    "fractional n": (
+        dict(n_masses=2.5),
+        ["--n-masses", "2.5"],
+        ("grid", {"n_masses": [2.5]}),
+        "n_masses",
+    ),
+    "cycles <= 0": (
+        dict(cycles=0.0),
+        ["--cycles", "0"],
+        ("integration", {"cycles": 0.0}),
+        "cycles",
+    ),
+    "RK4 step too large": (
+        dict(steps_per_cycle=360),
+        ["--steps-per-cycle", "360"],
+        ("integration", {"steps_per_cycle": 90}),
+        "stability limit",
+    ),
     "implicit step too large": (
         dict(integrator="generalized-alpha", steps_per_cycle=20, samples_per_cycle=4),
-        ["--integrator", "generalized-alpha", "--steps-per-cycle", "20", "--samples-per-cycle", "4"],
-        ("integration", {"integrator": "generalized-alpha", "steps_per_cycle": 20, "samples_per_cycle": 4}),
+        [
+            "--integrator",
+            "generalized-alpha",
+            "--steps-per-cycle",
+            "20",
+            "--samples-per-cycle",
+            "4",
+        ],
+        (
+            "integration",
+            {"integrator": "generalized-alpha", "steps_per_cycle": 20, "samples_per_cycle": 4},
+        ),
         "steps per revolution",
     ),
-    "unknown integrator": (dict(integrator="euler"), ["--integrator", "euler"], ("integration", {"integrator": "euler"}), "euler"),
+    "unknown integrator": (
+        dict(integrator="euler"),
+        ["--integrator", "euler"],
+        ("integration", {"integrator": "euler"}),
+        "euler",
+    ),
     "unknown key": (dict(width=0.02), ["--width", "0.02"], ("mechanism", {"width": 0.02}), "width"),
 }
 
@@ -79,7 +118,14 @@ def test_config_rejects_bad_input_naming_the_key(case, tmp_path):
     config[section].update(changes)
     (tmp_path / "c.yaml").write_text(yaml.safe_dump(config))
     proc = subprocess.run(
-        [str(Path(PYTHON).with_name("flexmech")), "grid", "--config", str(tmp_path / "c.yaml"), "-o", str(tmp_path / "g.nc")],
+        [
+            str(Path(PYTHON).with_name("flexmech")),
+            "grid",
+            "--config",
+            str(tmp_path / "c.yaml"),
+            "-o",
+            str(tmp_path / "g.nc"),
+        ],
         capture_output=True,
         text=True,
     )
@@ -111,7 +157,10 @@ def test_unwritable_output_and_foreign_inputs(tmp_path, capsys):
     "kwargs, message",
     [
         (dict(h=0.04), "coupler too thick for Euler-Bernoulli theory: h/L3 = 0.131 > 0.1"),
-        (dict(omega2=200.0), "crank speed near or above the first natural frequency: omega2/omega1 = 0.634 > 0.5"),
+        (
+            dict(omega2=200.0),
+            "crank speed near or above the first natural frequency: omega2/omega1 = 0.634 > 0.5",
+        ),
         (dict(E=1e10), "peak deflection breaks the small-deflection assumption"),
     ],
 )
@@ -124,7 +173,9 @@ def test_doubtful_input_warns_and_is_recorded(kwargs, message):
 
 def failing_grid(tmp_path):
     config = reduced_config()
-    config["grid"] = dict(omega2=[50.0, 900.0], mass_ratio=[0.25], length_ratio=[0.4, 0.5], n_masses=[5])
+    config["grid"] = dict(
+        omega2=[50.0, 900.0], mass_ratio=[0.25], length_ratio=[0.4, 0.5], n_masses=[5]
+    )
     config.update(cases_per_job=3, figures=["fig3_05"])
     path = tmp_path / "c.yaml"
     path.write_text(yaml.safe_dump(config))
@@ -135,7 +186,14 @@ def test_a_failed_case_is_marked_and_the_rest_goes_on(tmp_path):
     # omega2 = 900 rad/s is 2.9 omega1: the deflection grows past L3 within half a turn.
     _, path = failing_grid(tmp_path)
     proc = subprocess.run(
-        [str(Path(PYTHON).with_name("flexmech")), "grid", "--config", str(path), "-o", str(tmp_path / "g.nc")],
+        [
+            str(Path(PYTHON).with_name("flexmech")),
+            "grid",
+            "--config",
+            str(path),
+            "-o",
+            str(tmp_path / "g.nc"),
+        ],
         capture_output=True,
         text=True,
     )
@@ -167,12 +225,25 @@ def test_a_failed_case_is_named_not_drawn(tmp_path):
 def test_the_workflow_fails_after_listing_failed_cases(tmp_path):
     _, path = failing_grid(tmp_path)
     proc = subprocess.run(
-        [SNAKEMAKE, "-s", str(REPO / "Snakefile"), "--directory", str(tmp_path), "--configfile", str(path), "--cores", "2"],
+        [
+            SNAKEMAKE,
+            "-s",
+            str(REPO / "Snakefile"),
+            "--directory",
+            str(tmp_path),
+            "--configfile",
+            str(path),
+            "--cores",
+            "2",
+        ],
         capture_output=True,
         text=True,
     )
     assert proc.returncode != 0
-    assert "flexmech: 2 case(s) failed, listed in results/datasets/chapter3_failed_cases.csv" in proc.stderr
+    assert (
+        "flexmech: 2 case(s) failed, listed in results/datasets/chapter3_failed_cases.csv"
+        in proc.stderr
+    )
     assert (tmp_path / "results" / "datasets" / "chapter3.nc").exists()
     assert (tmp_path / "results" / "figures" / "fig3_05.png").exists()
 
@@ -181,7 +252,8 @@ WRITER = """
 import sys, numpy as np, xarray as xr
 from flexmech.io.storage import write_dataset
 rng = np.random.default_rng(0)
-ds = xr.Dataset({"a": (("x", "y"), rng.normal(size=(4000, 4000)))}, attrs={"flexmech_version": "test"})
+data = {"a": (("x", "y"), rng.normal(size=(4000, 4000)))}
+ds = xr.Dataset(data, attrs={"flexmech_version": "test"})
 write_dataset(ds, sys.argv[1])
 """
 
@@ -211,11 +283,25 @@ def test_killed_workflow_reruns_to_the_clean_result_from_a_cold_numba_cache(tmp_
     path = tmp_path / "c.yaml"
     path.write_text(yaml.safe_dump(config))
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba"), "NUMBA_DEBUG_CACHE": "1"}
-    cmd = [SNAKEMAKE, "-s", str(REPO / "Snakefile"), "--directory", str(tmp_path), "--configfile", str(path), "--cores", "2"]
-    proc = subprocess.Popen(cmd, env=env, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    cmd = [
+        SNAKEMAKE,
+        "-s",
+        str(REPO / "Snakefile"),
+        "--directory",
+        str(tmp_path),
+        "--configfile",
+        str(path),
+        "--cores",
+        "2",
+    ]
+    proc = subprocess.Popen(
+        cmd, env=env, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
     cases = tmp_path / "results" / "cases"
     deadline = time.time() + 120
-    while not (cases.is_dir() and len(list(cases.glob("chunk_*.nc"))) >= 2) and time.time() < deadline:
+    while (
+        not (cases.is_dir() and len(list(cases.glob("chunk_*.nc"))) >= 2) and time.time() < deadline
+    ):
         time.sleep(0.01)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
@@ -234,13 +320,21 @@ def test_killed_workflow_reruns_to_the_clean_result_from_a_cold_numba_cache(tmp_
 
 def test_two_processes_compile_from_a_cold_cache_at_once(tmp_path):
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba"), "NUMBA_DEBUG_CACHE": "1"}
-    code = "import flexmech, sys; print(float(abs(flexmech.simulate(cycles=0.5)['midpoint_deflection']).max()))"
-    procs = [subprocess.Popen([PYTHON, "-c", code], env=env, stdout=subprocess.PIPE, text=True) for _ in range(2)]
+    code = (
+        "import flexmech, sys; "
+        "print(float(abs(flexmech.simulate(cycles=0.5)['midpoint_deflection']).max()))"
+    )
+    procs = [
+        subprocess.Popen([PYTHON, "-c", code], env=env, stdout=subprocess.PIPE, text=True)
+        for _ in range(2)
+    ]
     outs = [p.communicate(timeout=300)[0] for p in procs]
     assert all(p.returncode == 0 for p in procs)
     peaks = [line for out in outs for line in out.splitlines() if not line.startswith("[cache]")]
     assert len(set(peaks)) == 1
-    third = subprocess.run([PYTHON, "-c", code], env=env, capture_output=True, text=True, check=True)
+    third = subprocess.run(
+        [PYTHON, "-c", code], env=env, capture_output=True, text=True, check=True
+    )
     assert "data saved" not in third.stdout and "data loaded" in third.stdout
 
 
@@ -254,7 +348,9 @@ def test_a_dask_local_cluster_of_two_processes_from_a_cold_cache(tmp_path, monke
     from dask.distributed import Client, LocalCluster
 
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "numba"))
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
         with Client(cluster) as client:
             workers = list(client.scheduler_info()["workers"])
             futures = [client.submit(_peak_in_worker, pure=False, workers=[w]) for w in workers]
@@ -263,5 +359,7 @@ def test_a_dask_local_cluster_of_two_processes_from_a_cold_cache(tmp_path, monke
     # Both compiled at once into one cache; a later process loads it and compiles nothing.
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba"), "NUMBA_DEBUG_CACHE": "1"}
     code = "import flexmech; flexmech.simulate(cycles=0.5)"
-    later = subprocess.run([PYTHON, "-c", code], env=env, capture_output=True, text=True, check=True)
+    later = subprocess.run(
+        [PYTHON, "-c", code], env=env, capture_output=True, text=True, check=True
+    )
     assert "data saved" not in later.stdout and "data loaded" in later.stdout

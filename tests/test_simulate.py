@@ -10,9 +10,8 @@ import pytest
 import xarray as xr
 
 import flexmech
-from flexmech import ParameterError, Settings
+from flexmech import DatasetError, ParameterError, Settings
 from flexmech.cli import main
-from flexmech import DatasetError
 from flexmech.io.storage import read_dataset
 
 FLEXMECH = str(Path(sys.executable).with_name("flexmech"))
@@ -27,12 +26,18 @@ def test_dataset_follows_the_contract():
     assert np.allclose(ds["x"], (2 * np.arange(1, 7) - 1) * 0.3048 / 12)
     for name, var in ds.variables.items():
         # CF: a flag variable has flag_values and flag_meanings instead of units
-        expected = {"long_name", "flag_values", "flag_meanings"} if name == "status" else {"units", "long_name"}
+        expected = (
+            {"long_name", "flag_values", "flag_meanings"}
+            if name == "status"
+            else {"units", "long_name"}
+        )
         assert expected <= set(var.attrs), name
     assert int(ds["status"]) == 0 and np.isnan(float(ds["failure_crank_angle"]))
     assert ds["deflection"].attrs["units"] == "m" and ds["bending_stress"].attrs["units"] == "Pa"
     # even n: the midpoint is the mean of the two middle masses
-    assert np.allclose(ds["midpoint_deflection"], ds["deflection"].sel(station=[3, 4]).mean("station"))
+    assert np.allclose(
+        ds["midpoint_deflection"], ds["deflection"].sel(station=[3, 4]).mean("station")
+    )
     # sigma = M (h/2)/I, I = b h^3/12
     I = 0.0254 * 0.00206**3 / 12
     assert np.allclose(ds["bending_stress"], ds["bending_moment"] * 0.00103 / I)
@@ -42,7 +47,11 @@ def test_dataset_follows_the_contract():
 
 def test_defaults_are_the_thesis_example():
     ds = flexmech.simulate(cycles=0.25)
-    assert float(ds["omega2"]) == 50.0 and float(ds["mass_ratio"]) == 0.25 and float(ds["length_ratio"]) == 0.5
+    assert (
+        float(ds["omega2"]) == 50.0
+        and float(ds["mass_ratio"]) == 0.25
+        and float(ds["length_ratio"]) == 0.5
+    )
     assert float(ds["section_height"]) == 0.00206 and float(ds["coupler_length"]) == 0.3048
 
 
@@ -57,7 +66,10 @@ BAD_SETTINGS = [
     (dict(cycles=0.0), "cycles = 0.0 is not allowed"),
     (dict(cycles=-1.0), "must be > 0"),
     (dict(cycles=math.nan), "finite number"),
-    (dict(integrator="euler"), "integrator = 'euler' is not allowed: choose one of rk4, generalized-alpha"),
+    (
+        dict(integrator="euler"),
+        "integrator = 'euler' is not allowed: choose one of rk4, generalized-alpha",
+    ),
     (dict(model="quadratic"), "model = 'quadratic' is not allowed"),
     (dict(steps_per_cycle=0), "steps_per_cycle = 0 is not allowed"),
     (dict(steps_per_cycle=100.5), "whole number"),
@@ -82,8 +94,24 @@ def test_unknown_keyword_is_rejected():
 
 def test_cli_writes_the_dataset(tmp_path):
     out = tmp_path / "case.nc"
-    cmd = [FLEXMECH, "simulate", "--omega2", "50", "--mass-ratio", "0.25", "--length-ratio", "0.5",
-           "--n-masses", "9", "--cycles", "2", "--integrator", "rk4", "--output", str(out)]
+    cmd = [
+        FLEXMECH,
+        "simulate",
+        "--omega2",
+        "50",
+        "--mass-ratio",
+        "0.25",
+        "--length-ratio",
+        "0.5",
+        "--n-masses",
+        "9",
+        "--cycles",
+        "2",
+        "--integrator",
+        "rk4",
+        "--output",
+        str(out),
+    ]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     ds = read_dataset(out)
@@ -113,7 +141,12 @@ def test_cli_errors_are_one_line_with_status_2(tmp_path, capsys, args, message):
 
 def test_cli_help_gives_units_and_defaults():
     proc = subprocess.run([FLEXMECH, "simulate", "--help"], capture_output=True, text=True)
-    for text in ("[rad/s] (default 50)", "[m] (default 0.3048)", "[Pa] (default 6.9e+10)", "--integrator"):
+    for text in (
+        "[rad/s] (default 50)",
+        "[m] (default 0.3048)",
+        "[Pa] (default 6.9e+10)",
+        "--integrator",
+    ):
         assert text in proc.stdout
     assert "simulate" in subprocess.run([FLEXMECH, "--help"], capture_output=True, text=True).stdout
 

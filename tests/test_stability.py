@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from flexmech import Mechanism
+from flexmech.cli import main
+from flexmech.io.storage import read_dataset
+from flexmech.model.lumped import lumped_frequencies
 from flexmech.solve import floquet as st
 from flexmech.studies import stability
-from flexmech.cli import main
-from flexmech.model.lumped import lumped_frequencies
-from flexmech.io.storage import read_dataset
 
 TOL = st.STABILITY_TOL
 
@@ -84,7 +84,24 @@ def test_the_thesis_example_is_stable_and_resonance_near_omega1_is_not():
 
 def test_command_line_stability(tmp_path, capsys):
     out = tmp_path / "f.nc"
-    assert main(["stability", "--omega2", "50", "--mass-ratio", "0.25", "--length-ratio", "0.5", "--n-masses", "9", "--output", str(out)]) == 0
+    assert (
+        main(
+            [
+                "stability",
+                "--omega2",
+                "50",
+                "--mass-ratio",
+                "0.25",
+                "--length-ratio",
+                "0.5",
+                "--n-masses",
+                "9",
+                "--output",
+                str(out),
+            ]
+        )
+        == 0
+    )
     assert "(stable)" in capsys.readouterr().out
     ds = read_dataset(out)
     assert ds.sizes["multiplier"] == 18
@@ -104,9 +121,13 @@ def test_a_sweep_can_store_the_largest_modulus():
 
 
 def test_axial_load_chart_sets_the_mass_ratio_for_the_load():
-    ds = stability.chart("a", {"speed_ratio": [0.2], "length_ratio": [0.5], "axial_load": [0.3], "n_masses": 3}, {})
+    ds = stability.chart(
+        "a", {"speed_ratio": [0.2], "length_ratio": [0.5], "axial_load": [0.3], "n_masses": 3}, {}
+    )
     mech = Mechanism(n_masses=3)
     omega2 = 0.2 * mech.omega1
     m4 = 0.3 * math.pi**2 * mech.EI / mech.L3**2 / (mech.L2 * omega2**2)
-    assert stability.axial_load_parameter(mech.replace(omega2=omega2, mass_ratio=m4 / mech.M3)) == pytest.approx(0.3)
+    assert stability.axial_load_parameter(
+        mech.replace(omega2=omega2, mass_ratio=m4 / mech.M3)
+    ) == pytest.approx(0.3)
     assert ds["largest_floquet_modulus"].shape == (1, 1, 1)

@@ -6,12 +6,10 @@ import numpy as np
 import pytest
 
 from flexmech import Mechanism, ParameterError
+from flexmech.model.lumped import lumped_frequencies
 from flexmech.solve import floquet as stability
 from flexmech.solve import shooting
-from flexmech.studies import steady
-from flexmech.solve.drivers import midpoint
-from flexmech.model.lumped import lumped_frequencies
-from flexmech.solve.drivers import run_case
+from flexmech.solve.drivers import midpoint, run_case
 from flexmech.solve.settings import Settings
 
 

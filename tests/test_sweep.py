@@ -9,10 +9,10 @@ import pytest
 
 import flexmech
 from flexmech import ParameterError
+from flexmech.cli import main, parse_range
 from flexmech.io.storage import read_dataset, write_dataset
 from flexmech.solve import batch
 from flexmech.studies import distributed, sweep
-from flexmech.cli import main, parse_range
 
 FLEXMECH = str(Path(sys.executable).with_name("flexmech"))
 
@@ -32,7 +32,12 @@ def test_axes_lists_linspaces_logspaces_as_rounded_decimals():
 def small():
     return sweep.Sweep(
         "small",
-        axes={"omega2": [30.0, 50.0, 70.0], "length_ratio": [0.3, 0.5], "mass_ratio": [0.1, 0.5], "n_masses": [5, 8]},
+        axes={
+            "omega2": [30.0, 50.0, 70.0],
+            "length_ratio": [0.3, 0.5],
+            "mass_ratio": [0.1, 0.5],
+            "n_masses": [5, 8],
+        },
         cases_per_job=7,
     )
 
@@ -49,13 +54,19 @@ def test_summary_equals_the_single_case_run_step_by_step(summary):
         c = ds.isel(case=i)
         steps = int(c["steps_per_cycle"])
         one = flexmech.simulate(
-            omega2=float(c["omega2"]), length_ratio=float(c["length_ratio"]), mass_ratio=float(c["mass_ratio"]),
-            n_masses=int(c["n_masses"]), steps_per_cycle=steps, samples_per_cycle=steps,
+            omega2=float(c["omega2"]),
+            length_ratio=float(c["length_ratio"]),
+            mass_ratio=float(c["mass_ratio"]),
+            n_masses=int(c["n_masses"]),
+            steps_per_cycle=steps,
+            samples_per_cycle=steps,
         )
         # Same arithmetic for each case whether it steps alone or in a block: equal to rounding.
         mid = one["midpoint_deflection"].values
         assert float(c["peak_midpoint_deflection"]) == pytest.approx(np.abs(mid).max(), rel=1e-12)
-        assert float(c["rms_midpoint_deflection"]) == pytest.approx(np.sqrt(np.mean(mid[-steps - 1 : -1] ** 2)), rel=1e-9)
+        assert float(c["rms_midpoint_deflection"]) == pytest.approx(
+            np.sqrt(np.mean(mid[-steps - 1 : -1] ** 2)), rel=1e-9
+        )
         stress = np.abs(one["bending_stress"])
         assert float(c["peak_bending_stress"]) == pytest.approx(float(stress.max()), rel=1e-12)
         where = int(np.argmax(stress.max("crank_angle").values))
@@ -86,7 +97,9 @@ def test_a_failed_case_is_marked_and_the_rest_goes_on(tmp_path):
     sw = sweep.Sweep("f", axes={"omega2": [50.0, 900.0], "n_masses": [5]})
     ds = sweep.run_summary(sw, 0, 2)
     assert list(ds["status"].values) == [0, 3]
-    assert np.isnan(float(ds["peak_midpoint_deflection"][1])) and np.isfinite(float(ds["peak_midpoint_deflection"][0]))
+    assert np.isnan(float(ds["peak_midpoint_deflection"][1])) and np.isfinite(
+        float(ds["peak_midpoint_deflection"][0])
+    )
     assert 0 < float(ds["failure_crank_angle"][1]) < 360
     assert sweep.write_failures(ds, tmp_path / "f.csv") == 1
 
@@ -109,23 +122,44 @@ def test_collect_merges_parts_lazily(tmp_path):
     sweep.write_collected(paths, tmp_path / "all.nc")
     ds = read_dataset(tmp_path / "all.nc")
     g = sweep.grid(ds)
-    assert dict(g["peak_midpoint_deflection"].sizes) == dict(omega2=3, mass_ratio=2, length_ratio=2, n_masses=2)
+    assert dict(g["peak_midpoint_deflection"].sizes) == dict(
+        omega2=3, mass_ratio=2, length_ratio=2, n_masses=2
+    )
 
 
 def test_command_line_ranges():
     assert parse_range("omega2", "30:70:40") == {"linspace": [30.0, 70.0, 40]}
     assert parse_range("mass_ratio", "0.1,0.25,0.5") == [0.1, 0.25, 0.5]
     assert parse_range("n_masses", "9") == [9.0]
-    with pytest.raises(ParameterError, match="omega2 = '30:70' is not allowed: give start:stop:count"):
+    with pytest.raises(
+        ParameterError, match="omega2 = '30:70' is not allowed: give start:stop:count"
+    ):
         parse_range("omega2", "30:70")
 
 
 def test_command_line_sweep_ad_hoc(tmp_path):
     out = tmp_path / "sweep.nc"
     proc = subprocess.run(
-        [FLEXMECH, "sweep", "--omega2", "30:70:5", "--length-ratio", "0.2:0.6:3", "--mass-ratio", "0.1,0.25",
-         "--n-masses", "9", "--cycles", "2", "--workers", "2", "--output", str(out)],
-        capture_output=True, text=True,
+        [
+            FLEXMECH,
+            "sweep",
+            "--omega2",
+            "30:70:5",
+            "--length-ratio",
+            "0.2:0.6:3",
+            "--mass-ratio",
+            "0.1,0.25",
+            "--n-masses",
+            "9",
+            "--cycles",
+            "2",
+            "--workers",
+            "2",
+            "--output",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
     )
     assert proc.returncode == 0, proc.stderr
     assert "30/30 cases" in proc.stderr and "cases/s" in proc.stderr  # the progress line
@@ -138,5 +172,18 @@ def test_command_line_sweep_errors(tmp_path, capsys):
     assert "omega2 = '30:70' is not allowed" in capsys.readouterr().err
     assert main(["sweep", "-o", str(tmp_path / "x.nc")]) == 2
     assert "no sweep given" in capsys.readouterr().err
-    assert main(["sweep", "--config", "config/config.yaml", "--name", "nope", "-o", str(tmp_path / "x.nc")]) == 2
+    assert (
+        main(
+            [
+                "sweep",
+                "--config",
+                "config/config.yaml",
+                "--name",
+                "nope",
+                "-o",
+                str(tmp_path / "x.nc"),
+            ]
+        )
+        == 2
+    )
     assert "sweep 'nope' is not in the config" in capsys.readouterr().err

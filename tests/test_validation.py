@@ -3,14 +3,12 @@
 import numpy as np
 import pytest
 
-import flexmech
 from flexmech import Mechanism
 from flexmech.model.lumped import pinned_beam_frequencies
+from flexmech.solve.drivers import midpoint, run_case
+from flexmech.solve.settings import Settings
 from flexmech.studies import validation
 from flexmech.verification import galerkin
-from flexmech.solve.drivers import midpoint
-from flexmech.solve.drivers import run_case
-from flexmech.solve.settings import Settings
 
 
 def test_galerkin_at_rest_has_the_pinned_beam_frequencies():
@@ -25,8 +23,13 @@ def test_galerkin_at_rest_has_the_pinned_beam_frequencies():
 def test_galerkin_agrees_with_the_lumped_limit():
     mech = Mechanism(omega2=60.0, length_ratio=0.4, mass_ratio=0.5)
     theta = np.arange(0, 721, 1.0)
-    g = galerkin.midpoint_history(mech, theta, validation.GALERKIN_MODES, rtol=validation.GALERKIN_RTOL)
-    h = {n: midpoint(run_case(mech.replace(n_masses=n), Settings(model="linear")).V) for n in (15, 31, 63)}
+    g = galerkin.midpoint_history(
+        mech, theta, validation.GALERKIN_MODES, rtol=validation.GALERKIN_RTOL
+    )
+    h = {
+        n: midpoint(run_case(mech.replace(n_masses=n), Settings(model="linear")).V)
+        for n in (15, 31, 63)
+    }
     r1 = validation.richardson(h[15], h[31], 30.5 / 14.5, 2.0)
     r2 = validation.richardson(h[31], h[63], 62.5 / 30.5, 2.0)
     peak = np.abs(r2).max()

@@ -20,25 +20,45 @@ pytestmark = pytest.mark.slow
 
 def reduced_config():
     config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
-    config["grid"] = dict(omega2=[40.0, 50.0, 60.0], mass_ratio=[0.25, 0.5], length_ratio=[0.4, 0.5], n_masses=[5, 6])
+    config["grid"] = dict(
+        omega2=[40.0, 50.0, 60.0], mass_ratio=[0.25, 0.5], length_ratio=[0.4, 0.5], n_masses=[5, 6]
+    )
     config["integration"]["samples_per_cycle"] = 90
     config.update(cases_per_job=5, figure_n_masses=5, figures=FIGS)
     config["sweeps"]["design"].update(
-        parameters=dict(omega2={"linspace": [30.0, 60.0, 4]}, length_ratio=[0.3, 0.5], mass_ratio=[0.25, 0.5], n_masses=[5]),
+        parameters=dict(
+            omega2={"linspace": [30.0, 60.0, 4]},
+            length_ratio=[0.3, 0.5],
+            mass_ratio=[0.25, 0.5],
+            n_masses=[5],
+        ),
         cases_per_job=5,
         histories=dict(omega2=[40.0], length_ratio=[0.5], mass_ratio=[0.25]),
     )
     config["steady_state"]["peak_speeds"] = [40.0, 60.0]
     config["validation"] = {"grid": dict(omega2=[50.0], mass_ratio=[0.25], length_ratio=[0.5])}
     config["stability_charts"] = {
-        "speed": dict(speed_ratio=[0.1, 1.0], length_ratio=[0.5], mass_ratio=[0.25, 0.5], n_masses=3),
-        "axial_load": dict(speed_ratio=[0.1, 1.0], length_ratio=[0.5], axial_load=[0.1, 0.5], n_masses=3),
+        "speed": dict(
+            speed_ratio=[0.1, 1.0], length_ratio=[0.5], mass_ratio=[0.25, 0.5], n_masses=3
+        ),
+        "axial_load": dict(
+            speed_ratio=[0.1, 1.0], length_ratio=[0.5], axial_load=[0.1, 0.5], n_masses=3
+        ),
     }
     return config
 
 
 def snakemake(workdir, *args, check=True):
-    cmd = [SNAKEMAKE, "-s", str(REPO / "Snakefile"), "--directory", str(workdir), "--cores", "2", *args]
+    cmd = [
+        SNAKEMAKE,
+        "-s",
+        str(REPO / "Snakefile"),
+        "--directory",
+        str(workdir),
+        "--cores",
+        "2",
+        *args,
+    ]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
     if check and proc.returncode != 0:
         raise AssertionError(f"snakemake failed ({proc.returncode}):\n{proc.stderr[-4000:]}")
@@ -62,23 +82,48 @@ def runs(tmp_path_factory):
 def test_dataset_has_the_grid_dimensions_and_the_contract(runs):
     config, results, _ = runs
     ds = xr.open_dataset(results / "datasets" / "chapter3.nc")
-    assert dict(ds["deflection"].sizes) == dict(omega2=3, mass_ratio=2, length_ratio=2, n_masses=2, crank_angle=181, station=6)
-    assert ds["midpoint_deflection"].dims == ("omega2", "mass_ratio", "length_ratio", "n_masses", "crank_angle")
+    assert dict(ds["deflection"].sizes) == dict(
+        omega2=3, mass_ratio=2, length_ratio=2, n_masses=2, crank_angle=181, station=6
+    )
+    assert ds["midpoint_deflection"].dims == (
+        "omega2",
+        "mass_ratio",
+        "length_ratio",
+        "n_masses",
+        "crank_angle",
+    )
     assert list(ds["crank_angle"].values[[0, -1]]) == [0.0, 720.0]
-    for name in ["crank_angle", "time", "station", "x", "deflection", "midpoint_deflection", "bending_moment", "bending_stress"]:
+    for name in [
+        "crank_angle",
+        "time",
+        "station",
+        "x",
+        "deflection",
+        "midpoint_deflection",
+        "bending_moment",
+        "bending_stress",
+    ]:
         assert {"units", "long_name"} <= set(ds[name].attrs), name
     # x_i = (2i - 1) L3/(2n): for n = 5, x_3 = L3/2 and there is no sixth station.
     assert float(ds["x"].sel(n_masses=5, station=3)) == pytest.approx(0.3048 / 2)
     assert np.isnan(float(ds["x"].sel(n_masses=5, station=6)))
     assert ds.attrs["Conventions"] == "CF-1.11"
     assert yaml.safe_load(ds.attrs["flexmech_config"])["grid"] == config["grid"]
-    for key in ("flexmech_version", "flexmech_git_commit", "numpy_version", "numba_version", "xarray_version"):
+    for key in (
+        "flexmech_version",
+        "flexmech_git_commit",
+        "numpy_version",
+        "numba_version",
+        "xarray_version",
+    ):
         assert ds.attrs[key]
     # The odd-n midpoint is the middle mass; even n: the mean of the two middle masses.
     d = ds["deflection"].sel(omega2=50.0, mass_ratio=0.25, length_ratio=0.5)
     m = ds["midpoint_deflection"].sel(omega2=50.0, mass_ratio=0.25, length_ratio=0.5)
     assert np.array_equal(m.sel(n_masses=5), d.sel(n_masses=5, station=3))
-    assert np.allclose(m.sel(n_masses=6), d.sel(n_masses=6, station=[3, 4]).mean("station"), rtol=1e-15, atol=0)
+    assert np.allclose(
+        m.sel(n_masses=6), d.sel(n_masses=6, station=[3, 4]).mean("station"), rtol=1e-15, atol=0
+    )
 
 
 def test_dataset_equals_a_direct_simulation(runs):
@@ -86,8 +131,14 @@ def test_dataset_equals_a_direct_simulation(runs):
 
     config, results, _ = runs
     ds = xr.open_dataset(results / "datasets" / "chapter3.nc")
-    one = flexmech.simulate(omega2=60.0, mass_ratio=0.5, length_ratio=0.4, n_masses=6, samples_per_cycle=90)
-    got = ds["deflection"].sel(omega2=60.0, mass_ratio=0.5, length_ratio=0.4, n_masses=6).dropna("station")
+    one = flexmech.simulate(
+        omega2=60.0, mass_ratio=0.5, length_ratio=0.4, n_masses=6, samples_per_cycle=90
+    )
+    got = (
+        ds["deflection"]
+        .sel(omega2=60.0, mass_ratio=0.5, length_ratio=0.4, n_masses=6)
+        .dropna("station")
+    )
     assert np.array_equal(got.values, one["deflection"].values)
 
 
@@ -95,7 +146,12 @@ def test_datasets_pass_the_cf_checker(runs):
     _, results, _ = runs
     for path in [results / "datasets" / "chapter3.nc", next((results / "cases").glob("*.nc"))]:
         proc = subprocess.run(
-            [str(Path(sys.executable).with_name("compliance-checker")), "--test=cf:1.11", "--criteria=normal", str(path)],
+            [
+                str(Path(sys.executable).with_name("compliance-checker")),
+                "--test=cf:1.11",
+                "--criteria=normal",
+                str(path),
+            ],
             capture_output=True,
             text=True,
         )
@@ -111,7 +167,9 @@ def test_sweep_summary_histories_and_design_map(runs):
     assert summary.sizes["case"] == 16 and int((summary["status"] != 0).sum()) == 0
     assert np.array_equal(summary["case"].values, np.arange(16))
     g = sweep.grid(summary)
-    assert dict(g["peak_midpoint_deflection"].sizes) == dict(omega2=4, mass_ratio=2, length_ratio=2, n_masses=1)
+    assert dict(g["peak_midpoint_deflection"].sizes) == dict(
+        omega2=4, mass_ratio=2, length_ratio=2, n_masses=1
+    )
     hist = xr.open_dataset(results / "sweeps" / "design" / "histories.nc")
     assert hist.sizes["case"] == 1 and float(hist["omega2"]) == 40.0
     for ext in ("png", "pdf"):
@@ -140,7 +198,9 @@ def test_steady_state_outputs(runs):
     hist = ds["steady_midpoint_deflection"]
     assert dict(hist.sizes) == dict(omega2=3, mass_ratio=2, length_ratio=2, crank_angle=361)
     # periodic: the end of the revolution is its start
-    assert np.allclose(hist.isel(crank_angle=0), hist.isel(crank_angle=-1), atol=1e-9 * float(abs(hist).max()))
+    assert np.allclose(
+        hist.isel(crank_angle=0), hist.isel(crank_angle=-1), atol=1e-9 * float(abs(hist).max())
+    )
     assert (results / "figures" / "steady_state.png").stat().st_size > 1000
 
 
@@ -161,7 +221,11 @@ def test_two_runs_from_clean_are_identical(runs):
     assert a.attrs == b.attrs
     for fig in [*FIGS, "design_map_design"]:
         for ext in ("png", "pdf"):
-            assert filecmp.cmp(first / "figures" / f"{fig}.{ext}", second / "figures" / f"{fig}.{ext}", shallow=False)
+            assert filecmp.cmp(
+                first / "figures" / f"{fig}.{ext}",
+                second / "figures" / f"{fig}.{ext}",
+                shallow=False,
+            )
     sa = xr.open_dataset(first / "sweeps" / "design" / "summary.nc")
     sb = xr.open_dataset(second / "sweeps" / "design" / "summary.nc")
     assert sa.identical(sb)
@@ -170,9 +234,17 @@ def test_two_runs_from_clean_are_identical(runs):
 def test_report_is_built(runs):
     _, results, _ = runs
     workdir = results.parent
-    snakemake(workdir, "--configfile", str(workdir / "config.yaml"), "--report", str(results / "report.html"))
+    snakemake(
+        workdir,
+        "--configfile",
+        str(workdir / "config.yaml"),
+        "--report",
+        str(results / "report.html"),
+    )
     html = (results / "report.html").read_text()
-    assert "Figure 3.5. Effect of the operation speed on elastic behavior for mass ratio 0.25" in html
+    assert (
+        "Figure 3.5. Effect of the operation speed on elastic behavior for mass ratio 0.25" in html
+    )
 
 
 @pytest.mark.parametrize(
@@ -195,7 +267,13 @@ def test_a_bad_config_stops_before_anything_runs(tmp_path, change, message):
 
 
 def test_lint_is_clean(tmp_path):
-    shutil.copytree(REPO, tmp_path / "repo", ignore=shutil.ignore_patterns(".venv", "results", ".snakemake", ".git"))
-    proc = subprocess.run([SNAKEMAKE, "--lint"], cwd=tmp_path / "repo", capture_output=True, text=True)
+    shutil.copytree(
+        REPO,
+        tmp_path / "repo",
+        ignore=shutil.ignore_patterns(".venv", "results", ".snakemake", ".git"),
+    )
+    proc = subprocess.run(
+        [SNAKEMAKE, "--lint"], cwd=tmp_path / "repo", capture_output=True, text=True
+    )
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "Congratulations, your workflow is in a good condition!" in proc.stdout + proc.stderr

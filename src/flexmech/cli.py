@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import sys
 import warnings
-
 from pathlib import Path
 
 from ._version import __version__
@@ -61,7 +60,9 @@ def _add_case_options(parser: argparse.ArgumentParser) -> None:
 
 def _add_integration_options(parser: argparse.ArgumentParser) -> None:
     run = parser.add_argument_group("integration")
-    run.add_argument("--cycles", default=2.0, help="crank revolutions from rest at theta2 = 0 (default 2)")
+    run.add_argument(
+        "--cycles", default=2.0, help="crank revolutions from rest at theta2 = 0 (default 2)"
+    )
     run.add_argument(
         "--integrator",
         choices=INTEGRATORS,
@@ -77,13 +78,26 @@ def _add_integration_options(parser: argparse.ArgumentParser) -> None:
         help="integration steps per revolution, rounded up to a multiple of --samples-per-cycle "
         "(default: rk4 at 80%% of its stability limit, generalized-alpha 4096)",
     )
-    steps.add_argument("--dt", default=None, metavar="S", help="time step [s] instead of --steps-per-cycle")
-    run.add_argument(
-        "--samples-per-cycle", default=360, metavar="N", help="stored samples per revolution (default 360: one per degree)"
+    steps.add_argument(
+        "--dt", default=None, metavar="S", help="time step [s] instead of --steps-per-cycle"
     )
-    run.add_argument("--model", choices=MODELS, default="nonlinear", help="all terms of eq. 2.79, or linearised in v (default nonlinear)")
     run.add_argument(
-        "--rho-inf", default=0.9, metavar="X", help="generalized-alpha spectral radius at infinite step, in [0, 1] (default 0.9)"
+        "--samples-per-cycle",
+        default=360,
+        metavar="N",
+        help="stored samples per revolution (default 360: one per degree)",
+    )
+    run.add_argument(
+        "--model",
+        choices=MODELS,
+        default="nonlinear",
+        help="all terms of eq. 2.79, or linearised in v (default nonlinear)",
+    )
+    run.add_argument(
+        "--rho-inf",
+        default=0.9,
+        metavar="X",
+        help="generalized-alpha spectral radius at infinite step, in [0, 1] (default 0.9)",
     )
 
 
@@ -103,47 +117,98 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_case_options(sim)
     _add_integration_options(sim)
-    sim.add_argument("--output", "-o", required=True, metavar="FILE", help="NetCDF file to write, e.g. case.nc")
+    sim.add_argument(
+        "--output", "-o", required=True, metavar="FILE", help="NetCDF file to write, e.g. case.nc"
+    )
     grid = sub.add_parser(
         "grid",
         help="run the grid of a workflow config in this process (no Snakemake)",
-        description="Run every case of the grid in a config file (the format of config/config.yaml) "
+        description="Run every case of the grid in a config file (the format of "
+        "config/config.yaml) "
         "and write the combined dataset. Failed cases are kept, marked, and listed in FILE's "
         "_failed_cases.csv; the exit status is 1 if any failed.",
     )
-    grid.add_argument("--config", required=True, metavar="YAML", help="config file, e.g. config/config.yaml")
+    grid.add_argument(
+        "--config", required=True, metavar="YAML", help="config file, e.g. config/config.yaml"
+    )
     grid.add_argument("--output", "-o", required=True, metavar="FILE", help="NetCDF file to write")
     sw = sub.add_parser(
         "sweep",
         help="run a design-space sweep on a dask.distributed cluster, summary measures per case",
-        description="Run a sweep: named in a config (--config FILE --name NAME) or given here, each "
+        description="Run a sweep: named in a config (--config FILE --name NAME) or given here, "
+        "each "
         "range as start:stop:count (a linspace), a,b,c (a list) or one value. Cases are run in "
         "chunks on a dask.distributed LocalCluster (or --scheduler ADDRESS), each chunk one "
         "numba-parallel kernel call; the summary (peak and RMS midpoint deflection, peak bending "
         "stress and where, peak joint forces, omega2/omega1, status) goes to --output.",
     )
-    sw.add_argument("--config", metavar="YAML", help="config file holding sweeps: (e.g. config/config.yaml)")
+    sw.add_argument(
+        "--config", metavar="YAML", help="config file holding sweeps: (e.g. config/config.yaml)"
+    )
     sw.add_argument("--name", metavar="NAME", help="sweep name in the config")
-    for flag, field in (("--omega2", "omega2"), ("--mass-ratio", "mass_ratio"), ("--length-ratio", "length_ratio"),
-                        ("--n-masses", "n_masses"), ("--L3", "L3"), ("--E", "E"), ("--rho", "rho"), ("--b", "b"), ("--h", "h")):
-        sw.add_argument(flag, dest=field, metavar="RANGE", help=f"{FIELD_DESCRIPTIONS[field]}: start:stop:count, a,b,c or a value")
+    for flag, field in (
+        ("--omega2", "omega2"),
+        ("--mass-ratio", "mass_ratio"),
+        ("--length-ratio", "length_ratio"),
+        ("--n-masses", "n_masses"),
+        ("--L3", "L3"),
+        ("--E", "E"),
+        ("--rho", "rho"),
+        ("--b", "b"),
+        ("--h", "h"),
+    ):
+        sw.add_argument(
+            flag,
+            dest=field,
+            metavar="RANGE",
+            help=f"{FIELD_DESCRIPTIONS[field]}: start:stop:count, a,b,c or a value",
+        )
     sw.add_argument("--cycles", default=2.0, help="crank revolutions from rest (default 2)")
-    sw.add_argument("--cases-per-job", default=4096, metavar="N", help="cases per dask task (default 4096)")
-    sw.add_argument("--scheduler", metavar="ADDRESS", help="address of a running dask scheduler (default: a LocalCluster)")
-    sw.add_argument("--workers", default=None, metavar="N", help="LocalCluster worker processes (default: one per core)")
-    sw.add_argument("--output", "-o", required=True, metavar="FILE", help="NetCDF file for the summary, e.g. sweep.nc")
+    sw.add_argument(
+        "--cases-per-job", default=4096, metavar="N", help="cases per dask task (default 4096)"
+    )
+    sw.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="address of a running dask scheduler (default: a LocalCluster)",
+    )
+    sw.add_argument(
+        "--workers",
+        default=None,
+        metavar="N",
+        help="LocalCluster worker processes (default: one per core)",
+    )
+    sw.add_argument(
+        "--output",
+        "-o",
+        required=True,
+        metavar="FILE",
+        help="NetCDF file for the summary, e.g. sweep.nc",
+    )
     stab = sub.add_parser(
         "stability",
         help="Floquet multipliers of the linearised coupler over one revolution",
         description="Dynamic stability of one case: the Floquet multipliers of the equations "
-        "linearised about v = 0 (monodromy over one crank revolution). Writes floquet_multiplier_real, "
+        "linearised about v = 0 (monodromy over one crank revolution). Writes "
+        "floquet_multiplier_real, "
         "_imag, _modulus and largest_floquet_modulus; the case is unstable where a multiplier lies "
         "outside the unit circle.",
     )
     _add_case_options(stab)
-    stab.add_argument("--steps-per-cycle", default=None, metavar="N", help="RK4 steps per revolution (default: 4x the simulate default)")
-    stab.add_argument("--output", "-o", required=True, metavar="FILE", help="NetCDF file to write, e.g. f.nc")
-    info = sub.add_parser("info", help="summarise a flexmech dataset", description="Summarise a flexmech NetCDF dataset.")
+    stab.add_argument(
+        "--steps-per-cycle",
+        default=None,
+        metavar="N",
+        help="RK4 steps per revolution (default: 4x the simulate default)",
+    )
+    stab.add_argument(
+        "--output", "-o", required=True, metavar="FILE", help="NetCDF file to write, e.g. f.nc"
+    )
+    info = sub.add_parser(
+        "info",
+        help="summarise a flexmech dataset",
+        description="Summarise a flexmech NetCDF dataset.",
+    )
     info.add_argument("dataset", metavar="FILE", help="a NetCDF file written by flexmech")
     return parser
 
@@ -172,7 +237,10 @@ def _simulate(args) -> int:
     )
     write_dataset(ds, args.output)
     peak = float(abs(ds["midpoint_deflection"]).max())
-    print(f"wrote {args.output}: peak |midpoint deflection| {peak:.6g} m over {ds.attrs['cycles']:g} revolutions")
+    print(
+        f"wrote {args.output}: peak |midpoint deflection| {peak:.6g} m over "
+        f"{ds.attrs['cycles']:g} revolutions"
+    )
     return 0
 
 
@@ -199,13 +267,18 @@ def parse_range(name: str, text: str):
         return [float(x) for x in text.split(",")]
     except ValueError:
         raise ParameterError(
-            f"{name} = {text!r} is not allowed: give start:stop:count, a comma-separated list, or one number"
+            f"{name} = {text!r} is not allowed: give start:stop:count, a comma-separated list, "
+            "or one number"
         ) from None
 
 
 def _sweep(args) -> int:
     out = check_writable(args.output)
-    ranges = {f: parse_range(f, getattr(args, f)) for f in sweep.SWEEP_PARAMETERS if getattr(args, f) is not None}
+    ranges = {
+        f: parse_range(f, getattr(args, f))
+        for f in sweep.SWEEP_PARAMETERS
+        if getattr(args, f) is not None
+    }
     if args.config:
         if not args.name:
             raise ParameterError("--config needs --name: the sweep to run")
@@ -214,9 +287,17 @@ def _sweep(args) -> int:
         sw = sweep.Sweep.from_config(load_config(args.config), args.name)
     else:
         if not ranges:
-            raise ParameterError("no sweep given: use --config FILE --name NAME, or ranges such as --omega2 30:70:40")
-        sw = sweep.Sweep(name=Path(out).stem, axes=ranges, cycles=args.cycles, cases_per_job=args.cases_per_job)
-    workers = positive_int("workers", args.workers, "number of workers") if args.workers is not None else None
+            raise ParameterError(
+                "no sweep given: use --config FILE --name NAME, or ranges such as --omega2 30:70:40"
+            )
+        sw = sweep.Sweep(
+            name=Path(out).stem, axes=ranges, cycles=args.cycles, cases_per_job=args.cases_per_job
+        )
+    workers = (
+        positive_int("workers", args.workers, "number of workers")
+        if args.workers is not None
+        else None
+    )
     # dask.distributed takes about a second to import: only this command needs it.
     from .studies import distributed
 
@@ -237,7 +318,10 @@ def _stability(args) -> int:
     ds = stability.stability_dataset(mech, args.steps_per_cycle)
     write_dataset(ds, out)
     verdict = "stable" if ds.attrs["stable"] else "UNSTABLE"
-    print(f"wrote {out}: largest |Floquet multiplier| {float(ds['largest_floquet_modulus']):.6g} ({verdict})")
+    print(
+        f"wrote {out}: largest |Floquet multiplier| {float(ds['largest_floquet_modulus']):.6g} "
+        f"({verdict})"
+    )
     return 0
 
 
@@ -245,11 +329,17 @@ def _info(args) -> int:
     ds = read_dataset(args.dataset)
     print(f"{args.dataset}: {ds.attrs.get('title', '')}")
     print(f"  dimensions: {', '.join(f'{k}={v}' for k, v in ds.sizes.items())}")
-    print(f"  made by flexmech {ds.attrs['flexmech_version']} ({ds.attrs.get('flexmech_git_commit', 'unknown')})")
+    print(
+        f"  made by flexmech {ds.attrs['flexmech_version']} "
+        f"({ds.attrs.get('flexmech_git_commit', 'unknown')})"
+    )
     if "midpoint_deflection" in ds:
         print(f"  peak |midpoint deflection|: {float(abs(ds['midpoint_deflection']).max()):.6g} m")
     if "peak_midpoint_deflection" in ds:
-        print(f"  largest peak |midpoint deflection|: {float(ds['peak_midpoint_deflection'].max()):.6g} m")
+        print(
+            "  largest peak |midpoint deflection|: "
+            f"{float(ds['peak_midpoint_deflection'].max()):.6g} m"
+        )
         print(f"  largest peak |bending stress|: {float(ds['peak_bending_stress'].max()):.6g} Pa")
     if "status" in ds:
         print(f"  failed cases: {int((ds['status'] != 0).sum())}")
@@ -266,7 +356,13 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     warnings.showwarning = _show_warning
     try:
-        return {"simulate": _simulate, "grid": _grid, "sweep": _sweep, "stability": _stability, "info": _info}[args.command](args)
+        return {
+            "simulate": _simulate,
+            "grid": _grid,
+            "sweep": _sweep,
+            "stability": _stability,
+            "info": _info,
+        }[args.command](args)
     except (ParameterError, DatasetError) as exc:
         print(f"flexmech: error: {exc}", file=sys.stderr)
         return 2

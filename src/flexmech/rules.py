@@ -42,7 +42,11 @@ def job(smk):
     smk : snakemake.script.Snakemake
         The ``snakemake`` object of the job (it is yielded back).
     """
-    with open(smk.log[0], "w") as log, contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
+    with (
+        open(smk.log[0], "w") as log,
+        contextlib.redirect_stdout(log),
+        contextlib.redirect_stderr(log),
+    ):
         try:
             yield smk
         except (FailedCases, ParameterError, SolverError, DatasetError) as exc:

@@ -6,5 +6,7 @@ from flexmech.plots.common import save
 from flexmech.rules import job
 
 with job(snakemake) as smk:  # noqa: F821
-    fig = plot_histories(read_dataset(smk.input[0]), CHAPTER3[smk.wildcards.fig], smk.config["figure_n_masses"])
+    fig = plot_histories(
+        read_dataset(smk.input[0]), CHAPTER3[smk.wildcards.fig], smk.config["figure_n_masses"]
+    )
     save(fig, [smk.output.png, smk.output.pdf])

@@ -6,4 +6,7 @@ from flexmech.studies import stability
 
 with job(snakemake) as smk:  # noqa: F821
     name = smk.wildcards.chart
-    write_dataset(stability.chart(name, smk.config["stability_charts"][name], smk.config["mechanism"]), smk.output[0])
+    write_dataset(
+        stability.chart(name, smk.config["stability_charts"][name], smk.config["mechanism"]),
+        smk.output[0],
+    )

@@ -6,4 +6,7 @@ from flexmech.plots.stability import plot_stability_chart
 from flexmech.rules import job
 
 with job(snakemake) as smk:  # noqa: F821
-    save(plot_stability_chart(read_dataset(smk.input[0]), smk.wildcards.chart), [smk.output.png, smk.output.pdf])
+    save(
+        plot_stability_chart(read_dataset(smk.input[0]), smk.wildcards.chart),
+        [smk.output.png, smk.output.pdf],
+    )

@@ -5,4 +5,6 @@ from flexmech.rules import job
 from flexmech.studies import sweep
 
 with job(snakemake) as smk:  # noqa: F821
-    write_dataset(sweep.histories(sweep.Sweep.from_config(smk.config, smk.wildcards.sweep)), smk.output[0])
+    write_dataset(
+        sweep.histories(sweep.Sweep.from_config(smk.config, smk.wildcards.sweep)), smk.output[0]
+    )

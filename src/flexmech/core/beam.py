@@ -43,7 +43,9 @@ def apply_T(work, src, dst, acc, inv2l_row):
         work[dst, n - 1, c] = inv2l * (3.0 * work[src, n - 1, c] - work[src, n - 2, c])
     for k in range(1, n - 1):
         for c in range(B):
-            work[dst, k, c] = acc[inv2l_row, c] * (2.0 * work[src, k, c] - work[src, k - 1, c] - work[src, k + 1, c])
+            work[dst, k, c] = acc[inv2l_row, c] * (
+                2.0 * work[src, k, c] - work[src, k - 1, c] - work[src, k + 1, c]
+            )
 
 
 @njit(cache=True)

@@ -36,7 +36,11 @@ def scratch(linkage, n, B):
     forces : ndarray, shape (B, joint force components)
     """
     # One linkage so far: its shapes. A second adds a branch returning its own.
-    return np.empty((coupler.N_WORK, n, B)), np.empty((coupler.N_ACC, B)), np.empty((B, coupler.N_FORCES))
+    return (
+        np.empty((coupler.N_WORK, n, B)),
+        np.empty((coupler.N_ACC, B)),
+        np.empty((B, coupler.N_FORCES)),
+    )
 
 
 @njit(cache=True)
@@ -65,7 +69,9 @@ def rigid_table(linkage, theta0, dtheta, geometry, table):
 
 
 @njit(cache=True)
-def response(linkage, rigid_tables, table_of_case, row, v, vd, p, nonlinear, vdd, work, acc, forces):
+def response(
+    linkage, rigid_tables, table_of_case, row, v, vd, p, nonlinear, vdd, work, acc, forces
+):
     """Accelerations of the elastic coordinates, and the joint forces, for a block.
 
     Parameters
@@ -90,7 +96,9 @@ def response(linkage, rigid_tables, table_of_case, row, v, vd, p, nonlinear, vdd
         From ``scratch``; ``forces`` (B, components) is an output [N].
     """
     if linkage == SLIDER_CRANK:
-        coupler.coupler_response(rigid_tables, table_of_case, row, v, vd, p, nonlinear, vdd, work, acc, forces)
+        coupler.coupler_response(
+            rigid_tables, table_of_case, row, v, vd, p, nonlinear, vdd, work, acc, forces
+        )
 
 
 @njit(cache=True)

@@ -19,7 +19,23 @@ from .status import check_state
 
 
 @njit(cache=True)
-def generalized_alpha(linkage, p, geometry, nonlinear, v0, vd0, dt, n_steps, stride, V, VD, coeffs, J_chol, tol, max_iter):
+def generalized_alpha(
+    linkage,
+    p,
+    geometry,
+    nonlinear,
+    v0,
+    vd0,
+    dt,
+    n_steps,
+    stride,
+    V,
+    VD,
+    coeffs,
+    J_chol,
+    tol,
+    max_iter,
+):
     """Integrate one case with generalized-alpha; return (status, step reached).
 
     With the acceleration-like variable a:
@@ -139,4 +155,3 @@ def generalized_alpha(linkage, p, geometry, nonlinear, v0, vd0, dt, n_steps, str
             V[(step + 1) // stride] = v
             VD[(step + 1) // stride] = vd
     return OK, n_steps
-

@@ -25,8 +25,21 @@ RK4_STABILITY_BOUND = 2.0 * math.sqrt(2.0)
 
 @njit(cache=True)
 def rk4(
-    linkage, p, rigid_tables, table_of_case, nonlinear, v0, vd0, period_steps, n_steps, stride,
-    V, VD, status, stop_step, summary,
+    linkage,
+    p,
+    rigid_tables,
+    table_of_case,
+    nonlinear,
+    v0,
+    vd0,
+    period_steps,
+    n_steps,
+    stride,
+    V,
+    VD,
+    status,
+    stop_step,
+    summary,
 ):
     """Integrate a block of B cases of n masses in lockstep; store histories or summaries.
 
@@ -87,7 +100,9 @@ def rk4(
     last_from = n_steps - period_steps
     for step in range(n_steps):
         row = (2 * step) % rows
-        eom.response(linkage, rigid_tables, table_of_case, row, v, vd, p, nonlinear, k1, work, acc, forces)
+        eom.response(
+            linkage, rigid_tables, table_of_case, row, v, vd, p, nonlinear, k1, work, acc, forces
+        )
         if not store:  # histories carry everything; the summary is for summary-only runs
             eom.moments(linkage, work, p, acc, moments)
             for c in range(B):
@@ -97,19 +112,56 @@ def rk4(
             for c in range(B):
                 vt[i, c] = v[i, c] + 0.5 * dt[c] * vd[i, c]
                 vdt[i, c] = vd[i, c] + 0.5 * dt[c] * k1[i, c]
-        eom.response(linkage, rigid_tables, table_of_case, row + 1, vt, vdt, p, nonlinear, k2, work, acc, forces)
+        eom.response(
+            linkage,
+            rigid_tables,
+            table_of_case,
+            row + 1,
+            vt,
+            vdt,
+            p,
+            nonlinear,
+            k2,
+            work,
+            acc,
+            forces,
+        )
         for i in range(n):
             for c in range(B):
                 h2 = 0.5 * dt[c]
                 vt[i, c] = v[i, c] + h2 * (vd[i, c] + h2 * k1[i, c])
                 vdt[i, c] = vd[i, c] + h2 * k2[i, c]
-        eom.response(linkage, rigid_tables, table_of_case, row + 1, vt, vdt, p, nonlinear, k3, work, acc, forces)
+        eom.response(
+            linkage,
+            rigid_tables,
+            table_of_case,
+            row + 1,
+            vt,
+            vdt,
+            p,
+            nonlinear,
+            k3,
+            work,
+            acc,
+            forces,
+        )
         for i in range(n):
             for c in range(B):
                 vt[i, c] = v[i, c] + dt[c] * (vd[i, c] + 0.5 * dt[c] * k2[i, c])
                 vdt[i, c] = vd[i, c] + dt[c] * k3[i, c]
         eom.response(
-            linkage, rigid_tables, table_of_case, (row + 2) % rows, vt, vdt, p, nonlinear, k4, work, acc, forces
+            linkage,
+            rigid_tables,
+            table_of_case,
+            (row + 2) % rows,
+            vt,
+            vdt,
+            p,
+            nonlinear,
+            k4,
+            work,
+            acc,
+            forces,
         )
         for i in range(n):
             for c in range(B):
@@ -132,7 +184,20 @@ def rk4(
             V[(step + 1) // stride] = v
             VD[(step + 1) // stride] = vd
     if not store:
-        eom.response(linkage, rigid_tables, table_of_case, (2 * n_steps) % rows, v, vd, p, nonlinear, k1, work, acc, forces)
+        eom.response(
+            linkage,
+            rigid_tables,
+            table_of_case,
+            (2 * n_steps) % rows,
+            v,
+            vd,
+            p,
+            nonlinear,
+            k1,
+            work,
+            acc,
+            forces,
+        )
         eom.moments(linkage, work, p, acc, moments)
         for c in range(B):
             if status[c] == OK:
@@ -141,7 +206,20 @@ def rk4(
 
 
 @njit(cache=True, parallel=True)
-def rk4_blocks(linkage, p, rigid_tables, table_of_case, block_start, block_steps, nonlinear, n, cycles, status, stop_step, summary):
+def rk4_blocks(
+    linkage,
+    p,
+    rigid_tables,
+    table_of_case,
+    block_start,
+    block_steps,
+    nonlinear,
+    n,
+    cycles,
+    status,
+    stop_step,
+    summary,
+):
     """Summary-only RK4 over many blocks in parallel (prange), no Python per case.
 
     Parameters
@@ -173,6 +251,19 @@ def rk4_blocks(linkage, p, rigid_tables, table_of_case, block_start, block_steps
         none = np.empty((0, n, B))
         steps = block_steps[b]
         rk4(
-            linkage, p[lo:hi], rigid_tables, table_of_case[lo:hi], nonlinear, zero, zero, steps,
-            round(cycles * steps), 1, none, none, status[lo:hi], stop_step[lo:hi], summary[lo:hi],
+            linkage,
+            p[lo:hi],
+            rigid_tables,
+            table_of_case[lo:hi],
+            nonlinear,
+            zero,
+            zero,
+            steps,
+            round(cycles * steps),
+            1,
+            none,
+            none,
+            status[lo:hi],
+            stop_step[lo:hi],
+            summary[lo:hi],
         )

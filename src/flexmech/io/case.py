@@ -7,9 +7,9 @@ import xarray as xr
 
 from ..core.layout import OK
 from ..errors import ParameterError, SolverError
+from ..model.lumped import stations
 from ..model.mechanism import THESIS_EXAMPLE_SOURCE, Mechanism
 from ..model.validity import input_warnings, issue, response_warnings, step_warnings
-from ..model.lumped import stations
 from ..solve.drivers import Run, failed_run, histories, midpoint, run_case
 from ..solve.settings import Settings
 from .provenance import global_attributes
@@ -27,7 +27,9 @@ JOINT_FORCES = (
 )
 
 
-def case_dataset(mech: Mechanism, settings: Settings, run: Run, failure: SolverError | None = None) -> xr.Dataset:
+def case_dataset(
+    mech: Mechanism, settings: Settings, run: Run, failure: SolverError | None = None
+) -> xr.Dataset:
     """Dataset of one case: histories on crank_angle, stations, case and mechanism labels.
 
     A failed case (``failure`` given, ``run`` of NaN) keeps the same layout, with its
@@ -148,7 +150,11 @@ def simulate(
             f"unknown keyword {unknown[0]!r}: mechanism keywords are {', '.join(sorted(allowed))}"
         )
     mech = Mechanism(
-        omega2=omega2, mass_ratio=mass_ratio, length_ratio=length_ratio, n_masses=n_masses, **mechanism
+        omega2=omega2,
+        mass_ratio=mass_ratio,
+        length_ratio=length_ratio,
+        n_masses=n_masses,
+        **mechanism,
     )
     settings = Settings(
         cycles=cycles,

@@ -19,7 +19,10 @@ def git_commit() -> str:
     here = Path(__file__).resolve().parent
     try:
         rev = subprocess.run(
-            ["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=10
+            ["git", "-C", str(here), "rev-parse", "HEAD"],
+            capture_output=True,
+            text=True,
+            timeout=10,
         )
         if rev.returncode != 0:
             return "unknown"
@@ -64,7 +67,8 @@ def global_attributes(title: str) -> dict:
         "Conventions": "CF-1.11",
         "title": title,
         "institution": "flexmech project",
-        "source": "flexmech lumped-mass model of Çömen (2011), eqs. 2.65-2.85 as corrected in docs/model.md",
+        "source": "flexmech lumped-mass model of Çömen (2011), eqs. 2.65-2.85 as corrected in "
+        "docs/model.md",
         "references": REFERENCES,
         "history": "created by flexmech",
         **provenance_attributes(),

@@ -101,7 +101,9 @@ def write_dataset(ds: xr.Dataset, path, case_dims: tuple[str, ...] = ()) -> Path
         Dimensions chunked one value at a time (the cases).
     """
     encoding = encoding_for(ds, case_dims)
-    return atomic_write(path, lambda tmp: ds.to_netcdf(tmp, format="NETCDF4", engine="netcdf4", encoding=encoding))
+    return atomic_write(
+        path, lambda tmp: ds.to_netcdf(tmp, format="NETCDF4", engine="netcdf4", encoding=encoding)
+    )
 
 
 def write_text(path, text: str) -> Path:
@@ -118,7 +120,9 @@ def read_dataset(path) -> xr.Dataset:
         with xr.open_dataset(path, engine="netcdf4") as ds:
             ds = ds.load()
     except Exception as exc:  # netCDF4 raises OSError, ValueError, RuntimeError alike
-        raise DatasetError(f"{path}: not a readable NetCDF file ({exc.__class__.__name__}: {exc})") from None
+        raise DatasetError(
+            f"{path}: not a readable NetCDF file ({exc.__class__.__name__}: {exc})"
+        ) from None
     if MARK not in ds.attrs:
         raise DatasetError(f"{path}: not a flexmech dataset (no '{MARK}' global attribute)")
     return ds

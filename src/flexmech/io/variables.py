@@ -37,7 +37,10 @@ VARIABLES: dict[str, Variable] = {
         "crank_angle": ("degree", "crank angle theta2 from the X axis"),
         "time": ("s", "time since the start from rest, theta2/omega2"),
         "station": ("1", "lumped mass index i"),
-        "x": ("m", "position x_i of lumped mass i along the undeformed coupler from the crank pin A"),
+        "x": (
+            "m",
+            "position x_i of lumped mass i along the undeformed coupler from the crank pin A",
+        ),
         "omega2": ("rad/s", "crank speed omega2"),
         "mass_ratio": ("1", "slider to coupler mass ratio M4/M3"),
         "length_ratio": ("1", "crank to coupler length ratio L2/L3"),
@@ -55,62 +58,138 @@ VARIABLES: dict[str, Variable] = {
             "elastic transverse deflection of the coupler at x = L3/2 (the middle mass for odd n; "
             "for even n the mean of the two middle masses, i.e. linear interpolation)",
         ),
-        "bending_moment": ("N m", "bending moment M_i = EI (d2v/dx2)_i at station i, sagging positive"),
+        "bending_moment": (
+            "N m",
+            "bending moment M_i = EI (d2v/dx2)_i at station i, sagging positive",
+        ),
         "bending_stress": ("Pa", "outer-fibre bending stress M_i (h/2)/I at station i"),
-        "joint_force_A_axial": ("N", "force on the coupler by the crank at A, along the coupler (F23_x)"),
-        "joint_force_A_transverse": ("N", "force on the coupler by the crank at A, across the coupler (F23_y)"),
-        "joint_force_B_axial": ("N", "force on the coupler by the slider at B, along the coupler (F43_x)"),
-        "joint_force_B_transverse": ("N", "force on the coupler by the slider at B, across the coupler (F43_y)"),
+        "joint_force_A_axial": (
+            "N",
+            "force on the coupler by the crank at A, along the coupler (F23_x)",
+        ),
+        "joint_force_A_transverse": (
+            "N",
+            "force on the coupler by the crank at A, across the coupler (F23_y)",
+        ),
+        "joint_force_B_axial": (
+            "N",
+            "force on the coupler by the slider at B, along the coupler (F43_x)",
+        ),
+        "joint_force_B_transverse": (
+            "N",
+            "force on the coupler by the slider at B, across the coupler (F43_y)",
+        ),
         # The case's mechanism and run.
         "coupler_length": ("m", "coupler length L3"),
         "youngs_modulus": ("Pa", "Young's modulus E of the coupler"),
         "density": ("kg m-3", "density rho of the coupler"),
         "section_width": ("m", "width b of the coupler's rectangular section"),
         "section_height": ("m", "height h of the coupler's section, in the plane of bending"),
-        "first_natural_frequency": ("rad/s", "first natural frequency omega1 of the pinned-pinned coupler at rest"),
+        "first_natural_frequency": (
+            "rad/s",
+            "first natural frequency omega1 of the pinned-pinned coupler at rest",
+        ),
         "steps_per_cycle": ("1", "integration steps per crank revolution"),
         "time_step": ("s", "integration time step"),
         "status": (None, "case status: ok, or why the integration was stopped"),
-        "failure_crank_angle": ("degree", "crank angle at which a failed case was stopped (NaN if ok)"),
+        "failure_crank_angle": (
+            "degree",
+            "crank angle at which a failed case was stopped (NaN if ok)",
+        ),
         # Summary measures of a sweep.
         "peak_midpoint_deflection": ("m", "peak |midpoint deflection| over the run"),
         "rms_midpoint_deflection": ("m", "RMS of the midpoint deflection over the last revolution"),
-        "peak_bending_stress": ("Pa", "peak |outer-fibre bending stress| over the run and the stations"),
-        "peak_bending_stress_x": ("m", "position x along the coupler where the peak bending stress occurs"),
-        "peak_joint_force_A": ("N", "peak magnitude of the joint force on the coupler at the crank pin A"),
-        "peak_joint_force_B": ("N", "peak magnitude of the joint force on the coupler at the slider pin B"),
+        "peak_bending_stress": (
+            "Pa",
+            "peak |outer-fibre bending stress| over the run and the stations",
+        ),
+        "peak_bending_stress_x": (
+            "m",
+            "position x along the coupler where the peak bending stress occurs",
+        ),
+        "peak_joint_force_A": (
+            "N",
+            "peak magnitude of the joint force on the coupler at the crank pin A",
+        ),
+        "peak_joint_force_B": (
+            "N",
+            "peak magnitude of the joint force on the coupler at the slider pin B",
+        ),
         "speed_ratio": ("1", _SPEED_RATIO),
         # Dynamic stability.
         "largest_floquet_modulus": ("1", _FLOQUET),
-        "floquet_multiplier_real": ("1", "real part of the Floquet multiplier over one crank revolution"),
-        "floquet_multiplier_imag": ("1", "imaginary part of the Floquet multiplier over one crank revolution"),
+        "floquet_multiplier_real": (
+            "1",
+            "real part of the Floquet multiplier over one crank revolution",
+        ),
+        "floquet_multiplier_imag": (
+            "1",
+            "imaginary part of the Floquet multiplier over one crank revolution",
+        ),
         "floquet_multiplier_modulus": ("1", "modulus of the Floquet multiplier"),
         "multiplier": ("1", "multiplier index, largest modulus first"),
-        "axial_load": ("1", "slider inertia force amplitude over the Euler load, M4 L2 omega2^2 L3^2/(pi^2 EI)"),
+        "axial_load": (
+            "1",
+            "slider inertia force amplitude over the Euler load, M4 L2 omega2^2 L3^2/(pi^2 EI)",
+        ),
         # Steady state.
-        "steady_midpoint_deflection": ("m", "midpoint deflection over one revolution of the periodic steady state"),
-        "steady_peak_midpoint_deflection": ("m", "peak |midpoint deflection| of the steady state, mass ratio of the example"),
+        "steady_midpoint_deflection": (
+            "m",
+            "midpoint deflection over one revolution of the periodic steady state",
+        ),
+        "steady_peak_midpoint_deflection": (
+            "m",
+            "peak |midpoint deflection| of the steady state, mass ratio of the example",
+        ),
         "peak_speed": ("rad/s", "crank speed omega2 of the peak curve"),
-        "shooting_iterations": ("1", "Newton iterations of the shooting to a residual of 1e-10 (0: no steady state)"),
+        "shooting_iterations": (
+            "1",
+            "Newton iterations of the shooting to a residual of 1e-10 (0: no steady state)",
+        ),
         # Validation.
         "lumped_frequency": ("rad/s", "natural frequency of the lumped model at rest"),
-        "analytic_frequency": ("rad/s", "natural frequency of the pinned-pinned Euler-Bernoulli beam"),
+        "analytic_frequency": (
+            "rad/s",
+            "natural frequency of the pinned-pinned Euler-Bernoulli beam",
+        ),
         "frequency_error": ("1", "relative error of the lumped natural frequency"),
         "frequency_order": ("1", "observed order of convergence in n of the natural frequency"),
-        "peak_midpoint_deflection_n": ("m", "peak |midpoint deflection| of the example over two revolutions, by n"),
-        "peak_limit": ("m", "Richardson limit n -> infinity of the peak midpoint deflection (order 2)"),
+        "peak_midpoint_deflection_n": (
+            "m",
+            "peak |midpoint deflection| of the example over two revolutions, by n",
+        ),
+        "peak_limit": (
+            "m",
+            "Richardson limit n -> infinity of the peak midpoint deflection (order 2)",
+        ),
         "peak_order_n": ("1", "observed order in n of the peak midpoint deflection"),
-        "step_error_rk4": ("1", "max relative midpoint-deflection error of RK4 against a 4x finer run"),
-        "step_error_generalized_alpha": ("1", "max relative midpoint-deflection error of generalized-alpha"),
+        "step_error_rk4": (
+            "1",
+            "max relative midpoint-deflection error of RK4 against a 4x finer run",
+        ),
+        "step_error_generalized_alpha": (
+            "1",
+            "max relative midpoint-deflection error of generalized-alpha",
+        ),
         "step_order_rk4": ("1", "observed order in the time step, RK4"),
         "step_order_generalized_alpha": ("1", "observed order in the time step, generalized-alpha"),
-        "galerkin_midpoint_deflection": ("m", "midpoint deflection, Galerkin on sine modes (linear model)"),
+        "galerkin_midpoint_deflection": (
+            "m",
+            "midpoint deflection, Galerkin on sine modes (linear model)",
+        ),
         "lumped_limit_midpoint_deflection": (
-            "m", "midpoint deflection, lumped model's Richardson limit n -> infinity (linear)"
+            "m",
+            "midpoint deflection, lumped model's Richardson limit n -> infinity (linear)",
         ),
         "galerkin_peak": ("m", "peak |midpoint deflection|, Galerkin on sine modes (linear)"),
-        "lumped_limit_peak": ("m", "peak |midpoint deflection|, lumped model's Richardson limit (linear)"),
-        "galerkin_lumped_difference": ("1", "max over the history of |Galerkin - lumped limit| / peak"),
+        "lumped_limit_peak": (
+            "m",
+            "peak |midpoint deflection|, lumped model's Richardson limit (linear)",
+        ),
+        "galerkin_lumped_difference": (
+            "1",
+            "max over the history of |Galerkin - lumped limit| / peak",
+        ),
         "n_ladder": ("1", "number of lumped masses"),
         "n_pair": ("1", "finer n of the pair an order is read from"),
         "mode": ("1", "mode number"),
@@ -139,7 +218,8 @@ def label(ds: xr.Dataset, long_names: dict[str, str] | None = None) -> xr.Datase
     unknown = sorted(set(map(str, ds.variables)) - set(VARIABLES))
     if unknown:
         raise KeyError(
-            f"variable {unknown[0]!r} is not declared in flexmech.io.variables.VARIABLES: declare its units "
+            f"variable {unknown[0]!r} is not declared in flexmech.io.variables.VARIABLES: "
+            "declare its units "
             "and long_name there (and in docs/conventions.md) before writing it"
         )
     for name in ds.variables:
@@ -149,6 +229,7 @@ def label(ds: xr.Dataset, long_names: dict[str, str] | None = None) -> xr.Datase
         ds[name].attrs["long_name"] = (long_names or {}).get(str(name), var.long_name)
     if "status" in ds.variables:
         ds["status"].attrs.update(
-            flag_values=np.array(list(STATUS_FLAGS), dtype=np.int8), flag_meanings=" ".join(STATUS_FLAGS.values())
+            flag_values=np.array(list(STATUS_FLAGS), dtype=np.int8),
+            flag_meanings=" ".join(STATUS_FLAGS.values()),
         )
     return ds

@@ -55,7 +55,9 @@ def in_open_unit_interval(name: str, value, what: str) -> float:
 def positive_int(name: str, value, what: str) -> int:
     """``value`` as an int, or a ParameterError unless it is a whole number >= 1."""
     if isinstance(value, bool):
-        raise ParameterError(f"{name} = {value!r} is not allowed: {what} must be a whole number >= 1")
+        raise ParameterError(
+            f"{name} = {value!r} is not allowed: {what} must be a whole number >= 1"
+        )
     if isinstance(value, numbers.Integral):
         value = int(value)
     if isinstance(value, float) and value.is_integer():
@@ -66,5 +68,7 @@ def positive_int(name: str, value, what: str) -> int:
         except ValueError:
             pass
     if not isinstance(value, int) or value < 1:
-        raise ParameterError(f"{name} = {value!r} is not allowed: {what} must be a whole number >= 1")
+        raise ParameterError(
+            f"{name} = {value!r} is not allowed: {what} must be a whole number >= 1"
+        )
     return value

@@ -88,11 +88,12 @@ class Mechanism:
         """The field's meaning with its unit, e.g. ``'coupler length L3 [m]'``."""
         return FIELD_DESCRIPTIONS[name]
 
-    def replace(self, **changes) -> "Mechanism":
+    def replace(self, **changes) -> Mechanism:
         unknown = sorted(set(changes) - set(self.field_names()))
         if unknown:
             raise ParameterError(
-                f"unknown mechanism parameter {unknown[0]!r}: allowed are {', '.join(self.field_names())}"
+                f"unknown mechanism parameter {unknown[0]!r}: allowed are "
+                f"{', '.join(self.field_names())}"
             )
         return Mechanism(**{**asdict(self), **changes})
 
@@ -135,13 +136,15 @@ class Mechanism:
         """first natural frequency of the pinned-pinned coupler at rest [rad/s]"""
         return math.pi**2 * math.sqrt(self.EI / (self.rho * self.A * self.L3**4))
 
-    def with_damping_ratio(self, zeta: float) -> "Mechanism":
+    def with_damping_ratio(self, zeta: float) -> Mechanism:
         """Rayleigh damping giving damping ratio ``zeta`` to the first two modes of the
         pinned beam: alpha = 2 zeta w1 w2/(w1 + w2), beta = 2 zeta/(w1 + w2), w2 = 4 w1
         (Chopra, Dynamics of Structures, sec. 11.4)."""
         zeta = non_negative("damping_ratio", zeta, "modal damping ratio [1]")
         w1, w2 = self.omega1, 4.0 * self.omega1
-        return self.replace(rayleigh_alpha=2 * zeta * w1 * w2 / (w1 + w2), rayleigh_beta=2 * zeta / (w1 + w2))
+        return self.replace(
+            rayleigh_alpha=2 * zeta * w1 * w2 / (w1 + w2), rayleigh_beta=2 * zeta / (w1 + w2)
+        )
 
     @property
     def cycle_time(self) -> float:

@@ -24,7 +24,8 @@ def input_warnings(mech: Mechanism) -> list[str]:
     out = []
     if mech.h / mech.L3 > MAX_SLENDERNESS:
         out.append(
-            f"coupler too thick for Euler-Bernoulli theory: h/L3 = {mech.h / mech.L3:.3g} > {MAX_SLENDERNESS}"
+            f"coupler too thick for Euler-Bernoulli theory: h/L3 = {mech.h / mech.L3:.3g} > "
+            f"{MAX_SLENDERNESS}"
         )
     if mech.omega2 > NEAR_OMEGA1 * mech.omega1:
         out.append(
@@ -37,7 +38,10 @@ def input_warnings(mech: Mechanism) -> list[str]:
 def response_warnings(mech: Mechanism, peak_deflection: float) -> list[str]:
     ratio = peak_deflection / mech.L3
     if ratio > MAX_DEFLECTION_RATIO:
-        return [f"peak deflection breaks the small-deflection assumption: max|v|/L3 = {ratio:.3g} > {MAX_DEFLECTION_RATIO}"]
+        return [
+            f"peak deflection breaks the small-deflection assumption: max|v|/L3 = {ratio:.3g} > "
+            f"{MAX_DEFLECTION_RATIO}"
+        ]
     return []
 
 

@@ -13,6 +13,7 @@ from ..io.variables import STATUS_FLAGS
 from ..model.mechanism import Mechanism
 from .common import LABELS, save
 
+
 @dataclass(frozen=True)
 class FigureSpec:
     """One thesis figure: its caption, the case values held fixed, and the one varied."""
@@ -27,10 +28,15 @@ def _chapter3() -> dict[str, FigureSpec]:
     figs = {
         "fig3_01": FigureSpec("3.1", "Mechanism with significant properties"),
         "fig3_02": FigureSpec(
-            "3.2", "Elastic deflections of the midpoint of coupler", dict(omega2=50.0, mass_ratio=0.25, length_ratio=0.5)
+            "3.2",
+            "Elastic deflections of the midpoint of coupler",
+            dict(omega2=50.0, mass_ratio=0.25, length_ratio=0.5),
         ),
         "fig3_03": FigureSpec(
-            "3.3", "Elastic deflections for various mass properties", dict(omega2=50.0, length_ratio=0.5), "mass_ratio"
+            "3.3",
+            "Elastic deflections for various mass properties",
+            dict(omega2=50.0, length_ratio=0.5),
+            "mass_ratio",
         ),
     }
     for k, mu in enumerate((0.10, 0.25, 0.50)):
@@ -63,7 +69,9 @@ def _select(ds: xr.Dataset, n_masses: int, **values) -> xr.DataArray:
     try:
         return ds["midpoint_deflection"].sel(n_masses=n_masses, **values)
     except KeyError as exc:
-        raise ValueError(f"the dataset has no case {values} with n_masses = {n_masses}: {exc}") from None
+        raise ValueError(
+            f"the dataset has no case {values} with n_masses = {n_masses}: {exc}"
+        ) from None
 
 
 def _history_axes(ax, xlabel):
@@ -82,7 +90,9 @@ def plot_histories(ds: xr.Dataset, spec: FigureSpec, n_masses: int):
     """
     values = [None] if spec.vary is None else list(ds[spec.vary].values)
     two_panels = spec.vary == "omega2"
-    fig, axes = plt.subplots(1, 2 if two_panels else 1, figsize=(11 if two_panels else 7, 4.2), squeeze=False)
+    fig, axes = plt.subplots(
+        1, 2 if two_panels else 1, figsize=(11 if two_panels else 7, 4.2), squeeze=False
+    )
     ax_t = axes[0, 0]
     cycles = float(ds["crank_angle"].values[-1]) / 360.0
     t_end = None
@@ -96,7 +106,12 @@ def plot_histories(ds: xr.Dataset, spec: FigureSpec, n_masses: int):
         if status != 0:  # a failed case is named in the legend, never drawn as data
             angle = float(ds["failure_crank_angle"].sel(n_masses=n_masses, **sel))
             for ax in axes[0]:
-                ax.plot([], [], " ", label=f"{label or 'case'}: failed at {angle:g}° ({STATUS_FLAGS[status]})")
+                ax.plot(
+                    [],
+                    [],
+                    " ",
+                    label=f"{label or 'case'}: failed at {angle:g}° ({STATUS_FLAGS[status]})",
+                )
             continue
         t = da["time"].values
         mm = 1e3 * da.values
@@ -106,9 +121,13 @@ def plot_histories(ds: xr.Dataset, spec: FigureSpec, n_masses: int):
             axes[0, 1].plot(da["crank_angle"].values, mm, lw=1.2, label=label)
     _history_axes(ax_t, "time t [s]")
     if two_panels:
-        ax_t.set_title(f"common time window: {cycles:g} revolutions of the fastest crank", fontsize=9)
+        ax_t.set_title(
+            f"common time window: {cycles:g} revolutions of the fastest crank", fontsize=9
+        )
         _history_axes(axes[0, 1], r"crank angle $\theta_2$ [degree]")
-        axes[0, 1].set_title(f"against crank angle: {cycles:g} revolutions of every curve", fontsize=9)
+        axes[0, 1].set_title(
+            f"against crank angle: {cycles:g} revolutions of every curve", fontsize=9
+        )
         axes[0, 1].set_xticks(np.arange(0, 360 * cycles + 1, 90))
     if spec.vary != "omega2":
         # One crank speed: crank angle and time are the same axis, as the thesis notes.
@@ -134,7 +153,14 @@ def plot_mechanism(mech: Mechanism, theta2_deg: float = 60.0):
     th3 = math.asin(-L2 / L3 * math.sin(th2))
     B = A + L3 * np.array([math.cos(th3), math.sin(th3)])
     fig, (ax, tx) = plt.subplots(1, 2, figsize=(10, 4.2), gridspec_kw=dict(width_ratios=[1.6, 1]))
-    ax.plot([0, A[0]], [0, A[1]], color="tab:blue", lw=4, solid_capstyle="round", label="crank 2 (rigid)")
+    ax.plot(
+        [0, A[0]],
+        [0, A[1]],
+        color="tab:blue",
+        lw=4,
+        solid_capstyle="round",
+        label="crank 2 (rigid)",
+    )
     s = np.linspace(0, 1, 50)
     # The first bending mode, exaggerated, to show the coupler is elastic.
     bow = 0.06 * L3 * np.sin(np.pi * s)
@@ -142,9 +168,17 @@ def plot_mechanism(mech: Mechanism, theta2_deg: float = 60.0):
     e_y = np.array([-math.sin(th3), math.cos(th3)])
     pts = A[None, :] + (s * L3)[:, None] * e_x + bow[:, None] * e_y
     ax.plot([A[0], B[0]], [A[1], B[1]], color="0.7", lw=1, ls="--", label="coupler 3, undeformed")
-    ax.plot(pts[:, 0], pts[:, 1], color="tab:red", lw=2.5, label="coupler 3, elastic (deflection exaggerated)")
+    ax.plot(
+        pts[:, 0],
+        pts[:, 1],
+        color="tab:red",
+        lw=2.5,
+        label="coupler 3, elastic (deflection exaggerated)",
+    )
     w, hgt = 0.12 * L3, 0.07 * L3
-    ax.add_patch(plt.Rectangle((B[0] - w / 2, -hgt / 2), w, hgt, fc="0.85", ec="k", label="slider 4"))
+    ax.add_patch(
+        plt.Rectangle((B[0] - w / 2, -hgt / 2), w, hgt, fc="0.85", ec="k", label="slider 4")
+    )
     ax.plot([-0.2 * L3, B[0] + 0.4 * L3], [-hgt / 2] * 2, color="k", lw=0.8)
     for P, name in ((np.zeros(2), "O"), (A, "A"), (B, "B")):
         ax.plot(*P, "ko", ms=5)

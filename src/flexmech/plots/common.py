@@ -31,6 +31,10 @@ def save(fig, paths) -> None:
     """
     for path in map(Path, paths):
         fmt = path.suffix.lstrip(".")
-        meta = {"Software": None} if fmt == "png" else {"Creator": None, "Producer": None, "CreationDate": None}
+        meta = (
+            {"Software": None}
+            if fmt == "png"
+            else {"Creator": None, "Producer": None, "CreationDate": None}
+        )
         atomic_write(path, lambda tmp: fig.savefig(tmp, format=fmt, dpi=150, metadata=meta))
     plt.close(fig)

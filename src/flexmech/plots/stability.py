@@ -8,6 +8,7 @@ import xarray as xr
 
 from ..solve.floquet import STABILITY_TOL
 
+
 def plot_stability_chart(ds: xr.Dataset, name: str):
     """Unstable regions (largest |Floquet multiplier| > 1 + tol) over omega2/omega1 and a
     second parameter, one panel per remaining value; colour: log10 of the largest modulus."""
@@ -16,19 +17,35 @@ def plot_stability_chart(ds: xr.Dataset, name: str):
     values = ds[second].values if panels else [None]
     if panels:
         values = ds["mass_ratio"].values
-    fig, axes = plt.subplots(1, len(values), figsize=(4.6 * len(values), 4), squeeze=False, sharey=True)
+    fig, axes = plt.subplots(
+        1, len(values), figsize=(4.6 * len(values), 4), squeeze=False, sharey=True
+    )
     for k, value in enumerate(values):
         ax = axes[0, k]
         if panels:
-            sub = ds["largest_floquet_modulus"].sel(mass_ratio=value).transpose("length_ratio", "speed_ratio")
-            y, ylabel, title = ds["length_ratio"], r"length ratio $L_2/L_3$", rf"$M_4/M_3$ = {value:g}"
+            sub = (
+                ds["largest_floquet_modulus"]
+                .sel(mass_ratio=value)
+                .transpose("length_ratio", "speed_ratio")
+            )
+            y, ylabel, title = (
+                ds["length_ratio"],
+                r"length ratio $L_2/L_3$",
+                rf"$M_4/M_3$ = {value:g}",
+            )
         else:
-            sub = ds["largest_floquet_modulus"].isel(length_ratio=0).transpose("axial_load", "speed_ratio")
+            sub = (
+                ds["largest_floquet_modulus"]
+                .isel(length_ratio=0)
+                .transpose("axial_load", "speed_ratio")
+            )
             y, ylabel = ds["axial_load"], r"axial load $M_4 L_2 \omega_2^2 / P_{Euler}$"
             title = rf"$L_2/L_3$ = {float(ds['length_ratio'][0]):g}"
         # Coloured where unstable only; stable points stay white.
         unstable = sub.values > 1 + STABILITY_TOL
-        data = np.ma.masked_where(~unstable | ~np.isfinite(sub.values), np.log10(np.clip(sub.values, 1.0, None)))
+        data = np.ma.masked_where(
+            ~unstable | ~np.isfinite(sub.values), np.log10(np.clip(sub.values, 1.0, None))
+        )
         mesh = ax.pcolormesh(ds["speed_ratio"], y, data, shading="nearest", cmap="magma_r", vmin=0)
         # The compressive Euler load of the coupler's own inertia: M3 L2 omega2^2 = pi^2 EI/L3^2.
         euler = ds.attrs.get("euler_speed_ratio")
@@ -41,7 +58,8 @@ def plot_stability_chart(ds: xr.Dataset, name: str):
             ax.set_ylabel(ylabel)
         fig.colorbar(mesh, ax=ax, label=r"$\log_{10}$ largest $|\mu|$")
     fig.suptitle(
-        f"Stability chart '{name}': coloured where the largest Floquet multiplier exceeds 1 + {STABILITY_TOL:g} "
+        f"Stability chart '{name}': coloured where the largest Floquet multiplier exceeds 1 + "
+        f"{STABILITY_TOL:g} "
         f"(unstable), white where stable; n = {int(ds['n_masses'])}",
         fontsize=10,
     )

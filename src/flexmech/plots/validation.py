@@ -14,15 +14,27 @@ def plot_validation(ds: xr.Dataset):
     n = ds["n_ladder"].values
     for mode in ds["mode"].values:
         a.loglog(n, ds["frequency_error"].sel(mode=mode), "o-", label=f"mode {mode}")
-    a.loglog(n, float(ds["frequency_error"].isel(mode=0)[0]) * (n / n[0]) ** -2.0, "k--", lw=0.8, label="slope -2")
+    a.loglog(
+        n,
+        float(ds["frequency_error"].isel(mode=0)[0]) * (n / n[0]) ** -2.0,
+        "k--",
+        lw=0.8,
+        label="slope -2",
+    )
     a.set_xlabel("number of lumped masses n")
     a.set_ylabel("relative error of the natural frequency")
     a.set_title("natural frequencies against the pinned-pinned beam", fontsize=9)
     a.legend(fontsize=8)
     b = ax[0, 1]
     b.semilogx(n, 1e3 * ds["peak_midpoint_deflection_n"], "o-", label="lumped model")
-    b.axhline(1e3 * float(ds["peak_limit"]), color="k", ls="--", lw=0.8,
-              label=f"Richardson limit {1e3 * float(ds['peak_limit']):.4f} mm (order {float(ds['peak_order_n']):.2f})")
+    b.axhline(
+        1e3 * float(ds["peak_limit"]),
+        color="k",
+        ls="--",
+        lw=0.8,
+        label=f"Richardson limit {1e3 * float(ds['peak_limit']):.4f} mm (order "
+        f"{float(ds['peak_order_n']):.2f})",
+    )
     b.set_xlabel("number of lumped masses n")
     b.set_ylabel("peak |midpoint deflection| [mm]")
     b.set_title("the thesis example, two revolutions", fontsize=9)
@@ -31,7 +43,9 @@ def plot_validation(ds: xr.Dataset):
     steps = ds["steps"].values
     for key, label, p in (("rk4", "RK4", 4), ("generalized_alpha", "generalized-alpha", 2)):
         e = ds[f"step_error_{key}"]
-        c.loglog(steps, e, "o-", label=f"{label} (observed order {float(ds[f'step_order_{key}']):.2f})")
+        c.loglog(
+            steps, e, "o-", label=f"{label} (observed order {float(ds[f'step_order_{key}']):.2f})"
+        )
         c.loglog(steps, float(e[0]) * (steps / steps[0]) ** -float(p), "k:", lw=0.8)
     c.set_xlabel("steps per revolution")
     c.set_ylabel("max relative error of the midpoint deflection")
@@ -41,11 +55,24 @@ def plot_validation(ds: xr.Dataset):
     ex = dict(omega2=50.0, mass_ratio=0.25, length_ratio=0.5)
     sel = {k: v for k, v in ex.items() if v in ds[k].values}
     if len(sel) == 3:
-        d.plot(ds["crank_angle"], 1e3 * ds["lumped_limit_midpoint_deflection"].sel(sel), lw=2, label="lumped, n -> infinity")
-        d.plot(ds["crank_angle"], 1e3 * ds["galerkin_midpoint_deflection"].sel(sel), "--", lw=1.2,
-               label=f"Galerkin, {int(ds['galerkin_modes'])} sine modes")
+        d.plot(
+            ds["crank_angle"],
+            1e3 * ds["lumped_limit_midpoint_deflection"].sel(sel),
+            lw=2,
+            label="lumped, n -> infinity",
+        )
+        d.plot(
+            ds["crank_angle"],
+            1e3 * ds["galerkin_midpoint_deflection"].sel(sel),
+            "--",
+            lw=1.2,
+            label=f"Galerkin, {int(ds['galerkin_modes'])} sine modes",
+        )
     worst = float(ds["galerkin_lumped_difference"].max())
-    d.set_title(f"second discretisation (linear model); largest difference over the grid {worst:.1e}", fontsize=9)
+    d.set_title(
+        f"second discretisation (linear model); largest difference over the grid {worst:.1e}",
+        fontsize=9,
+    )
     d.set_xlabel(r"crank angle $\theta_2$ [degree]")
     d.set_ylabel("midpoint deflection [mm]")
     d.legend(fontsize=8)
@@ -64,8 +91,17 @@ def plot_steady_state(ds: xr.Dataset):
         ax = axes[0, k]
         for i, w in enumerate(ds["omega2"].values):
             for j, lam in enumerate(ds["length_ratio"].values):
-                ax.plot(ds["crank_angle"], 1e3 * ds["steady_midpoint_deflection"].sel(omega2=w, mass_ratio=mu, length_ratio=lam),
-                        ls=styles[j % 3], color=f"C{i}", lw=1.1, label=rf"$\omega_2$ = {w:g}, $L_2/L_3$ = {lam:g}")
+                ax.plot(
+                    ds["crank_angle"],
+                    1e3
+                    * ds["steady_midpoint_deflection"].sel(
+                        omega2=w, mass_ratio=mu, length_ratio=lam
+                    ),
+                    ls=styles[j % 3],
+                    color=f"C{i}",
+                    lw=1.1,
+                    label=rf"$\omega_2$ = {w:g}, $L_2/L_3$ = {lam:g}",
+                )
         ax.set_title(rf"$M_4/M_3$ = {mu:g}", fontsize=10)
         ax.set_xlabel(r"crank angle $\theta_2$ [degree]")
         ax.set_xticks(np.arange(0, 361, 90))
@@ -74,14 +110,21 @@ def plot_steady_state(ds: xr.Dataset):
             ax.set_ylabel("steady-state midpoint deflection [mm]")
             ax.legend(fontsize=6, ncol=1)
     ax = axes[0, -1]
-    for j, lam in enumerate(ds["length_ratio"].values):
-        ax.plot(ds["peak_speed"], 1e3 * ds["steady_peak_midpoint_deflection"].sel(length_ratio=lam), label=rf"$L_2/L_3$ = {lam:g}")
+    for lam in ds["length_ratio"].values:
+        ax.plot(
+            ds["peak_speed"],
+            1e3 * ds["steady_peak_midpoint_deflection"].sel(length_ratio=lam),
+            label=rf"$L_2/L_3$ = {lam:g}",
+        )
     ax.set_xlabel(r"crank speed $\omega_2$ [rad/s]")
     ax.set_ylabel("peak steady-state |midpoint deflection| [mm]")
     ax.set_title("peak against crank speed (mass ratio of the example)", fontsize=9)
     ax.legend(fontsize=8)
     ax.grid(True, lw=0.3, alpha=0.5)
-    fig.suptitle(f"Steady state of the damped coupler (damping ratio {ds.attrs['damping_ratio']:g}, "
-                 f"n = {int(ds['n_masses'])}), found by shooting", fontsize=10)
+    fig.suptitle(
+        f"Steady state of the damped coupler (damping ratio {ds.attrs['damping_ratio']:g}, "
+        f"n = {int(ds['n_masses'])}), found by shooting",
+        fontsize=10,
+    )
     fig.tight_layout()
     return fig

@@ -21,8 +21,14 @@ from .linkages import SLIDER_CRANK
 BLOCK = 64
 
 
-def summaries(p: np.ndarray, n: np.ndarray, geometry: np.ndarray, steps: np.ndarray, nonlinear: bool,
-              cycles: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def summaries(
+    p: np.ndarray,
+    n: np.ndarray,
+    geometry: np.ndarray,
+    steps: np.ndarray,
+    nonlinear: bool,
+    cycles: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Run many cases from rest, summary only.
 
     Parameters
@@ -59,7 +65,9 @@ def summaries(p: np.ndarray, n: np.ndarray, geometry: np.ndarray, steps: np.ndar
     tables = np.zeros((len(keys), 2 * int(steps.max()), eom.table_width(code)))
     for t, key in enumerate(keys):
         steps_t = int(key[-1])
-        eom.rigid_table(code, 0.0, math.pi / key[-1], np.ascontiguousarray(key[:-1]), tables[t, : 2 * steps_t])
+        eom.rigid_table(
+            code, 0.0, math.pi / key[-1], np.ascontiguousarray(key[:-1]), tables[t, : 2 * steps_t]
+        )
     for key in np.unique(np.stack([n, steps], axis=1), axis=0):
         idx = np.flatnonzero((n == key[0]) & (steps == key[1]))
         starts = np.r_[np.arange(0, idx.size, BLOCK), idx.size].astype(np.int64)
@@ -68,8 +76,18 @@ def summaries(p: np.ndarray, n: np.ndarray, geometry: np.ndarray, steps: np.ndar
         s_stop = np.zeros(idx.size, np.int64)
         s_summary = np.zeros((idx.size, layout.N_SUMMARY))
         rk4_blocks(
-            code, np.ascontiguousarray(p[idx]), tables, table_of_case[idx], starts, block_steps, nonlinear,
-            int(key[0]), float(cycles), s_status, s_stop, s_summary,
+            code,
+            np.ascontiguousarray(p[idx]),
+            tables,
+            table_of_case[idx],
+            starts,
+            block_steps,
+            nonlinear,
+            int(key[0]),
+            float(cycles),
+            s_status,
+            s_stop,
+            s_summary,
         )
         status[idx] = s_status
         stop_step[idx] = s_stop

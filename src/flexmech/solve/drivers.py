@@ -75,7 +75,9 @@ def case_constants(mech: Mechanism) -> np.ndarray:
 def rigid_tables(mech: Mechanism, steps: int) -> np.ndarray:
     """One table (1, 2 steps, width) of crank-angle terms on the half-step grid of RK4."""
     table = np.empty((1, 2 * steps, eom.table_width(SLIDER_CRANK.code)))
-    eom.rigid_table(SLIDER_CRANK.code, 0.0, math.pi / steps, SLIDER_CRANK.geometry(mech.as_dict()), table[0])
+    eom.rigid_table(
+        SLIDER_CRANK.code, 0.0, math.pi / steps, SLIDER_CRANK.geometry(mech.as_dict()), table[0]
+    )
     return table
 
 
@@ -83,8 +85,21 @@ def _rk4(mech, settings, p, start_v, start_vd, steps, n_steps, stride, V, VD):
     status, stop_step = np.empty(1, np.int64), np.empty(1, np.int64)
     summary = np.empty((1, layout.N_SUMMARY))
     rk4(
-        SLIDER_CRANK.code, p, rigid_tables(mech, steps), np.zeros(1, np.int64), settings.model == "nonlinear",
-        start_v, start_vd, steps, n_steps, stride, V, VD, status, stop_step, summary,
+        SLIDER_CRANK.code,
+        p,
+        rigid_tables(mech, steps),
+        np.zeros(1, np.int64),
+        settings.model == "nonlinear",
+        start_v,
+        start_vd,
+        steps,
+        n_steps,
+        stride,
+        V,
+        VD,
+        status,
+        stop_step,
+        summary,
     )
     return int(status[0]), int(stop_step[0])
 
@@ -103,8 +118,20 @@ def _generalized_alpha(mech, settings, p, start_v, start_vd, steps, n_steps, str
     dt = mech.cycle_time / steps
     coeffs = np.array(generalized_alpha_coefficients(settings.rho_inf))
     status, step = generalized_alpha(
-        SLIDER_CRANK.code, p, SLIDER_CRANK.geometry(mech.as_dict()), settings.model == "nonlinear", start_v,
-        start_vd, dt, n_steps, stride, V, VD, coeffs, iteration_matrix(mech, dt, coeffs), NEWTON_TOL,
+        SLIDER_CRANK.code,
+        p,
+        SLIDER_CRANK.geometry(mech.as_dict()),
+        settings.model == "nonlinear",
+        start_v,
+        start_vd,
+        dt,
+        n_steps,
+        stride,
+        V,
+        VD,
+        coeffs,
+        iteration_matrix(mech, dt, coeffs),
+        NEWTON_TOL,
         MAX_NEWTON_ITERATIONS,
     )
     return int(status), int(step)
@@ -162,15 +189,23 @@ def run_case(mech: Mechanism, settings: Settings, v0=None, vd0=None) -> Run:
     start_v = zero if v0 is None else np.asarray(v0, float).reshape(n, 1).copy()
     start_vd = zero if vd0 is None else np.asarray(vd0, float).reshape(n, 1).copy()
     driver = METHODS[settings.integrator]
-    status, step = driver(mech, settings, case_constants(mech), start_v, start_vd, steps, n_steps, stride, V, VD)
+    status, step = driver(
+        mech, settings, case_constants(mech), start_v, start_vd, steps, n_steps, stride, V, VD
+    )
     if status != layout.OK:
         angle = math.degrees(mech.omega2 * step * dt)
         raise SolverError(f"{MESSAGES[status]} at crank angle {angle:.2f} degrees", status, angle)
     return Run(theta=theta, V=V[:, :, 0], VD=VD[:, :, 0], steps_per_cycle=steps, dt=dt)
 
 
-def revolution(mech: Mechanism, v0: np.ndarray, vd0: np.ndarray, steps: int, nonlinear: bool = True,
-               bound: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+def revolution(
+    mech: Mechanism,
+    v0: np.ndarray,
+    vd0: np.ndarray,
+    steps: int,
+    nonlinear: bool = True,
+    bound: float | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
     """States after one revolution of RK4 from many starts of one case, in lockstep.
 
     Parameters
@@ -198,8 +233,21 @@ def revolution(mech: Mechanism, v0: np.ndarray, vd0: np.ndarray, steps: int, non
     status, stop_step = np.zeros(B, np.int64), np.zeros(B, np.int64)
     summary = np.zeros((B, layout.N_SUMMARY))
     rk4(
-        SLIDER_CRANK.code, p, rigid_tables(mech, steps), np.zeros(B, np.int64), nonlinear, v0, vd0, steps, steps,
-        steps, V, VD, status, stop_step, summary,
+        SLIDER_CRANK.code,
+        p,
+        rigid_tables(mech, steps),
+        np.zeros(B, np.int64),
+        nonlinear,
+        v0,
+        vd0,
+        steps,
+        steps,
+        steps,
+        V,
+        VD,
+        status,
+        stop_step,
+        summary,
     )
     if np.any(status != layout.OK):
         bad = int(status.max())
@@ -207,7 +255,9 @@ def revolution(mech: Mechanism, v0: np.ndarray, vd0: np.ndarray, steps: int, non
     return V[1], VD[1]
 
 
-def response(mech: Mechanism, theta2: float, v, vd, nonlinear: bool = True) -> tuple[np.ndarray, np.ndarray]:
+def response(
+    mech: Mechanism, theta2: float, v, vd, nonlinear: bool = True
+) -> tuple[np.ndarray, np.ndarray]:
     """The equation of motion of one case at one crank angle, from Python.
 
     Parameters
@@ -235,7 +285,20 @@ def response(mech: Mechanism, theta2: float, v, vd, nonlinear: bool = True) -> t
     vd2 = np.ascontiguousarray(np.asarray(vd, float)[:, None])
     vdd = np.zeros((mech.n_masses, 1))
     work, acc, forces = eom.scratch(code, mech.n_masses, 1)
-    eom.response(code, table, np.zeros(1, np.int64), 0, v2, vd2, case_constants(mech), nonlinear, vdd, work, acc, forces)
+    eom.response(
+        code,
+        table,
+        np.zeros(1, np.int64),
+        0,
+        v2,
+        vd2,
+        case_constants(mech),
+        nonlinear,
+        vdd,
+        work,
+        acc,
+        forces,
+    )
     return vdd[:, 0].copy(), forces[0].copy()
 
 
@@ -244,7 +307,14 @@ def histories(mech: Mechanism, run: Run, nonlinear: bool) -> tuple[np.ndarray, n
     forces = np.empty((run.theta.size, 4, 1))
     moments = np.empty((*run.V.shape, 1))
     eom.histories(
-        SLIDER_CRANK.code, run.theta, SLIDER_CRANK.geometry(mech.as_dict()), run.V[:, :, None],
-        run.VD[:, :, None], case_constants(mech), nonlinear, forces, moments,
+        SLIDER_CRANK.code,
+        run.theta,
+        SLIDER_CRANK.geometry(mech.as_dict()),
+        run.V[:, :, None],
+        run.VD[:, :, None],
+        case_constants(mech),
+        nonlinear,
+        forces,
+        moments,
     )
     return forces[:, :, 0], moments[:, :, 0]

@@ -42,7 +42,9 @@ STEP_REFINEMENT = 4
 METHODS = ("trapezoidal", "rk4")
 
 
-def monodromy(mech: Mechanism, steps_per_cycle: int | None = None, method: str = "trapezoidal") -> np.ndarray:
+def monodromy(
+    mech: Mechanism, steps_per_cycle: int | None = None, method: str = "trapezoidal"
+) -> np.ndarray:
     """Phi (2n, 2n) over one revolution in the scaled state (v/L3, dv/(L3 omega1)).
 
     ``method``: "trapezoidal" (default) is generalized-alpha with rho_inf = 1, i.e. the
@@ -52,14 +54,19 @@ def monodromy(mech: Mechanism, steps_per_cycle: int | None = None, method: str =
     step, so its high modes look more stable than they are (it serves as a cross-check).
     """
     if method not in METHODS:
-        raise ParameterError(f"method = {method!r} is not allowed: choose one of {', '.join(METHODS)}")
+        raise ParameterError(
+            f"method = {method!r} is not allowed: choose one of {', '.join(METHODS)}"
+        )
     n = mech.n_masses
     if steps_per_cycle is None:
         steps_per_cycle = STEP_REFINEMENT * resolve_steps(mech, Settings(samples_per_cycle=1))
     steps = resolve_steps(
         mech,
-        Settings(steps_per_cycle=steps_per_cycle, samples_per_cycle=1,
-                 integrator="rk4" if method == "rk4" else "generalized-alpha"),
+        Settings(
+            steps_per_cycle=steps_per_cycle,
+            samples_per_cycle=1,
+            integrator="rk4" if method == "rk4" else "generalized-alpha",
+        ),
     )
     B = 2 * n + 1
     p = case_constants(mech)
@@ -88,8 +95,21 @@ def monodromy(mech: Mechanism, steps_per_cycle: int | None = None, method: str =
         for c in range(B):
             V, VD = np.zeros((2, n, 1)), np.zeros((2, n, 1))
             state, _ = generalized_alpha(
-                SLIDER_CRANK.code, p, geometry, False, v0[:, c : c + 1].copy(), vd0[:, c : c + 1].copy(), dt,
-                steps, steps, V, VD, coeffs, J, NEWTON_TOL, MAX_NEWTON_ITERATIONS,
+                SLIDER_CRANK.code,
+                p,
+                geometry,
+                False,
+                v0[:, c : c + 1].copy(),
+                vd0[:, c : c + 1].copy(),
+                dt,
+                steps,
+                steps,
+                V,
+                VD,
+                coeffs,
+                J,
+                NEWTON_TOL,
+                MAX_NEWTON_ITERATIONS,
             )
             if state != layout.OK:
                 return np.full((2 * n, 2 * n), np.inf)
@@ -142,4 +162,6 @@ def floquet_of(A_of_t, period: float, steps: int, dim: int) -> np.ndarray:
 
 def mathieu_monodromy(delta: float, eps: float, steps: int = 2000) -> np.ndarray:
     """x'' + (delta + eps cos t) x = 0 over t in [0, 2 pi]."""
-    return floquet_of(lambda t: np.array([[0.0, 1.0], [-(delta + eps * math.cos(t)), 0.0]]), 2 * math.pi, steps, 2)
+    return floquet_of(
+        lambda t: np.array([[0.0, 1.0], [-(delta + eps * math.cos(t)), 0.0]]), 2 * math.pi, steps, 2
+    )

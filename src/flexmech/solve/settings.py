@@ -53,15 +53,22 @@ class Settings:
     rho_inf: float = 0.9
 
     def __post_init__(self):
-        object.__setattr__(self, "cycles", positive("cycles", self.cycles, "number of revolutions cycles [1]"))
+        object.__setattr__(
+            self, "cycles", positive("cycles", self.cycles, "number of revolutions cycles [1]")
+        )
         if self.integrator not in INTEGRATORS:
             raise ParameterError(
-                f"integrator = {self.integrator!r} is not allowed: choose one of {', '.join(INTEGRATORS)}"
+                f"integrator = {self.integrator!r} is not allowed: choose one of "
+                f"{', '.join(INTEGRATORS)}"
             )
         if self.model not in MODELS:
-            raise ParameterError(f"model = {self.model!r} is not allowed: choose one of {', '.join(MODELS)}")
+            raise ParameterError(
+                f"model = {self.model!r} is not allowed: choose one of {', '.join(MODELS)}"
+            )
         if self.steps_per_cycle is not None and self.dt is not None:
-            raise ParameterError("steps_per_cycle and dt are both given: give one of them, or neither")
+            raise ParameterError(
+                "steps_per_cycle and dt are both given: give one of them, or neither"
+            )
         if self.steps_per_cycle is not None:
             object.__setattr__(
                 self,
@@ -80,12 +87,15 @@ class Settings:
         except (TypeError, ValueError):
             rho = math.nan
         if not 0.0 <= rho <= 1.0:
-            raise ParameterError(f"rho_inf = {self.rho_inf!r} is not allowed: it must lie in [0, 1]")
+            raise ParameterError(
+                f"rho_inf = {self.rho_inf!r} is not allowed: it must lie in [0, 1]"
+            )
         object.__setattr__(self, "rho_inf", rho)
         n_samples = self.cycles * self.samples_per_cycle
         if abs(n_samples - round(n_samples)) > 1e-9 * max(1.0, n_samples):
             raise ParameterError(
-                f"cycles = {self.cycles!r} is not allowed with samples_per_cycle = {self.samples_per_cycle}: "
+                f"cycles = {self.cycles!r} is not allowed with samples_per_cycle = "
+                f"{self.samples_per_cycle}: "
                 "cycles * samples_per_cycle must be a whole number of samples"
             )
 
@@ -120,7 +130,8 @@ def resolve_steps(mech: Mechanism, settings: Settings) -> int:
             need = spc * math.ceil(T / limit / spc)
             raise ParameterError(
                 f"RK4 step {T / steps:.4g} s ({steps} steps per revolution) is above its stability "
-                f"limit {limit:.4g} s for n_masses = {mech.n_masses}: use at least {need} steps per "
+                f"limit {limit:.4g} s for n_masses = {mech.n_masses}: use at least {need} steps "
+                "per "
                 "revolution, or integrator = 'generalized-alpha'"
             )
     elif steps < MIN_STEPS_PER_CYCLE:
@@ -129,8 +140,6 @@ def resolve_steps(mech: Mechanism, settings: Settings) -> int:
             f"dependent coefficients need at least {MIN_STEPS_PER_CYCLE} steps per revolution"
         )
     return steps
-
-
 
 
 def generalized_alpha_coefficients(rho_inf: float) -> tuple[float, float, float, float]:

@@ -18,7 +18,9 @@ from .drivers import midpoint, revolution, run_case
 from .settings import Settings, resolve_steps
 
 
-def shoot(mech: Mechanism, settings: Settings | None = None, tol: float = 1e-10, max_iter: int = 20):
+def shoot(
+    mech: Mechanism, settings: Settings | None = None, tol: float = 1e-10, max_iter: int = 20
+):
     """(v0, vd0, residuals): the periodic state at theta2 = 0 and |P(y) - y| per iteration
     (scaled by L3 and L3 omega1, relative to the largest state)."""
     settings = settings or Settings()
@@ -32,7 +34,9 @@ def shoot(mech: Mechanism, settings: Settings | None = None, tol: float = 1e-10,
         cols = np.repeat(y[:, None], 2 * n + 1, axis=1)
         cols[np.arange(2 * n), np.arange(1, 2 * n + 1)] += eps
         try:
-            v, vd = revolution(mech, cols[:n] * sv, cols[n:] * svd, steps, settings.model == "nonlinear")
+            v, vd = revolution(
+                mech, cols[:n] * sv, cols[n:] * svd, steps, settings.model == "nonlinear"
+            )
         except SolverError as exc:
             raise ParameterError(f"shooting: {exc}") from None
         P = np.vstack([v / sv, vd / svd])
@@ -48,7 +52,9 @@ def shoot(mech: Mechanism, settings: Settings | None = None, tol: float = 1e-10,
     )
 
 
-def settled(mech: Mechanism, settings: Settings | None = None, tol: float = 1e-9, max_cycles: int = 400):
+def settled(
+    mech: Mechanism, settings: Settings | None = None, tol: float = 1e-9, max_cycles: int = 400
+):
     """Integrate from rest until two successive revolutions differ by < tol (relative):
     the brute-force steady state; returns (last revolution's midpoint, revolutions)."""
     settings = settings or Settings()

@@ -18,7 +18,11 @@ def warm_up() -> None:
     """
     mech = Mechanism(n_masses=3)
     for integrator in INTEGRATORS:
-        settings = Settings(cycles=0.05, integrator=integrator, samples_per_cycle=20, steps_per_cycle=200)
+        settings = Settings(
+            cycles=0.05, integrator=integrator, samples_per_cycle=20, steps_per_cycle=200
+        )
         histories(mech, run_case(mech, settings), True)
     steps = np.array([64])
-    summaries(case_constants(mech), np.array([3]), np.array([[mech.length_ratio]]), steps, True, 0.05)
+    summaries(
+        case_constants(mech), np.array([3]), np.array([[mech.length_ratio]]), steps, True, 0.05
+    )

@@ -15,18 +15,26 @@ def axis(name: str, spec) -> np.ndarray:
     are meant to be (file names, Paramspace-like labels, selections).
     """
     if isinstance(spec, dict):
-        (kind, args), = spec.items()
+        ((kind, args),) = spec.items()
         start, stop, count = args
         count = positive_int(f"{name}.{kind} count", count, "number of values")
         if kind == "linspace":
             values = np.linspace(float(start), float(stop), count)
         elif kind == "logspace":
-            values = np.geomspace(positive(f"{name}.logspace start", start, "start"), positive(f"{name}.logspace stop", stop, "stop"), count)
+            values = np.geomspace(
+                positive(f"{name}.logspace start", start, "start"),
+                positive(f"{name}.logspace stop", stop, "stop"),
+                count,
+            )
         else:
-            raise ParameterError(f"sweep axis {name}: {kind!r} is not allowed: use a list, linspace or logspace")
+            raise ParameterError(
+                f"sweep axis {name}: {kind!r} is not allowed: use a list, linspace or logspace"
+            )
     else:
         values = np.atleast_1d(np.asarray(spec, dtype=float))
     values = np.array([float(f"{v:.12g}") for v in values])
     if name == "n_masses":
-        return np.array([positive_int("n_masses", v, "number of lumped masses n [1]") for v in values])
+        return np.array(
+            [positive_int("n_masses", v, "number of lumped masses n [1]") for v in values]
+        )
     return values

@@ -59,11 +59,22 @@ def collect(parts) -> xr.Dataset:
         The global attributes are those of the first part (close the dataset when done
         if it was opened from files).
     """
-    options = dict(data_vars="minimal", coords="minimal", compat="override", combine_attrs="override", join="outer")
+    options = dict(
+        data_vars="minimal",
+        coords="minimal",
+        compat="override",
+        combine_attrs="override",
+        join="outer",
+    )
     if all(isinstance(p, xr.Dataset) for p in parts):
         return xr.concat(parts, dim="case", **options)
     return xr.open_mfdataset(
-        sorted(map(str, parts)), combine="nested", concat_dim="case", engine="netcdf4", parallel=False, **options
+        sorted(map(str, parts)),
+        combine="nested",
+        concat_dim="case",
+        engine="netcdf4",
+        parallel=False,
+        **options,
     )
 
 
@@ -87,7 +98,9 @@ def failed_rows(ds: xr.Dataset, names: list[str]) -> list[list[str]]:
     for i in np.flatnonzero(flat["status"].values != 0):
         c = flat.isel(case=i)
         values = [f"{c[k].item():.12g}" for k in names]
-        rows.append(values + [STATUS_FLAGS[int(c["status"])], f"{float(c['failure_crank_angle']):g}"])
+        rows.append(
+            values + [STATUS_FLAGS[int(c["status"])], f"{float(c['failure_crank_angle']):g}"]
+        )
     return rows
 
 

@@ -46,7 +46,9 @@ def validate_config(config: dict) -> dict:
     """
     import jsonschema
 
-    errors = sorted(jsonschema.Draft202012Validator(schema()).iter_errors(config), key=lambda e: list(e.path))
+    errors = sorted(
+        jsonschema.Draft202012Validator(schema()).iter_errors(config), key=lambda e: list(e.path)
+    )
     if errors:
         err = errors[0]
         where = ".".join(str(p) for p in err.absolute_path) or "(top level)"
@@ -59,12 +61,15 @@ def validate_config(config: dict) -> dict:
         for value in values:
             _check(f"grid.{key}", lambda: Mechanism(**{**config["mechanism"], key: value}))
     # The finest step the grid needs: most masses at the lowest speed (in steps per turn).
-    worst = Mechanism(**config["mechanism"], omega2=min(grid["omega2"]), n_masses=max(grid["n_masses"]))
+    worst = Mechanism(
+        **config["mechanism"], omega2=min(grid["omega2"]), n_masses=max(grid["n_masses"])
+    )
     _check("integration.steps_per_cycle", lambda: resolve_steps(worst, s))
     figure_n = config.get("figure_n_masses")
     if figure_n is not None and figure_n not in config["grid"]["n_masses"]:
         raise ParameterError(
-            f"config key figure_n_masses: {figure_n} is not in grid.n_masses {config['grid']['n_masses']}"
+            f"config key figure_n_masses: {figure_n} is not in grid.n_masses "
+            f"{config['grid']['n_masses']}"
         )
     return config
 
@@ -75,7 +80,9 @@ def load_config(path) -> dict:
     try:
         config = yaml.safe_load(path.read_text())
     except (OSError, yaml.YAMLError) as exc:
-        raise ParameterError(f"cannot read config {path}: {exc.__class__.__name__}: {exc}".splitlines()[0]) from None
+        raise ParameterError(
+            f"cannot read config {path}: {exc.__class__.__name__}: {exc}".splitlines()[0]
+        ) from None
     if not isinstance(config, dict):
         raise ParameterError(f"config {path}: not a mapping of keys to values")
     return validate_config(config)

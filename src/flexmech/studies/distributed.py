@@ -34,8 +34,13 @@ def _chunk_job(sweep: Sweep, index: int, threads: int | None) -> xr.Dataset:
     return chunk_summary(sweep, index)
 
 
-def run(sweep: Sweep, output, scheduler: str | None = None, workers: int | None = None,
-        progress: bool = True) -> xr.Dataset:
+def run(
+    sweep: Sweep,
+    output,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    progress: bool = True,
+) -> xr.Dataset:
     """Run every chunk of ``sweep`` on dask and write the combined summary to ``output``.
 
     Parameters
@@ -62,12 +67,16 @@ def run(sweep: Sweep, output, scheduler: str | None = None, workers: int | None 
         client = Client(scheduler)
         cluster = None
     else:
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        cluster = LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
+        )
         client = Client(cluster)
     try:
         # Workers of an external cluster keep numba's default (all the cores they were given).
         threads = None if scheduler else 1
-        futures = [client.submit(_chunk_job, sweep, k, threads, pure=False) for k in range(sweep.n_chunks)]
+        futures = [
+            client.submit(_chunk_job, sweep, k, threads, pure=False) for k in range(sweep.n_chunks)
+        ]
         parts, done, started = {}, 0, time.perf_counter()
         for future in as_completed(futures):
             part = future.result()

@@ -24,7 +24,6 @@ from ..io.variables import label
 from ..model.mechanism import Mechanism
 from ..solve.settings import Settings
 from . import chunks
-from .config import validate_config
 
 TITLE = "flexmech: elastic slider-crank coupler over the Chapter 3 grid of Çömen (2011)"
 
@@ -80,7 +79,10 @@ def config_attribute(config: dict) -> str:
 def run_chunk(config: dict, index: int) -> xr.Dataset:
     """The cases of chunk ``index``, stacked along a ``case`` dimension."""
     s = settings(config)
-    parts = [case_or_failure(mechanism(config, case), s).drop_vars("x") for case in chunk_cases(config, index)]
+    parts = [
+        case_or_failure(mechanism(config, case), s).drop_vars("x")
+        for case in chunk_cases(config, index)
+    ]
     ds = _stack_cases(parts)
     ds.attrs.update(chunk=np.int32(index), flexmech_config=config_attribute(config))
     return ds
@@ -91,8 +93,10 @@ def _with_time(ds: xr.Dataset) -> xr.Dataset:
 
 
 def _stack_cases(parts: list[xr.Dataset]) -> xr.Dataset:
-    """Stack single cases along ``case``: histories are stacked, case-independent data must agree."""
-    histories = [v for v in parts[0].data_vars if "crank_angle" in parts[0][v].dims or v in CASE_SCALARS]
+    """Stack single cases along ``case``; case-independent data must agree."""
+    histories = [
+        v for v in parts[0].data_vars if "crank_angle" in parts[0][v].dims or v in CASE_SCALARS
+    ]
     ds = xr.concat(
         [p.drop_vars("time", errors="ignore") for p in parts],
         dim="case",
@@ -104,7 +108,9 @@ def _stack_cases(parts: list[xr.Dataset]) -> xr.Dataset:
     )
     # A case coordinate shared by every case of the chunk stays scalar in the concat.
     size = ds.sizes["case"]
-    ds = ds.assign_coords({k: ("case", np.broadcast_to(ds[k].values, size).copy()) for k in CASE_COORDS})
+    ds = ds.assign_coords(
+        {k: ("case", np.broadcast_to(ds[k].values, size).copy()) for k in CASE_COORDS}
+    )
     ds.attrs.pop("warnings", None)
     doubts = chunks.part_warnings(parts)
     if doubts:
@@ -134,7 +140,9 @@ def assemble(collected: xr.Dataset, config: dict, doubts: list[str]) -> xr.Datas
     station = ds["station"].values
     n = ds["n_masses"].values
     x = (2.0 * station[None, :] - 1.0) * config["mechanism"]["L3"] / (2.0 * n[:, None])
-    ds = ds.assign_coords(x=(("n_masses", "station"), np.where(station[None, :] <= n[:, None], x, np.nan)))
+    ds = ds.assign_coords(
+        x=(("n_masses", "station"), np.where(station[None, :] <= n[:, None], x, np.nan))
+    )
     ds["n_masses"] = ds["n_masses"].astype(np.int32)
     ds["station"] = ds["station"].astype(np.int32)
     ds.attrs = {

@@ -19,7 +19,6 @@ from ..solve.floquet import STABILITY_TOL, largest_modulus, monodromy, multiplie
 from .axes import axis
 
 
-
 def stability_dataset(mech: Mechanism, steps_per_cycle: int | None = None) -> xr.Dataset:
     """Floquet multipliers of one case, with their largest modulus and the verdict."""
     mu = multipliers(monodromy(mech, steps_per_cycle))
@@ -41,13 +40,18 @@ def stability_dataset(mech: Mechanism, steps_per_cycle: int | None = None) -> xr
         },
     )
     label(ds)
-    ds.attrs.update(global_attributes("flexmech stability: Floquet multipliers of the linearised coupler"))
+    ds.attrs.update(
+        global_attributes("flexmech stability: Floquet multipliers of the linearised coupler")
+    )
     ds.attrs.update(
         stable=np.int8(largest <= 1.0 + STABILITY_TOL),
         stability_tolerance=STABILITY_TOL,
-        method="monodromy of the linearised equations about v = 0 over one revolution (trapezoidal rule)",
-        references="Floquet theory: Nayfeh & Mook (1979), Nonlinear Oscillations, ch. 5; dynamic stability "
-        "of elastic linkages: Jasinski, Lee & Sandor (1970); Badlani & Kleinhenz (1979); Tadjbakhsh & Younis "
+        method="monodromy of the linearised equations about v = 0 over one revolution "
+        "(trapezoidal rule)",
+        references="Floquet theory: Nayfeh & Mook (1979), Nonlinear Oscillations, ch. 5; "
+        "dynamic stability "
+        "of elastic linkages: Jasinski, Lee & Sandor (1970); Badlani & Kleinhenz (1979); "
+        "Tadjbakhsh & Younis "
         "(1986); Turhan (1993); Yang & Park (1998)",
     )
     return ds
@@ -68,7 +72,10 @@ def chart(name: str, spec: dict, mechanism: dict) -> xr.Dataset:
     if "axial_load" in spec:
         second_name, second = "axial_load", axis("axial_load", spec["axial_load"])
     else:
-        second_name, second = "mass_ratio", axis("mass_ratio", spec.get("mass_ratio", [base.mass_ratio]))
+        second_name, second = (
+            "mass_ratio",
+            axis("mass_ratio", spec.get("mass_ratio", [base.mass_ratio])),
+        )
     out = np.full((ratio.size, lams.size, second.size), np.nan)
     for i, r in enumerate(ratio):
         for j, lam in enumerate(lams):
@@ -83,13 +90,22 @@ def chart(name: str, spec: dict, mechanism: dict) -> xr.Dataset:
                 out[i, j, k] = largest_modulus(mech)
     ds = xr.Dataset(
         {"largest_floquet_modulus": (("speed_ratio", "length_ratio", second_name), out)},
-        coords={"speed_ratio": ratio, "length_ratio": lams, second_name: second, "n_masses": np.int32(base.n_masses)},
+        coords={
+            "speed_ratio": ratio,
+            "length_ratio": lams,
+            second_name: second,
+            "n_masses": np.int32(base.n_masses),
+        },
     )
     label(ds)
-    ds.attrs.update(global_attributes(f"flexmech stability chart {name!r}: largest Floquet modulus"))
+    ds.attrs.update(
+        global_attributes(f"flexmech stability chart {name!r}: largest Floquet modulus")
+    )
     # Where the coupler's own inertia force M3 L2 omega2^2 reaches the Euler load, for the
     # largest L2/L3: beyond it the axial compression alone can buckle the coupler.
-    euler_omega = math.sqrt(math.pi**2 * base.EI / base.L3**2 / (base.M3 * float(lams.max()) * base.L3))
+    euler_omega = math.sqrt(
+        math.pi**2 * base.EI / base.L3**2 / (base.M3 * float(lams.max()) * base.L3)
+    )
     ds.attrs.update(
         stability_tolerance=STABILITY_TOL,
         first_natural_frequency=base.omega1,

@@ -29,7 +29,8 @@ def steady_state_dataset(mech: Mechanism, settings: Settings | None = None) -> x
         title="flexmech steady state: one revolution of the periodic response (shooting)",
         shooting_iterations=np.int32(len(residuals)),
         shooting_residuals=np.array(residuals),
-        initial_conditions="periodic: the state at theta2 = 0 found by Newton shooting on the one-revolution map",
+        initial_conditions="periodic: the state at theta2 = 0 found by Newton shooting on the "
+        "one-revolution map",
     )
     return ds
 
@@ -38,13 +39,16 @@ def chapter3(config: dict) -> xr.Dataset:
     """Steady-state midpoint deflection over a revolution for the Chapter 3 cases, and its
     peak against omega2 (config ``steady_state``: damping_ratio, n_masses, peak_speeds)."""
     spec = config["steady_state"]
-    base = Mechanism(**config["mechanism"], n_masses=spec.get("n_masses", 9)).with_damping_ratio(spec["damping_ratio"])
+    base = Mechanism(**config["mechanism"], n_masses=spec.get("n_masses", 9)).with_damping_ratio(
+        spec["damping_ratio"]
+    )
     grid = config["grid"]
     s = Settings(cycles=1.0, samples_per_cycle=360)
     keys = ("omega2", "mass_ratio", "length_ratio")
     shape = [len(grid[k]) for k in keys]
     hist = np.empty((*shape, 361))
     iterations = np.zeros(shape, np.int32)
+
     def periodic(mech):
         # A case without a steady state (unstable, or shooting does not converge) is NaN:
         # kept in place, never drawn as data; 0 iterations.
@@ -55,13 +59,17 @@ def chapter3(config: dict) -> xr.Dataset:
             return np.full(361, np.nan), 0
 
     for idx in np.ndindex(*shape):
-        mech = base.replace(**{k: grid[k][i] for k, i in zip(keys, idx)}).with_damping_ratio(spec["damping_ratio"])
+        mech = base.replace(**{k: grid[k][i] for k, i in zip(keys, idx)}).with_damping_ratio(
+            spec["damping_ratio"]
+        )
         hist[idx], iterations[idx] = periodic(mech)
     speeds = axis("omega2", spec["peak_speeds"])
     peaks = np.empty((speeds.size, len(grid["length_ratio"])))
     for i, w in enumerate(speeds):
         for j, lam in enumerate(grid["length_ratio"]):
-            mech = base.replace(omega2=float(w), length_ratio=lam).with_damping_ratio(spec["damping_ratio"])
+            mech = base.replace(omega2=float(w), length_ratio=lam).with_damping_ratio(
+                spec["damping_ratio"]
+            )
             peaks[i, j] = np.abs(periodic(mech)[0]).max()
     ds = xr.Dataset(
         {
@@ -70,9 +78,21 @@ def chapter3(config: dict) -> xr.Dataset:
             "shooting_iterations": (keys, iterations),
         },
         coords={k: np.asarray(grid[k], float) for k in keys}
-        | {"crank_angle": np.arange(0, 361, 1.0), "peak_speed": speeds, "n_masses": np.int32(base.n_masses)},
+        | {
+            "crank_angle": np.arange(0, 361, 1.0),
+            "peak_speed": speeds,
+            "n_masses": np.int32(base.n_masses),
+        },
     )
-    label(ds, long_names={"crank_angle": "crank angle theta2 over one revolution of the steady state"})
-    ds.attrs.update(global_attributes("flexmech steady state of the damped Chapter 3 cases (shooting)"))
-    ds.attrs.update(damping_ratio=float(spec["damping_ratio"]), rayleigh_alpha=base.rayleigh_alpha, rayleigh_beta=base.rayleigh_beta)
+    label(
+        ds, long_names={"crank_angle": "crank angle theta2 over one revolution of the steady state"}
+    )
+    ds.attrs.update(
+        global_attributes("flexmech steady state of the damped Chapter 3 cases (shooting)")
+    )
+    ds.attrs.update(
+        damping_ratio=float(spec["damping_ratio"]),
+        rayleigh_alpha=base.rayleigh_alpha,
+        rayleigh_beta=base.rayleigh_beta,
+    )
     return ds

@@ -42,6 +42,7 @@ SWEEP_PARAMETERS = ("omega2", "mass_ratio", "length_ratio", "n_masses", "L3", "E
 #: within 1e-4 of its converged value (benchmarks/sweep.py measures it).
 STEP_FRACTION = 0.5
 
+
 @dataclass
 class Sweep:
     """A named sweep: the ranges, the fixed mechanism fields and how to run it."""
@@ -57,10 +58,12 @@ class Sweep:
     stability: bool = False
 
     @classmethod
-    def from_config(cls, config: dict, name: str) -> "Sweep":
+    def from_config(cls, config: dict, name: str) -> Sweep:
         sweeps = config.get("sweeps", {})
         if name not in sweeps:
-            raise ParameterError(f"sweep {name!r} is not in the config: its sweeps are {', '.join(sweeps) or 'none'}")
+            raise ParameterError(
+                f"sweep {name!r} is not in the config: its sweeps are {', '.join(sweeps) or 'none'}"
+            )
         spec = sweeps[name]
         integration = spec.get("integration", {})
         return cls(
@@ -78,9 +81,16 @@ class Sweep:
     def __post_init__(self):
         unknown = sorted(set(self.axes) - set(SWEEP_PARAMETERS))
         if unknown:
-            raise ParameterError(f"sweep axis {unknown[0]!r} is not allowed: choose from {', '.join(SWEEP_PARAMETERS)}")
-        self.axes = {k: axis(k, v) if not isinstance(v, np.ndarray) else v for k, v in self.axes.items()}
-        checked = Settings(cycles=self.cycles, model=self.model, steps_per_cycle=self.steps_per_cycle)
+            raise ParameterError(
+                f"sweep axis {unknown[0]!r} is not allowed: choose from "
+                f"{', '.join(SWEEP_PARAMETERS)}"
+            )
+        self.axes = {
+            k: axis(k, v) if not isinstance(v, np.ndarray) else v for k, v in self.axes.items()
+        }
+        checked = Settings(
+            cycles=self.cycles, model=self.model, steps_per_cycle=self.steps_per_cycle
+        )
         self.cycles, self.steps_per_cycle = checked.cycles, checked.steps_per_cycle
         self.cases_per_job = positive_int("cases_per_job", self.cases_per_job, "cases per job")
         # Every value must make a valid mechanism: checked before anything runs.
@@ -113,8 +123,10 @@ class Sweep:
 def columns(sweep: Sweep, values: dict, count: int) -> dict:
     """Every Mechanism field for cases of ``values``: the swept columns, else the fixed value."""
     base = Mechanism(**sweep.mechanism)
-    return {k: np.broadcast_to(np.asarray(values[k]) if k in values else getattr(base, k), count)
-            for k in Mechanism.field_names()}
+    return {
+        k: np.broadcast_to(np.asarray(values[k]) if k in values else getattr(base, k), count)
+        for k in Mechanism.field_names()
+    }
 
 
 def _steps(sweep: Sweep, values: dict, count: int) -> np.ndarray:
@@ -133,7 +145,8 @@ def _steps(sweep: Sweep, values: dict, count: int) -> np.ndarray:
     if np.any(steps < need):
         k = int(np.argmax(need - steps))
         raise ParameterError(
-            f"steps_per_cycle = {sweep.steps_per_cycle} is above the RK4 stability limit for some cases of "
+            f"steps_per_cycle = {sweep.steps_per_cycle} is above the RK4 stability limit for "
+            "some cases of "
             f"sweep {sweep.name!r}: use at least {int(need.max())} (case {k})"
         )
     return steps
@@ -172,7 +185,9 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
     omega1 = math.pi**2 * np.sqrt(col["E"] * I / (col["rho"] * A * col["L3"] ** 4))
     steps = _steps(sweep, values, count)
     geometry = np.column_stack([np.asarray(col[k], float) for k in SLIDER_CRANK.geometry_fields])
-    status, stop_step, summary = summaries(p, n, geometry, steps, sweep.model == "nonlinear", sweep.cycles)
+    status, stop_step, summary = summaries(
+        p, n, geometry, steps, sweep.model == "nonlinear", sweep.cycles
+    )
     failed = status != layout.OK
     summary[failed] = np.nan
     angle = np.where(failed, 360.0 * stop_step / steps, np.nan)
@@ -194,7 +209,10 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
     if sweep.stability:
         # One monodromy (2n + 1 linear runs) per case: a Python loop, unlike the summary.
         data["largest_floquet_modulus"] = np.array(
-            [largest_modulus(sweep.mechanism_of({k: v[i] for k, v in values.items()})) for i in range(count)]
+            [
+                largest_modulus(sweep.mechanism_of({k: v[i] for k, v in values.items()}))
+                for i in range(count)
+            ]
         )
     coords = {k: ("case", np.asarray(v)) for k, v in values.items()}
     coords["case"] = np.arange(lo, hi, dtype=np.int64)
@@ -224,7 +242,9 @@ def sweep_attributes(sweep: Sweep) -> dict:
         "model": sweep.model,
     }
     return {
-        **global_attributes(f"flexmech sweep {sweep.name!r}: summary measures of the elastic slider-crank coupler"),
+        **global_attributes(
+            f"flexmech sweep {sweep.name!r}: summary measures of the elastic slider-crank coupler"
+        ),
         "sweep_name": sweep.name,
         "sweep": json.dumps(spec, sort_keys=True),
         "integrator": "rk4",
@@ -240,7 +260,9 @@ def chunk_histories(sweep: Sweep, index: int) -> xr.Dataset | None:
     keep = np.ones(hi - lo, bool)
     for k, wanted in sweep.histories.items():
         keep &= np.isin(values[k], np.asarray(wanted, dtype=float))
-    settings = Settings(cycles=sweep.cycles, model=sweep.model, steps_per_cycle=sweep.steps_per_cycle)
+    settings = Settings(
+        cycles=sweep.cycles, model=sweep.model, steps_per_cycle=sweep.steps_per_cycle
+    )
     parts = []
     for i in np.flatnonzero(keep):
         part = case_or_failure(sweep.mechanism_of({k: v[i] for k, v in values.items()}), settings)

@@ -49,19 +49,28 @@ def frequency_convergence(mech: Mechanism, ns=N_LADDER, modes: int = 3) -> xr.Da
             "frequency_error": (("n_ladder", "mode"), err),
             "frequency_order": (("n_pair", "mode"), order),
         },
-        coords={"n_ladder": np.array(ns, np.int32), "mode": np.arange(1, modes + 1, dtype=np.int32),
-                "n_pair": np.array(ns[1:], np.int32)},
+        coords={
+            "n_ladder": np.array(ns, np.int32),
+            "mode": np.arange(1, modes + 1, dtype=np.int32),
+            "n_pair": np.array(ns[1:], np.int32),
+        },
     )
 
 
 def deflection_convergence(mech: Mechanism, ns=N_LADDER, model: str = "nonlinear") -> xr.Dataset:
     s = Settings(model=model)
-    peaks = np.array([float(np.abs(midpoint(run_case(mech.replace(n_masses=n), s).V)).max()) for n in ns])
+    peaks = np.array(
+        [float(np.abs(midpoint(run_case(mech.replace(n_masses=n), s).V)).max()) for n in ns]
+    )
     ratio = (ns[-1] - 0.5) / (ns[-2] - 0.5)  # spacing 2l = L3/n: ~2 per step of the ladder
     p = observed_order(peaks[-3], peaks[-2], peaks[-1], ratio)
     limit = richardson(peaks[-2], peaks[-1], ratio, 2.0)
     return xr.Dataset(
-        {"peak_midpoint_deflection_n": (("n_ladder",), peaks), "peak_limit": ((), limit), "peak_order_n": ((), p)},
+        {
+            "peak_midpoint_deflection_n": (("n_ladder",), peaks),
+            "peak_limit": ((), limit),
+            "peak_order_n": ((), p),
+        },
         coords={"n_ladder": np.array(ns, np.int32)},
     )
 
@@ -71,9 +80,22 @@ def step_convergence(mech: Mechanism, base: int = 720, levels: int = 5) -> xr.Da
     ref = midpoint(run_case(mech, Settings(steps_per_cycle=int(steps[-1] * 4))).V)
     err = {}
     for integrator in ("rk4", "generalized-alpha"):
-        err[integrator] = np.array(
-            [np.abs(midpoint(run_case(mech, Settings(integrator=integrator, steps_per_cycle=int(k))).V) - ref).max() for k in steps]
-        ) / np.abs(ref).max()
+        err[integrator] = (
+            np.array(
+                [
+                    np.abs(
+                        midpoint(
+                            run_case(
+                                mech, Settings(integrator=integrator, steps_per_cycle=int(k))
+                            ).V
+                        )
+                        - ref
+                    ).max()
+                    for k in steps
+                ]
+            )
+            / np.abs(ref).max()
+        )
     data = {f"step_error_{k.replace('-', '_')}": (("steps",), v) for k, v in err.items()}
     for k, v in err.items():
         ok = v > 1e-13  # below, rounding: no order to read
@@ -98,7 +120,9 @@ def galerkin_comparison(mech: Mechanism, grid: dict, ns=(31, 63)) -> xr.Dataset:
     for idx in itertools.product(*(range(s) for s in shape)):
         case = mech.replace(**{k: grid[k][i] for k, i in zip(keys, idx)})
         g_hist[idx] = galerkin.midpoint_history(case, theta, GALERKIN_MODES, rtol=GALERKIN_RTOL)
-        coarse, fine = (midpoint(run_case(case.replace(n_masses=n), Settings(model="linear")).V) for n in ns)
+        coarse, fine = (
+            midpoint(run_case(case.replace(n_masses=n), Settings(model="linear")).V) for n in ns
+        )
         l_hist[idx] = richardson(coarse, fine, ratio, 2.0)
     peak = np.abs(l_hist).max(-1)
     dims = (*keys, "crank_angle")
@@ -112,7 +136,9 @@ def galerkin_comparison(mech: Mechanism, grid: dict, ns=(31, 63)) -> xr.Dataset:
         },
         coords={k: np.asarray(grid[k], float) for k in keys}
         | {"crank_angle": theta, "galerkin_modes": np.int32(GALERKIN_MODES)},
-        attrs=global_attributes("flexmech validation: Galerkin discretisation against the lumped model"),
+        attrs=global_attributes(
+            "flexmech validation: Galerkin discretisation against the lumped model"
+        ),
     )
 
 
@@ -123,13 +149,21 @@ def galerkin_part(config: dict, index: int) -> xr.Dataset:
     workflow job per speed: the Galerkin model is plain scipy, ~1.4 s a case).
     """
     base = {**config["grid"], **config.get("validation", {}).get("grid", {})}
-    return galerkin_comparison(Mechanism(**config["mechanism"]), {**base, "omega2": [base["omega2"][index]]})
+    return galerkin_comparison(
+        Mechanism(**config["mechanism"]), {**base, "omega2": [base["omega2"][index]]}
+    )
 
 
 def convergence(config: dict) -> xr.Dataset:
     """The convergence studies of the report (the thesis example mechanism of the config)."""
     mech = Mechanism(**config["mechanism"])
-    ds = xr.merge([frequency_convergence(mech), deflection_convergence(mech), step_convergence(mech.replace(n_masses=9))])
+    ds = xr.merge(
+        [
+            frequency_convergence(mech),
+            deflection_convergence(mech),
+            step_convergence(mech.replace(n_masses=9)),
+        ]
+    )
     ds.attrs.update(global_attributes("flexmech validation: convergence in n and in the time step"))
     return ds
 
@@ -138,7 +172,9 @@ def finish(parts: list[xr.Dataset]) -> xr.Dataset:
     """Merge the report's parts and label them."""
     ds = xr.merge([p.drop_attrs() for p in parts], compat="no_conflicts", join="outer")
     label(ds)
-    ds.attrs.update(global_attributes("flexmech validation: convergence and a second discretisation"))
+    ds.attrs.update(
+        global_attributes("flexmech validation: convergence and a second discretisation")
+    )
     return ds
 
 
@@ -146,11 +182,25 @@ def table(ds: xr.Dataset) -> str:
     """The report's numbers as a small CSV table."""
     rows = [("check", "value", "expected")]
     for mode in ds["mode"].values:
-        rows.append((f"order in n, frequency of mode {mode}", f"{float(ds['frequency_order'].sel(mode=mode)[-1]):.3f}", "2"))
+        rows.append(
+            (
+                f"order in n, frequency of mode {mode}",
+                f"{float(ds['frequency_order'].sel(mode=mode)[-1]):.3f}",
+                "2",
+            )
+        )
     rows.append(("order in n, peak midpoint deflection", f"{float(ds['peak_order_n']):.3f}", "2"))
     rows.append(("Richardson limit of the peak [m]", f"{float(ds['peak_limit']):.6g}", ""))
     rows.append(("order in dt, RK4", f"{float(ds['step_order_rk4']):.3f}", "4"))
-    rows.append(("order in dt, generalized-alpha", f"{float(ds['step_order_generalized_alpha']):.3f}", "2"))
+    rows.append(
+        ("order in dt, generalized-alpha", f"{float(ds['step_order_generalized_alpha']):.3f}", "2")
+    )
     d = ds["galerkin_lumped_difference"]
-    rows.append(("Galerkin vs lumped limit, largest difference over the grid", f"{float(d.max()):.2e}", "small"))
+    rows.append(
+        (
+            "Galerkin vs lumped limit, largest difference over the grid",
+            f"{float(d.max()):.2e}",
+            "small",
+        )
+    )
     return "\n".join(",".join(r) for r in rows) + "\n"

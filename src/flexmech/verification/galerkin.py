@@ -79,9 +79,19 @@ class GalerkinModel:
         return np.sin(np.arange(1, self.N + 1) * np.pi / 2) @ q
 
 
-def midpoint_history(mech: Mechanism, theta_deg: np.ndarray, modes: int = 8, rtol: float = 1e-10) -> np.ndarray:
+def midpoint_history(
+    mech: Mechanism, theta_deg: np.ndarray, modes: int = 8, rtol: float = 1e-10
+) -> np.ndarray:
     """Midpoint deflection [m] at the crank angles ``theta_deg`` from rest at theta2 = 0."""
     model = GalerkinModel(mech, modes)
     t = np.radians(theta_deg) / mech.omega2
-    sol = solve_ivp(model.rhs, (0.0, t[-1]), np.zeros(2 * modes), method="DOP853", t_eval=t, rtol=rtol, atol=1e-14)
+    sol = solve_ivp(
+        model.rhs,
+        (0.0, t[-1]),
+        np.zeros(2 * modes),
+        method="DOP853",
+        t_eval=t,
+        rtol=rtol,
+        atol=1e-14,
+    )
     return model.midpoint(sol.y[:modes])

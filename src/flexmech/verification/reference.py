@@ -44,7 +44,9 @@ def _rigid_state(mech: Mechanism, theta2: float):
     aA = -L2 * w**2 * np.array([np.cos(theta2), np.sin(theta2)])
     ex = np.array([np.cos(th3), np.sin(th3)])
     ey = np.array([-np.sin(th3), np.cos(th3)])
-    dds4 = -L2 * w**2 * np.cos(theta2) - L3 * al3 * np.sin(th3) - L3 * om3**2 * np.cos(th3)  # d2/dt2 of 2.12
+    dds4 = (
+        -L2 * w**2 * np.cos(theta2) - L3 * al3 * np.sin(th3) - L3 * om3**2 * np.cos(th3)
+    )  # d2/dt2 of 2.12
     return th3, om3, al3, aA @ ex, aA @ ey, dds4
 
 
@@ -97,14 +99,18 @@ def accelerations(mech: Mechanism, theta2: float, v, vd, linear: bool = False):
     for k in range(n):
         e = zero.copy()
         e[k] = big
-        A[:, k] = (_moment(mech, theta2, v, vd, e, linear)[0] - _moment(mech, theta2, v, vd, -e, linear)[0]) / (2 * big)
+        A[:, k] = (
+            _moment(mech, theta2, v, vd, e, linear)[0] - _moment(mech, theta2, v, vd, -e, linear)[0]
+        ) / (2 * big)
     vdd = np.linalg.solve(A, mech.EI * (difference_matrix(n, mech.L3) @ v) - M0)
     return vdd, _moment(mech, theta2, v, vd, vdd, linear)[1]
 
 
 def joint_forces(mech: Mechanism, theta2: float, v, vd, vdd, linear: bool = False):
     """(F23x, F23y, F43x, F43y) [N] for given deflections, rates and accelerations."""
-    return _moment(mech, theta2, np.asarray(v, float), np.asarray(vd, float), np.asarray(vdd, float), linear)[1]
+    return _moment(
+        mech, theta2, np.asarray(v, float), np.asarray(vd, float), np.asarray(vdd, float), linear
+    )[1]
 
 
 def first_order_rhs(mech: Mechanism, nonlinear: bool = True):

@@ -40,8 +40,23 @@ import numpy as np
 from numba import njit
 
 from ..beam import apply_T, midpoint
-from ..layout import P_ALPHA, P_BETA, P_EI, P_L, P_L3, P_M, P_M4, P_OMEGA2, P_SIGMA
-from ..layout import S_PEAK_FA, S_PEAK_FB, S_PEAK_MID, S_PEAK_STRESS, S_PEAK_STRESS_STATION, S_RMS_MID
+from ..layout import (
+    P_ALPHA,
+    P_BETA,
+    P_EI,
+    P_L,
+    P_L3,
+    P_M,
+    P_M4,
+    P_OMEGA2,
+    P_SIGMA,
+    S_PEAK_FA,
+    S_PEAK_FB,
+    S_PEAK_MID,
+    S_PEAK_STRESS,
+    S_PEAK_STRESS_STATION,
+    S_RMS_MID,
+)
 from .kinematics import coupler_angle
 
 #: Number of crank-angle dependent terms returned by ``rigid_terms``.

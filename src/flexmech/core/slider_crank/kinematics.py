@@ -52,7 +52,10 @@ def slider_motion(theta2, L2, L3, omega2):
 
 @njit(cache=True)
 def crank_point_acceleration(theta2, omega2, g2):
-    """Global (X, Y) acceleration of the crank point at distance g2 from O (2.28, 2.29, alpha2 = 0)."""
+    """Global (X, Y) acceleration of the crank point at distance g2 from O [m/s^2].
+
+    Eqs. 2.28, 2.29 with alpha2 = 0.
+    """
     w2 = omega2 * omega2
     return -g2 * w2 * math.cos(theta2), -g2 * w2 * math.sin(theta2)
 
