@@ -18,7 +18,7 @@ $(STAMP): requirements.lock pyproject.toml
 
 venv: $(STAMP)
 
-test: venv
+test: lint
 	$(BIN)/python -m pytest
 
 figures: venv
@@ -27,8 +27,13 @@ figures: venv
 report: figures
 	$(BIN)/snakemake --cores $(CORES) --report results/report.html
 
+# ruff (lint and format), the layer contracts of pyproject.toml, and Snakemake's linter
+# on the reduced test configuration.
 lint: venv
-	$(BIN)/snakemake --lint
+	$(BIN)/ruff check src tests benchmarks workflow/scripts
+	$(BIN)/ruff format --check src tests benchmarks workflow/scripts
+	$(BIN)/lint-imports
+	$(BIN)/snakemake --lint --configfile .test/config/config.yaml
 
 bench: venv
 	$(BIN)/python benchmarks/run.py

@@ -8,9 +8,9 @@ numpy user would hand to scipy's solve_ivp; the benchmark checks it against the 
 from __future__ import annotations
 
 import numpy as np
-from flexmech.reference import difference_matrix
 
 from flexmech import Mechanism
+from flexmech.verification.reference import difference_matrix
 
 
 def make_rhs(mech: Mechanism):

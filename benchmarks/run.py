@@ -16,23 +16,13 @@ from scipy.integrate import solve_ivp
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from flexmech.dataset import midpoint  # noqa: E402
-from flexmech.integrators import (
-    N_SUMMARY,  # noqa: E402
-    rk4,  # noqa: E402
-)
-from flexmech.lumped import (
-    N_ACC,
-    N_RIGID,
-    N_WORK,
-    coupler_dynamics,
-    coupler_response,
-    model_constants,
-    rigid_table,
-)  # noqa: E402
-from flexmech.solver import resolve_steps, rk4_step_limit, run_case  # noqa: E402
-
 from flexmech import Mechanism, Settings  # noqa: E402
+from flexmech.core import eom  # noqa: E402
+from flexmech.core.layout import N_SUMMARY, SLIDER_CRANK  # noqa: E402
+from flexmech.core.rk4 import rk4  # noqa: E402
+from flexmech.solve.drivers import case_constants, midpoint, response, rigid_tables, run_case  # noqa: E402
+from flexmech.solve.settings import resolve_steps, rk4_step_limit  # noqa: E402
+from flexmech.studies.sweep import Sweep, run_summary  # noqa: E402
 from numpy_baseline import make_rhs  # noqa: E402
 
 
@@ -59,34 +49,44 @@ def per_mass_cost():
     rows = []
     for n in (5, 9, 15, 31, 63, 127):
         mech = Mechanism(n_masses=n)
-        p = model_constants(mech)[None, :]
+        p = case_constants(mech)
         period = math.ceil(mech.cycle_time / (0.8 * rk4_step_limit(mech)))
         steps = 20000
         zero = np.zeros((n, 1))
         none = np.empty((0, n, 1))
-        status, at, summary = np.empty(1, np.int64), np.empty(1, np.int64), np.empty((1, N_SUMMARY))
-        bank = np.empty((1, 2 * period, N_RIGID))
-        rigid_table(0.0, math.pi / period, 0.5, bank[0])
+        status, stop = np.empty(1, np.int64), np.empty(1, np.int64)
+        summary = np.empty((1, N_SUMMARY))
+        tables = rigid_tables(mech, period)
         tab = np.zeros(1, np.int64)
         t_rk4 = best_of(
             lambda: rk4(
-                p, bank, tab, True, zero, zero, period, steps, 1, none, none, status, at, summary
+                SLIDER_CRANK,
+                p,
+                tables,
+                tab,
+                True,
+                zero,
+                zero,
+                period,
+                steps,
+                1,
+                none,
+                none,
+                status,
+                stop,
+                summary,
             )
         )
         v = 1e-3 * np.sin(np.linspace(0.3, 3.0, n))[:, None]
-        table = np.empty((1, 1, N_RIGID))
-        rigid_table(0.7, 0.0, 0.5, table[0])
-        vdd, work, acc, forces = (
-            np.empty((n, 1)),
-            np.empty((N_WORK, n, 1)),
-            np.empty((N_ACC, 1)),
-            np.empty((1, 4)),
-        )
+        table = np.empty((1, 1, eom.table_width(SLIDER_CRANK)))
+        eom.rigid_table(SLIDER_CRANK, 0.7, 0.0, np.array([0.5]), table[0])
+        vdd = np.empty((n, 1))
+        work, acc, forces = eom.scratch(SLIDER_CRANK, n, 1)
         reps = 20000
 
         def many_rhs():
             for _ in range(reps):
-                coupler_response(table, tab, 0, v, v, p, True, vdd, work, acc, forces)
+                eom.response(SLIDER_CRANK, table, tab, 0, v, v, p, True, vdd, work, acc, forces)
 
         t_rhs = best_of(many_rhs, 3) / reps
         rows.append(
@@ -120,7 +120,7 @@ def scipy_comparison(n=9, target=1e-6):
     rhs = make_rhs(mech)
     y0 = np.zeros(2 * n)
     check = rhs(0.3, np.r_[1e-3 * np.ones(n), np.zeros(n)])
-    kern, _ = coupler_dynamics(mech.omega2 * 0.3, 1e-3 * np.ones(n), np.zeros(n), mech)
+    kern, _ = response(mech, mech.omega2 * 0.3, 1e-3 * np.ones(n), np.zeros(n))
     assert np.allclose(check[n:], kern, rtol=1e-9), "baseline rhs disagrees with the kernel"
     t_eval = np.linspace(0, 2 * T, 721)
 
@@ -138,7 +138,6 @@ def scipy_comparison(n=9, target=1e-6):
     # The same case inside a sweep: 64 cases (slightly different mass ratios) in one
     # lockstep block, one thread, summary only, at the same steps per revolution.
     import numba
-    from flexmech.sweep import Sweep, run_summary
 
     batch = Sweep(
         "b", axes={"mass_ratio": np.linspace(0.2, 0.3, 64), "n_masses": [n]}, steps_per_cycle=spc
@@ -210,7 +209,8 @@ def implicit_vs_explicit(target=1e-4):
             )
         )
     table(
-        f"Implicit against explicit: time to a midpoint deflection within {target:g} relative, 2 revolutions",
+        f"Implicit against explicit: time to a midpoint deflection within {target:g} relative, "
+        "2 revolutions",
         ["n", "method", "error", "time [ms]", "speed-up"],
         rows,
     )
@@ -218,8 +218,10 @@ def implicit_vs_explicit(target=1e-4):
 
 if __name__ == "__main__":
     table(
-        "RK4 cost per step, one case, summary only (4 right-hand sides, O(n) each, crank-angle terms "
-        "tabulated, summary measures at every step); one right-hand side called from Python (~100 ns of call overhead)",
+        "RK4 cost per step, one case, summary only (4 right-hand sides, O(n) each, crank-angle "
+        "terms "
+        "tabulated, summary measures at every step); one right-hand side called from Python "
+        "(~100 ns of call overhead)",
         ["n", "ns/step", "ns/step/mass", "ns/rhs (Python call)"],
         per_mass_cost(),
     )

@@ -14,9 +14,11 @@ from pathlib import Path
 
 import numba
 import yaml
-from flexmech.solver import Settings, run_case
 
-from flexmech import sweep
+from flexmech.solve import batch
+from flexmech.solve.drivers import run_case
+from flexmech.solve.settings import Settings
+from flexmech.studies import distributed, sweep
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -69,9 +71,9 @@ def throughput():
     for threads in (1, 2):
         numba.set_num_threads(threads)
         t_lock, _ = timed(lambda: sweep.run_summary(sw, 0, sw.n_cases))
-        block, sweep.BLOCK = sweep.BLOCK, 1
+        block, batch.BLOCK = batch.BLOCK, 1
         t_one, _ = timed(lambda: sweep.run_summary(sw, 0, sw.n_cases))
-        sweep.BLOCK = block
+        batch.BLOCK = block
         rows.append(
             (
                 threads,
@@ -83,7 +85,7 @@ def throughput():
         rows.append(
             (
                 threads,
-                f"lockstep blocks of {sweep.BLOCK} cases, cases innermost",
+                f"lockstep blocks of {batch.BLOCK} cases, cases innermost",
                 f"{sw.n_cases / t_lock:,.0f}",
                 f"{t_one / t_lock:.1f}x",
             )
@@ -93,7 +95,7 @@ def throughput():
 
 
 def one_case_python_loop(count=50):
-    """Baseline without batching: flexmech.solver.run_case per case from Python."""
+    """Baseline without batching: flexmech.solve.drivers.run_case per case from Python."""
     sw = design()
     values = sw.case_values(0, count)
     settings = Settings(cycles=2.0, samples_per_cycle=4)
@@ -109,8 +111,10 @@ def one_case_python_loop(count=50):
 def memory():
     """Peak resident memory of a chunked sweep for growing numbers of cases (fresh processes)."""
     code = (
-        "import resource, sys, numpy as np; sys.path.insert(0, 'benchmarks'); from sweep import design; from flexmech import sweep;"
-        "n = int(sys.argv[1]); sw = design(n_omega=n, n_lambda=25, n_mu=4, cycles=2.0, cases_per_job=2000);"
+        "import resource, sys, numpy as np; sys.path.insert(0, 'benchmarks'); from sweep import "
+        "design; from flexmech.studies import sweep;"
+        "n = int(sys.argv[1]); sw = design(n_omega=n, n_lambda=25, n_mu=4, cycles=2.0, "
+        "cases_per_job=2000);"
         "[sweep.chunk_summary(sw, k) for k in range(sw.n_chunks)];"
         "print(sw.n_cases, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
     )
@@ -133,7 +137,9 @@ def overheads():
     sw = design(n_omega=40, n_lambda=25, n_mu=3, cases_per_job=1000)
     t_batch, _ = timed(lambda: sweep.run_summary(sw, 0, sw.n_cases))
     with tempfile.TemporaryDirectory() as tmp:
-        t_dask, _ = timed(lambda: sweep.run(sw, Path(tmp) / "s.nc", workers=2, progress=False))
+        t_dask, _ = timed(
+            lambda: distributed.run(sw, Path(tmp) / "s.nc", workers=2, progress=False)
+        )
         config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
         config["sweeps"] = {
             "bench": {
@@ -182,7 +188,8 @@ def overheads():
 if __name__ == "__main__":
     worst, lo, hi = accuracy()
     print(
-        f"\nDefault sweep step (RK4 at {sweep.STEP_FRACTION:.0%} of its limit, on the 2^(1/4) ladder): {lo}-{hi} steps per "
+        f"\nDefault sweep step (RK4 at {sweep.STEP_FRACTION:.0%} of its limit, on the 2^(1/4) "
+        f"ladder): {lo}-{hi} steps per "
         f"revolution; peak midpoint deflection within {worst:.1e} of a run at 8x the steps."
     )
     n_cases, rows = throughput()
@@ -192,7 +199,8 @@ if __name__ == "__main__":
         rows,
     )
     print(
-        f"\nBaseline without batching: run_case from Python, one case at a time: {one_case_python_loop():,.0f} cases/s (1 core)"
+        "\nBaseline without batching: run_case from Python, one case at a time: "
+        f"{one_case_python_loop():,.0f} cases/s (1 core)"
     )
     table(
         "Peak resident memory of a chunked sweep (fresh process, chunks of 2000 cases)",

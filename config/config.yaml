@@ -1,5 +1,6 @@
 # flexmech: configuration of the Chapter 3 study (Çömen 2011). Checked against
-# workflow/schemas/config.schema.json before anything runs. SI units throughout.
+# workflow/schemas/config.schema.yaml, which fills in every default, before anything
+# runs; every key is documented in config/README.md. SI units throughout.
 
 # The thesis example mechanism, Section 3.3.1 (after Sadler & Sandor 1973).
 mechanism:
@@ -25,7 +26,7 @@ grid:
   n_masses: [31]
 
 # n for the figures: convergence study of the example's peak midpoint deflection
-# (tests/test_convergence.py, docs/model.md): n = 15 is 1.3 % above the Richardson limit,
+# (the validation report, results/validation/summary.csv; docs/model.md): n = 15 is 1.3 % above the Richardson limit,
 # n = 31 is 0.3 % above it (order 2 in n), at 14 ms a case. 31 is odd, so a mass sits at
 # the midpoint and no interpolation enters the plotted curve.
 figure_n_masses: 31

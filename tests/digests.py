@@ -20,7 +20,8 @@ PROVENANCE = {
     "numpy_version",
     "numba_version",
     "xarray_version",
-    "flexmech_config",
+    "flexmech_config",  # the config as given: since the redesign it records the filled defaults
+    "sweep",  # the sweep as given, likewise
 }
 
 

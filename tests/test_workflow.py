@@ -19,33 +19,8 @@ pytestmark = pytest.mark.slow
 
 
 def reduced_config():
-    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
-    config["grid"] = dict(
-        omega2=[40.0, 50.0, 60.0], mass_ratio=[0.25, 0.5], length_ratio=[0.4, 0.5], n_masses=[5, 6]
-    )
-    config["integration"]["samples_per_cycle"] = 90
-    config.update(cases_per_job=5, figure_n_masses=5, figures=FIGS)
-    config["sweeps"]["design"].update(
-        parameters=dict(
-            omega2={"linspace": [30.0, 60.0, 4]},
-            length_ratio=[0.3, 0.5],
-            mass_ratio=[0.25, 0.5],
-            n_masses=[5],
-        ),
-        cases_per_job=5,
-        histories=dict(omega2=[40.0], length_ratio=[0.5], mass_ratio=[0.25]),
-    )
-    config["steady_state"]["peak_speeds"] = [40.0, 60.0]
-    config["validation"] = {"grid": dict(omega2=[50.0], mass_ratio=[0.25], length_ratio=[0.5])}
-    config["stability_charts"] = {
-        "speed": dict(
-            speed_ratio=[0.1, 1.0], length_ratio=[0.5], mass_ratio=[0.25, 0.5], n_masses=3
-        ),
-        "axial_load": dict(
-            speed_ratio=[0.1, 1.0], length_ratio=[0.5], axial_load=[0.1, 0.5], n_masses=3
-        ),
-    }
-    return config
+    """The reduced test configuration, ``.test/config/config.yaml`` (a fresh dict each call)."""
+    return yaml.safe_load((REPO / ".test" / "config" / "config.yaml").read_text())
 
 
 def snakemake(workdir, *args, check=True):
@@ -277,3 +252,24 @@ def test_lint_is_clean(tmp_path):
     )
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "Congratulations, your workflow is in a good condition!" in proc.stdout + proc.stderr
+
+
+#: Content digests (``tests/digests.py``) of the reduced workflow's datasets as written by
+#: commit a33811c, the last before the layered redesign: every number, name, unit and
+#: label must stay bit for bit the same. Provenance attributes are left out of the digest.
+BEFORE_REDESIGN = {
+    "datasets/chapter3.nc": "486d5464018cfd4a",
+    "datasets/steady_state.nc": "76a47ba49ebf6800",
+    "datasets/validation.nc": "086b0d708dc484ed",
+    "stability/speed.nc": "9ba9c9bae7f3bddb",
+    "stability/axial_load.nc": "74f9d5e7af030156",
+    "sweeps/design/summary.nc": "439d88830883f4bf",
+}
+
+
+@pytest.mark.parametrize("path", list(BEFORE_REDESIGN))
+def test_datasets_are_bit_identical_to_those_before_the_redesign(runs, path):
+    from .digests import dataset_digest
+
+    _, results, _ = runs
+    assert dataset_digest(results / path) == BEFORE_REDESIGN[path]

@@ -1,4 +1,6 @@
 # Helpers shared by the rules: config validation, the chunks of the grid, the figures.
+# The schema fills in every default (config/README.md lists them), so optional keys are
+# read by plain indexing below; only steady_state is looked for, its presence switches it on.
 from snakemake.utils import validate
 
 from flexmech.plots.chapter3 import CHAPTER3
@@ -6,11 +8,11 @@ from flexmech.studies.config import validate_config
 from flexmech.studies.grid import n_chunks
 from flexmech.studies.sweep import Sweep
 
-validate(config, schema="../schemas/config.schema.json")
+validate(config, schema="../schemas/config.schema.yaml")
 validate_config(config)
 
 CHUNKS = [f"{k:04d}" for k in range(n_chunks(config))]
-FIGURES = config.get("figures", list(CHAPTER3))
+FIGURES = config["figures"]
 
 
 wildcard_constraints:
@@ -18,7 +20,7 @@ wildcard_constraints:
     fig=r"fig3_\d\d",
 
 
-SWEEPS = {name: Sweep.from_config(config, name) for name in config.get("sweeps", {})}
+SWEEPS = {name: Sweep.from_config(config, name) for name in config["sweeps"]}
 
 
 wildcard_constraints:
@@ -36,12 +38,12 @@ def sweep_files():
         out.append(f"results/sweeps/{name}/summary.nc")
         if sw.histories:
             out.append(f"results/sweeps/{name}/histories.nc")
-        if config["sweeps"][name].get("map", False):
+        if config["sweeps"][name]["map"]:
             out += [f"results/figures/design_map_{name}.{ext}" for ext in ("png", "pdf")]
     return out
 
 
-CHARTS = list(config.get("stability_charts", {}))
+CHARTS = list(config["stability_charts"])
 
 
 wildcard_constraints:
@@ -53,7 +55,8 @@ def stability_files():
 
 
 def validation_parts():
-    speeds = config.get("validation", {}).get("grid", {}).get("omega2", config["grid"]["omega2"])
+    # validation.grid has no default: absent (or without omega2), the Chapter 3 speeds.
+    speeds = config["validation"].get("grid", {}).get("omega2", config["grid"]["omega2"])
     return [f"results/validation/galerkin_{i}.nc" for i in range(len(speeds))]
 
 

@@ -15,12 +15,20 @@ def band_cholesky(A):
     Parameters
     ----------
     A : ndarray, shape (n, n)
-        Symmetric positive definite, zero beyond the second off-diagonals.
+        Symmetric positive definite, zero beyond the second off-diagonals (in flexmech the
+        dimensionless Newton matrix I + beta' S of generalized-alpha); only its lower
+        bands are read.
 
     Returns
     -------
     L : ndarray, shape (n, 3)
-        Row i holds L[i, i], L[i, i-1], L[i, i-2] of A = L L^T.
+        Row i holds L[i, i], L[i, i-1], L[i, i-2] of A = L L^T (the entries that would
+        fall before column 0 are zero), in the square root of the units of A.
+
+    Notes
+    -----
+    Nothing is checked: a matrix that is not positive definite gives NaN in L (the
+    square root of a negative pivot), which ``band_solve`` passes on.
     """
     n = A.shape[0]
     L = np.zeros((n, 3))
@@ -44,11 +52,12 @@ def band_solve(L, b, x):
     Parameters
     ----------
     L : ndarray, shape (n, 3)
-        Bands of the factor.
+        Bands of the factor, as returned by ``band_cholesky``.
     b : ndarray, shape (n,)
-        Right-hand side.
+        Right-hand side [any unit].
     x : ndarray, shape (n,)
-        Output; may be ``b`` itself.
+        Output: the solution [units of b over those of L L^T]; may be ``b`` itself
+        (solved in place).
     """
     n = b.shape[0]
     for i in range(n):  # L y = b

@@ -15,18 +15,23 @@ from numba import njit
 
 @njit(cache=True)
 def apply_T(work, src, dst, acc, inv2l_row):
-    """work[dst] = T work[src] for every case of a block.
+    """Apply the tridiagonal T = G^-1 in place: work[dst] = T work[src], every case.
+
+    T is 1/(2l) times (3, -1) in the first and last rows, (-1, 2, -1) inside, and 4 for a
+    single mass (n = 1); the stations are those of the module docstring.
 
     Parameters
     ----------
     work : ndarray, shape (rows, n, B)
-        Per-station scratch; rows ``src`` and ``dst`` are read and written [any unit].
+        Per-station scratch, cases innermost; row ``src`` is read [any unit u] and row
+        ``dst`` is overwritten with the result [u/m].
     src, dst : int
         Rows of ``work``: the operand and the result (distinct).
     acc : ndarray, shape (rows, B)
-        Per-case scratch whose row ``inv2l_row`` holds 1/(2l) of each case [1/m].
+        Per-case scratch whose row ``inv2l_row`` holds 1/(2l) of each case [1/m], l = L3/(2n)
+        half the mass spacing.
     inv2l_row : int
-        That row.
+        That row of ``acc``.
 
     Notes
     -----
@@ -50,9 +55,22 @@ def apply_T(work, src, dst, acc, inv2l_row):
 
 @njit(cache=True)
 def midpoint(v, c):
-    """Deflection of case c at x = L3/2 from the stations of v (n, B) [m].
+    """Deflection of case ``c`` at x = L3/2, from the deflections at the stations.
 
-    The middle mass for odd n; for even n the mean of the two middle masses.
+    The middle mass for odd n; for even n the mean of the two middle masses (the linear
+    interpolation to L3/2, ``docs/model.md``, "Outputs").
+
+    Parameters
+    ----------
+    v : ndarray, shape (n, B)
+        Deflections of a block [m], cases innermost.
+    c : int
+        The case (column).
+
+    Returns
+    -------
+    float
+        The midpoint deflection [m].
     """
     n = v.shape[0]
     if n % 2:

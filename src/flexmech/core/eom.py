@@ -25,15 +25,19 @@ def scratch(linkage, n, B):
     Parameters
     ----------
     linkage : int
-        Linkage code.
+        Linkage code (``flexmech.core.layout``). Unused while there is one linkage.
     n, B : int
         Masses per case, cases in the block.
 
     Returns
     -------
     work : ndarray, shape (rows, n, B)
+        Per-station scratch (slider-crank: rows ``coupler.N_WORK``), uninitialised.
     acc : ndarray, shape (rows, B)
-    forces : ndarray, shape (B, joint force components)
+        Per-case scratch (slider-crank: rows ``coupler.N_ACC``), uninitialised.
+    forces : ndarray, shape (B, components)
+        Joint forces of the last ``response`` call [N] (slider-crank: ``coupler.N_FORCES``
+        = 4 components), uninitialised.
     """
     # One linkage so far: its shapes. A second adds a branch returning its own.
     return (
@@ -45,7 +49,18 @@ def scratch(linkage, n, B):
 
 @njit(cache=True)
 def table_width(linkage):
-    """Columns of the linkage's crank-angle tables (``rigid_table``)."""
+    """Columns of the linkage's crank-angle tables (``rigid_table``).
+
+    Parameters
+    ----------
+    linkage : int
+        Linkage code (``flexmech.core.layout``). Unused while there is one linkage.
+
+    Returns
+    -------
+    int
+        The number of crank-angle terms per row (slider-crank: ``coupler.N_RIGID`` = 7).
+    """
     return coupler.N_RIGID
 
 
@@ -60,9 +75,10 @@ def rigid_table(linkage, theta0, dtheta, geometry, table):
     theta0, dtheta : float
         First crank angle and spacing [rad].
     geometry : ndarray, shape (g,)
-        The linkage's dimensionless geometry (slider-crank: [L2/L3]).
+        The linkage's dimensionless geometry (slider-crank: [L2/L3]) [1].
     table : ndarray, shape (rows, N_RIGID)
-        Output.
+        Output: row k holds the terms at theta0 + k dtheta, in the scaled units of the
+        linkage (slider-crank: ``coupler.rigid_terms``).
     """
     if linkage == SLIDER_CRANK:
         coupler.rigid_table(theta0, dtheta, geometry[0], table)
@@ -79,21 +95,24 @@ def response(
     linkage : int
         Linkage code.
     rigid_tables : ndarray, shape (tables, rows, N_RIGID)
-        Crank-angle terms (``rigid_table``), one table per geometry and step.
+        Crank-angle terms (``rigid_table``), one table per geometry and step [scaled
+        units of the linkage].
     table_of_case : ndarray of int64, shape (B,)
-        The table of each case.
+        The table of each case (first index of ``rigid_tables``).
     row : int
         The table row at the crank angle of this evaluation.
     v, vd : ndarray, shape (n, B)
         Elastic coordinates [m] and their rates [m/s], cases innermost.
     p : ndarray, shape (B, N_CONSTANTS)
-        Constants of each case.
+        Constants of each case (``flexmech.core.layout``, ``P_*``; SI units).
     nonlinear : bool
         All terms, or the variant linearised in v.
     vdd : ndarray, shape (n, B)
         Output: accelerations [m/s^2].
     work, acc, forces : ndarray
-        From ``scratch``; ``forces`` (B, components) is an output [N].
+        From ``scratch``: ``work`` (rows, n, B) and ``acc`` (rows, B) are overwritten,
+        and keep what ``moments`` reads; ``forces`` (B, components) is an output: the
+        joint forces on the elastic link in its own frame [N].
     """
     if linkage == SLIDER_CRANK:
         coupler.coupler_response(
@@ -103,31 +122,92 @@ def response(
 
 @njit(cache=True)
 def moments(linkage, work, p, acc, out):
-    """Bending moments (n, B) [N m] from the scratch of the last ``response`` call."""
+    """Bending moments of a block from the scratch of the last ``response`` call.
+
+    Parameters
+    ----------
+    linkage : int
+        Linkage code (``flexmech.core.layout``).
+    work, acc : ndarray, shapes (rows, n, B) and (rows, B)
+        The scratch of the last ``response`` call, unchanged since.
+    p : ndarray, shape (B, N_CONSTANTS)
+        Constants of each case.
+    out : ndarray, shape (n, B)
+        Output: the bending moments M_i = EI (d2v/dx2)_i [N m], sagging positive.
+    """
     if linkage == SLIDER_CRANK:
         coupler.bending_moments(work, p, acc, out)
 
 
 @njit(cache=True)
 def summarise(linkage, v, forces, p, c, last, summary, moments):
-    """Fold one evaluation of case c into its running summary (N_SUMMARY columns)."""
+    """Fold one evaluation of case c into its running summary (N_SUMMARY columns).
+
+    Parameters
+    ----------
+    linkage : int
+        Linkage code (``flexmech.core.layout``).
+    v : ndarray, shape (n, B)
+        Elastic coordinates of the evaluation [m].
+    forces : ndarray, shape (B, components)
+        Joint forces of the same evaluation [N] (``response``).
+    p : ndarray, shape (B, N_CONSTANTS)
+        Constants of each case.
+    c : int
+        The case (column of ``v``, row of ``summary``).
+    last : bool
+        Whether the evaluation lies in the last revolution (the RMS window).
+    summary : ndarray, shape (B, N_SUMMARY)
+        The running summary, updated in place (``flexmech.core.layout``, ``S_*``).
+    moments : ndarray, shape (n, B)
+        Bending moments of the same evaluation [N m] (``moments``).
+    """
     if linkage == SLIDER_CRANK:
         coupler.summarise(v, forces, p, c, last, summary, moments)
 
 
 @njit(cache=True)
 def finish_summary(linkage, summary, c, rms_samples):
-    """Close case c's running summary: square roots of the RMS sum and force squares."""
+    """Close case c's running summary: square roots of the RMS sum and force squares.
+
+    Parameters
+    ----------
+    linkage : int
+        Linkage code (``flexmech.core.layout``).
+    summary : ndarray, shape (B, N_SUMMARY)
+        The running summary of ``summarise``, finished in place: RMS [m], peak joint
+        force magnitudes [N].
+    c : int
+        The case (row of ``summary``).
+    rms_samples : int
+        Number of samples summed into the RMS column (>= 1).
+    """
     if linkage == SLIDER_CRANK:
         coupler.finish_summary(summary, c, rms_samples)
 
 
 @njit(cache=True)
 def histories(linkage, theta, geometry, V, VD, p, nonlinear, forces, moments):
-    """Joint forces (k, components, B) [N] and moments (k, n, B) [N m] along histories.
+    """Joint forces and bending moments along stored histories of a block of one geometry.
 
-    ``theta`` (k,) the crank angles [rad]; V, VD (k, n, B) the stored states of a block
-    of one geometry (``rigid_table``).
+    Parameters
+    ----------
+    linkage : int
+        Linkage code (``flexmech.core.layout``).
+    theta : ndarray, shape (k,)
+        Crank angles of the samples [rad].
+    geometry : ndarray, shape (g,)
+        The dimensionless geometry shared by every case of the block (``rigid_table``) [1].
+    V, VD : ndarray, shape (k, n, B)
+        Stored elastic coordinates [m] and rates [m/s] at the samples.
+    p : ndarray, shape (B, N_CONSTANTS)
+        Constants of each case.
+    nonlinear : bool
+        The model the histories were integrated with.
+    forces : ndarray, shape (k, components, B)
+        Output: joint forces at each sample [N].
+    moments : ndarray, shape (k, n, B)
+        Output: bending moments at each sample [N m].
     """
     if linkage == SLIDER_CRANK:
         coupler.response_histories(theta, geometry[0], V, VD, p, nonlinear, forces, moments)

@@ -58,32 +58,35 @@ def generalized_alpha(
     p : ndarray, shape (1, N_CONSTANTS)
         Constants of the case.
     geometry : ndarray, shape (g,)
-        The linkage's dimensionless geometry (``eom.rigid_table``).
+        The linkage's dimensionless geometry (``eom.rigid_table``) [1].
     nonlinear : bool
         All terms, or the linearised variant.
     v0, vd0 : ndarray, shape (n, 1)
-        State at theta2 = 0 [m, m/s].
+        State at theta2 = 0: deflections [m] and rates [m/s]; not modified.
     dt : float
-        Time step [s].
+        Time step [s]; step k ends at crank angle omega2 (k + 1) dt.
     n_steps, stride : int
         Steps to take; store the state every ``stride`` steps.
     V, VD : ndarray, shape (samples, n, 1)
-        Output histories of (v, dv), sample 0 at theta2 = 0.
+        Output histories of (v, dv) [m], [m/s], sample 0 at theta2 = 0, at least
+        n_steps // stride + 1 samples; samples after a failure are left untouched.
     coeffs : ndarray, shape (4,)
-        alpha_m, alpha_f, gamma, beta.
+        alpha_m, alpha_f, gamma, beta [1] (``flexmech.solve.settings``,
+        ``generalized_alpha_coefficients``).
     J_chol : ndarray, shape (n, 3)
-        Bands of the Cholesky factor of the iteration matrix (``banded.band_cholesky``).
+        Bands of the Cholesky factor of the dimensionless iteration matrix
+        I + beta' S (``banded.band_cholesky``).
     tol : float
-        Newton tolerance, relative to the acceleration scale.
+        Newton tolerance [1], relative to the acceleration scale.
     max_iter : int
         Newton iterations allowed per step.
 
     Returns
     -------
     status : int
-        OK, NONFINITE, NEWTON_FAILED or DIVERGED.
+        OK, NONFINITE, NEWTON_FAILED or DIVERGED (``flexmech.core.layout``).
     step : int
-        The step reached (n_steps if OK).
+        The step reached: n_steps if OK, else the 1-based step at which the case stopped.
     """
     am = coeffs[0]
     af = coeffs[1]

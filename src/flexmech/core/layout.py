@@ -2,7 +2,7 @@
 
 A case's constants travel as one row of a float64 array ``p`` (cases, N_CONSTANTS), its
 summary measures as one row of ``summary`` (cases, N_SUMMARY), its fate as a status code.
-The row of ``p`` is built by ``flexmech.solve.constants.kernel_constants``; the summary
+The row of ``p`` is built by ``flexmech.solve.linkages.kernel_constants``; the summary
 columns are read by ``flexmech.studies.sweep``. Units are SI.
 """
 

@@ -51,27 +51,33 @@ def rk4(
         Constants of each case.
     rigid_tables : ndarray, shape (tables, >= 2 period_steps, N_RIGID)
         Crank-angle terms on the half-step grid k pi/period_steps, which repeats after
-        one revolution (``eom.rigid_table``).
+        one revolution (``eom.rigid_table``) [scaled units of the linkage]. Rows 0 to
+        2 period_steps - 1 are read: row 2k at the start of step k (mod one revolution),
+        row 2k + 1 at its midpoint.
     table_of_case : ndarray of int64, shape (B,)
         The table of each case.
     nonlinear : bool
         All terms, or the linearised variant.
     v0, vd0 : ndarray, shape (n, B)
-        State at theta2 = 0 [m, m/s].
+        State at theta2 = 0: deflections [m] and rates [m/s]; not modified.
     period_steps : int
-        Steps per revolution of every case: dt = 2 pi / (omega2 period_steps) each.
+        Steps per revolution of every case: dt = 2 pi / (omega2 period_steps) [s] each.
     n_steps : int
         Steps to take.
     stride : int
         Store the state every ``stride`` steps.
     V, VD : ndarray, shape (samples, n, B)
-        Output histories of (v, dv), sample 0 at theta2 = 0; with no rows (shape
-        (0, n, B)) the run is summary-only.
+        Output histories of (v, dv) [m], [m/s], sample 0 at theta2 = 0, at least
+        n_steps // stride + 1 samples; with no rows (shape (0, n, B)) the run is
+        summary-only.
     status, stop_step : ndarray of int64, shape (B,)
-        Output: each case's status and the step it stopped at (n_steps if OK).
+        Output: each case's status (``OK``, ``NONFINITE``, ``DIVERGED``) and the step it
+        stopped at (n_steps if OK). A stopped case is carried on at v = dv = 0, and its
+        stored samples after ``stop_step`` are zeros, to be discarded.
     summary : ndarray, shape (B, N_SUMMARY)
-        Output of a summary-only run (``flexmech.core.layout``), sampled at every step:
-        peaks over the run, the RMS over the last revolution.
+        Output of a summary-only run (``flexmech.core.layout``, ``S_*``), sampled at the
+        start of every step and at the end: peaks over the run [m], [Pa], [N], the RMS
+        over the last revolution [m]; zeros for a run that stores histories.
     """
     n = v0.shape[0]
     B = v0.shape[1]
@@ -228,8 +234,10 @@ def rk4_blocks(
         Linkage code.
     p : ndarray, shape (cases, N_CONSTANTS)
         Constants of every case, blocks contiguous.
-    rigid_tables, table_of_case
-        As in ``rk4``, ``table_of_case`` of shape (cases,).
+    rigid_tables : ndarray, shape (tables, >= 2 max(block_steps), N_RIGID)
+        As in ``rk4``: each case's table on the half-step grid of its block's step.
+    table_of_case : ndarray of int64, shape (cases,)
+        The table of each case.
     block_start : ndarray of int64, shape (blocks + 1,)
         Block b holds the cases block_start[b]:block_start[b + 1].
     block_steps : ndarray of int64, shape (blocks,)
@@ -239,9 +247,11 @@ def rk4_blocks(
     n : int
         Masses of every case.
     cycles : float
-        Revolutions from rest.
-    status, stop_step, summary
-        Outputs per case, as in ``rk4``.
+        Revolutions from rest [1]; each block takes round(cycles * block_steps[b]) steps.
+    status, stop_step : ndarray of int64, shape (cases,)
+        Output per case, as in ``rk4``.
+    summary : ndarray, shape (cases, N_SUMMARY)
+        Output per case, as in ``rk4`` (``flexmech.core.layout``, ``S_*``).
     """
     for b in prange(block_start.shape[0] - 1):
         lo = block_start[b]

@@ -11,10 +11,25 @@ from .layout import DIVERGED, NONFINITE, OK
 
 @njit(cache=True)
 def check_state(v, vd, c, bound):
-    """OK, NONFINITE or DIVERGED for case c of the block (v, vd), each of shape (n, B).
+    """Status of case ``c`` of a block after a step: OK, NONFINITE or DIVERGED.
 
     A deflection larger than ``bound`` (the link length [m]) counts as growing without
     bound: the small-deflection model has no meaning there, and the case is stopped.
+
+    Parameters
+    ----------
+    v, vd : ndarray, shape (n, B)
+        Deflections [m] and their rates [m/s] of the block, cases innermost.
+    c : int
+        The case (column) to check.
+    bound : float
+        Largest allowed |v_i| [m] (``p[c, P_BOUND]``: the coupler length L3).
+
+    Returns
+    -------
+    int
+        ``OK``, ``NONFINITE`` (a v_i or dv_i is NaN or infinite) or ``DIVERGED``
+        (|v_i| > ``bound``), the codes of ``flexmech.core.layout``.
     """
     for i in range(v.shape[0]):
         if not (math.isfinite(v[i, c]) and math.isfinite(vd[i, c])):

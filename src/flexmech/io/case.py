@@ -34,6 +34,25 @@ def case_dataset(
 
     A failed case (``failure`` given, ``run`` of NaN) keeps the same layout, with its
     status and the crank angle where it was stopped.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+    settings : Settings
+        How it was integrated (recorded in the attributes).
+    run : Run
+        Its stored states (``solve.drivers.run_case``), or NaN (``failed_run``).
+    failure : SolverError, optional
+        Why the run stopped; None for a completed run.
+
+    Returns
+    -------
+    xarray.Dataset
+        Deflections, bending moments [N m] and stresses [Pa] on (crank_angle, station),
+        midpoint deflection [m] and joint forces [N] on crank_angle, the case's scalars
+        and coordinates, labelled from ``io.variables`` (``docs/conventions.md``,
+        Section 5); doubts go to the ``warnings`` attribute, not issued.
     """
     n = mech.n_masses
     forces, moments = histories(mech, run, settings.model == "nonlinear")
@@ -90,7 +109,26 @@ def case_dataset(
 
 def case_or_failure(mech: Mechanism, settings: Settings) -> xr.Dataset:
     """The case's dataset, or, if its integration failed, the same layout of NaN marked
-    with the status and the crank angle where it stopped: a grid keeps going."""
+    with the status and the crank angle where it stopped: a grid keeps going.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+    settings : Settings
+        How it is integrated.
+
+    Returns
+    -------
+    xarray.Dataset
+        As ``case_dataset``; ``status`` is nonzero for a failed case.
+
+    Raises
+    ------
+    ParameterError
+        If ``settings`` is refused for ``mech`` (the step, ``resolve_steps``): that is
+        not a failure of the case, but of the input.
+    """
     try:
         return case_dataset(mech, settings, run_case(mech, settings))
     except SolverError as failure:

@@ -15,7 +15,15 @@ from .._version import __version__
 
 @functools.cache
 def git_commit() -> str:
-    """The flexmech source tree's commit, '+dirty' when it has changes; 'unknown' outside git."""
+    """The flexmech source tree's commit, '+dirty' when it has changes; 'unknown' outside git.
+
+    Asked once per process (cached): later edits of the tree are not seen by it.
+
+    Returns
+    -------
+    str
+        The 40-hex-digit commit, with ``+dirty`` if tracked files differ from it.
+    """
     here = Path(__file__).resolve().parent
     try:
         rev = subprocess.run(
@@ -38,7 +46,14 @@ def git_commit() -> str:
 
 
 def provenance_attributes() -> dict:
-    """The flexmech version and commit, and the numpy, numba and xarray versions."""
+    """The flexmech version and commit, and the numpy, numba and xarray versions.
+
+    Returns
+    -------
+    dict
+        ``flexmech_version``, ``flexmech_git_commit``, ``numpy_version``,
+        ``numba_version``, ``xarray_version``, each a str.
+    """
     return {
         "flexmech_version": __version__,
         "flexmech_git_commit": git_commit(),
@@ -48,6 +63,7 @@ def provenance_attributes() -> dict:
     }
 
 
+#: The ``references`` global attribute: the thesis and the lumped-mass method.
 REFERENCES = (
     "Çömen, D. (2011), Dynamic Analysis of Planar Flexible Mechanisms, MSc thesis, Izmir "
     "Institute of Technology; Sadler, J.P. and Sandor, G.N. (1973), A lumped parameter approach "
@@ -62,6 +78,13 @@ def global_attributes(title: str) -> dict:
     ----------
     title : str
         What the dataset holds, in one line.
+
+    Returns
+    -------
+    dict
+        ``Conventions``, ``title``, ``institution``, ``source``, ``references``,
+        ``history`` and the ``provenance_attributes`` (``docs/conventions.md``,
+        Section 5).
     """
     return {
         "Conventions": "CF-1.11",

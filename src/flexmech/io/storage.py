@@ -16,7 +16,21 @@ MARK = "flexmech_version"
 
 def encoding_for(ds: xr.Dataset, case_dims: tuple[str, ...] = ()) -> dict:
     """NetCDF encoding: zlib on every data variable, chunked one case at a time along
-    ``case_dims``, no _FillValue on coordinates (CF)."""
+    ``case_dims``, no _FillValue on coordinates (CF).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The dataset to write.
+    case_dims : tuple of str
+        Dimensions chunked one value at a time (the cases); the other dimensions are
+        one chunk each.
+
+    Returns
+    -------
+    dict
+        The ``encoding`` argument of ``xarray.Dataset.to_netcdf``, by variable name.
+    """
     enc = {}
     for name, var in ds.data_vars.items():
         e = {"zlib": True, "complevel": 4, "shuffle": True}
@@ -29,7 +43,25 @@ def encoding_for(ds: xr.Dataset, case_dims: tuple[str, ...] = ()) -> dict:
 
 
 def check_writable(path) -> Path:
-    """``path`` as a Path, or a DatasetError if its folder is missing or read-only."""
+    """``path`` as a Path, or a DatasetError if its folder is missing or read-only.
+
+    Called before a long computation, so that it does not end with nowhere to write.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file to be written.
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    DatasetError
+        If the folder of ``path`` does not exist or is not writable.
+    """
     path = Path(path)
     folder = path.parent
     if not folder.is_dir():
@@ -44,6 +76,11 @@ def remove_stale_parts(path: Path) -> None:
 
     One writer per path is the rule in flexmech (one job per output), so a ``.part``
     sibling of ``path`` can only be a leftover.
+
+    Parameters
+    ----------
+    path : Path
+        The file whose leftovers (``.<name>.*.part``, in its folder) are deleted.
     """
     for stale in path.parent.glob(f".{path.name}.*.part*"):
         stale.unlink(missing_ok=True)
@@ -99,6 +136,16 @@ def write_dataset(ds: xr.Dataset, path, case_dims: tuple[str, ...] = ()) -> Path
         The file.
     case_dims : tuple of str
         Dimensions chunked one value at a time (the cases).
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    DatasetError
+        If the folder is missing or not writable.
     """
     encoding = encoding_for(ds, case_dims)
     return atomic_write(
@@ -107,12 +154,47 @@ def write_dataset(ds: xr.Dataset, path, case_dims: tuple[str, ...] = ()) -> Path
 
 
 def write_text(path, text: str) -> Path:
-    """Write a small text file (a CSV, a YAML record), atomically."""
+    """Write a small text file (a CSV, a YAML record), atomically.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    text : str
+        Its whole content (written in the locale's default encoding).
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    DatasetError
+        If the folder is missing or not writable.
+    """
     return atomic_write(path, lambda tmp: Path(tmp).write_text(text))
 
 
 def read_dataset(path) -> xr.Dataset:
-    """Open a flexmech dataset, loaded into memory; a clear DatasetError otherwise."""
+    """Open a flexmech dataset, loaded into memory; a clear DatasetError otherwise.
+
+    Parameters
+    ----------
+    path : str or Path
+        A NetCDF file written by flexmech.
+
+    Returns
+    -------
+    xarray.Dataset
+        Its content, loaded (the file is closed).
+
+    Raises
+    ------
+    DatasetError
+        If the file is missing, not readable as NetCDF, or has no ``flexmech_version``
+        global attribute (``MARK``).
+    """
     path = Path(path)
     if not path.is_file():
         raise DatasetError(f"{path}: no such file")

@@ -18,7 +18,16 @@ from ..solve.drivers import MESSAGES
 
 @dataclass(frozen=True)
 class Variable:
-    """One variable: its CF ``units`` (None for a flag) and ``long_name``."""
+    """One variable: its CF ``units`` (None for a flag) and ``long_name``.
+
+    Parameters
+    ----------
+    units : str or None
+        CF/UDUNITS units string (``"1"``: dimensionless); None for the ``status`` flag,
+        which has no units.
+    long_name : str
+        What the variable is, in words, with the symbol of ``docs/conventions.md``.
+    """
 
     units: str | None
     long_name: str
@@ -30,6 +39,7 @@ STATUS_FLAGS = {layout.OK: "ok", **{k: v.replace(" ", "_") for k, v in MESSAGES.
 _FLOQUET = "largest modulus of the Floquet multipliers over one revolution"
 _SPEED_RATIO = "crank speed over the first natural frequency, omega2/omega1"
 
+#: The registry: every variable and coordinate a dataset may hold, by name.
 VARIABLES: dict[str, Variable] = {
     name: Variable(*spec)
     for name, spec in {
@@ -209,6 +219,12 @@ def label(ds: xr.Dataset, long_names: dict[str, str] | None = None) -> xr.Datase
     long_names : dict, optional
         A more specific long_name for some variables of this dataset (e.g. a crank angle
         over one revolution only); the units stay those of the registry.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``ds``, with ``units`` (except on flags) and ``long_name`` on every variable and
+        coordinate, and CF ``flag_values``/``flag_meanings`` on ``status``.
 
     Raises
     ------

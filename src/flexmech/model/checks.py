@@ -27,7 +27,28 @@ def _check_real(name: str, value, what: str) -> float:
 
 
 def positive(name: str, value, what: str) -> float:
-    """``value`` as a float, or a ParameterError unless it is finite and > 0."""
+    """``value`` as a float, or a ParameterError unless it is finite and > 0.
+
+    Parameters
+    ----------
+    name : str
+        The field, as the user wrote it (e.g. ``"omega2"``), for the message.
+    value : object
+        The value to check: a number, or anything ``float()`` accepts (e.g. a string of
+        the command line).
+    what : str
+        The field's meaning with its unit, for the message (``FIELD_DESCRIPTIONS``).
+
+    Returns
+    -------
+    float
+        ``value`` as a float, in the units of ``what``.
+
+    Raises
+    ------
+    ParameterError
+        If ``value`` is not a finite number > 0.
+    """
     value = _check_real(name, value, what)
     if value <= 0.0:
         raise ParameterError(f"{name} = {value!r} is not allowed: {what} must be > 0")
@@ -35,7 +56,28 @@ def positive(name: str, value, what: str) -> float:
 
 
 def non_negative(name: str, value, what: str) -> float:
-    """``value`` as a float, or a ParameterError unless it is finite and >= 0."""
+    """``value`` as a float, or a ParameterError unless it is finite and >= 0.
+
+    Parameters
+    ----------
+    name : str
+        The field, as the user wrote it (e.g. ``"omega2"``), for the message.
+    value : object
+        The value to check: a number, or anything ``float()`` accepts (e.g. a string of
+        the command line).
+    what : str
+        The field's meaning with its unit, for the message (``FIELD_DESCRIPTIONS``).
+
+    Returns
+    -------
+    float
+        ``value`` as a float, in the units of ``what``.
+
+    Raises
+    ------
+    ParameterError
+        If ``value`` is not a finite number >= 0.
+    """
     value = _check_real(name, value, what)
     if value < 0.0:
         raise ParameterError(f"{name} = {value!r} is not allowed: {what} must be >= 0")
@@ -43,7 +85,30 @@ def non_negative(name: str, value, what: str) -> float:
 
 
 def in_open_unit_interval(name: str, value, what: str) -> float:
-    """``value`` as a float, or a ParameterError unless 0 < value < 1."""
+    """``value`` as a float, or a ParameterError unless 0 < value < 1.
+
+    The check of the length ratio L2/L3: below 1 the crank turns fully.
+
+    Parameters
+    ----------
+    name : str
+        The field, as the user wrote it (e.g. ``"omega2"``), for the message.
+    value : object
+        The value to check: a number, or anything ``float()`` accepts (e.g. a string of
+        the command line).
+    what : str
+        The field's meaning with its unit, for the message (``FIELD_DESCRIPTIONS``).
+
+    Returns
+    -------
+    float
+        ``value`` as a float [1].
+
+    Raises
+    ------
+    ParameterError
+        If ``value`` is not a finite number in the open interval (0, 1).
+    """
     value = _check_real(name, value, what)
     if not 0.0 < value < 1.0:
         raise ParameterError(
@@ -53,7 +118,28 @@ def in_open_unit_interval(name: str, value, what: str) -> float:
 
 
 def positive_int(name: str, value, what: str) -> int:
-    """``value`` as an int, or a ParameterError unless it is a whole number >= 1."""
+    """``value`` as an int, or a ParameterError unless it is a whole number >= 1.
+
+    Parameters
+    ----------
+    name : str
+        The field, as the user wrote it (e.g. ``"omega2"``), for the message.
+    value : object
+        The value to check: a number, or a whole float or a string of an integer (e.g. from the
+        command line).
+    what : str
+        The field's meaning with its unit, for the message (``FIELD_DESCRIPTIONS``).
+
+    Returns
+    -------
+    int
+        ``value`` as an int [1].
+
+    Raises
+    ------
+    ParameterError
+        If ``value`` is a bool, not a whole number, or < 1.
+    """
     if isinstance(value, bool):
         raise ParameterError(
             f"{name} = {value!r} is not allowed: {what} must be a whole number >= 1"

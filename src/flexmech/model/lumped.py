@@ -34,7 +34,20 @@ def pinned_beam_frequencies(mech: Mechanism, count: int) -> np.ndarray:
 
 
 def stations(n: int, L3: float) -> np.ndarray:
-    """x_i = (2i - 1) l, i = 1..n, l = L3/(2n) (2.66, 2.67) [m]."""
+    """Positions of the lumped masses: x_i = (2i - 1) l, i = 1..n, l = L3/(2n) (2.66, 2.67).
+
+    Parameters
+    ----------
+    n : int
+        Number of masses.
+    L3 : float
+        Coupler length [m].
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        x_1 .. x_n from the crank pin A [m].
+    """
     return (2.0 * np.arange(1, n + 1) - 1.0) * (L3 / (2.0 * n))
 
 
@@ -44,6 +57,18 @@ def tridiagonal_T(n: int, l: float) -> np.ndarray:
     Linear elements on the stations 0, x_1 .. x_n, L3 (spacings l, 2l, ..., 2l, l):
     3/(2l) at both ends of the diagonal, 2/(2l) inside, -1/(2l) off the diagonal; 4/(2l)
     for a single mass.
+
+    Parameters
+    ----------
+    n : int
+        Number of masses.
+    l : float
+        Half the mass spacing, L3/(2n) [m].
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+        T [1/m], symmetric, tridiagonal.
     """
     inv2l = 0.5 / l
     if n == 1:
@@ -57,7 +82,20 @@ def tridiagonal_T(n: int, l: float) -> np.ndarray:
 
 
 def station_weights(n: int, l: float) -> np.ndarray:
-    """W_i, half the sum of the spacings either side of each station [m] (2.82)."""
+    """W_i, half the sum of the spacings either side of each station [m] (2.82).
+
+    Parameters
+    ----------
+    n : int
+        Number of masses.
+    l : float
+        Half the mass spacing, L3/(2n) [m].
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        W_i [m]: 1.5 l at the end masses, 2 l inside, l for a single mass.
+    """
     if n == 1:
         return np.array([l])
     W = np.full(n, 2.0 * l)
@@ -74,13 +112,32 @@ def stiffness_operator(n: int, l: float) -> np.ndarray:
         Number of masses.
     l : float
         Half the mass spacing, L3/(2n) [m].
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+        T W^-1 T [1/m^3], pentadiagonal; times EI/m it is S, whose eigenvalues are the
+        squared lumped natural frequencies [1/s^2].
     """
     T = tridiagonal_T(n, l)
     return T @ (T / station_weights(n, l)[:, None])
 
 
 def lumped_frequencies(mech: Mechanism) -> np.ndarray:
-    """All n natural frequencies of the lumped model at rest, ascending [rad/s]."""
+    """All n natural frequencies of the lumped model at rest, ascending [rad/s].
+
+    The square roots of the eigenvalues of S = (EI/m) T W^-1 T, m = M3/n.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The coupler's length, section, material and ``n_masses``.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        omega_1 .. omega_n of the lumped model [rad/s].
+    """
     n = mech.n_masses
     m = mech.M3 / n
     S = stiffness_operator(n, mech.L3 / (2 * n))
@@ -88,5 +145,18 @@ def lumped_frequencies(mech: Mechanism) -> np.ndarray:
 
 
 def highest_frequency(mech: Mechanism) -> float:
-    """The lumped model's highest natural frequency at rest [rad/s]; it grows like n^2."""
+    """The lumped model's highest natural frequency at rest [rad/s]; it grows like n^2.
+
+    It sets the RK4 step limit (``flexmech.solve.settings.rk4_step_limit``).
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The coupler's length, section, material and ``n_masses``.
+
+    Returns
+    -------
+    float
+        omega_n of the lumped model [rad/s].
+    """
     return float(lumped_frequencies(mech)[-1])

@@ -37,20 +37,39 @@ FIELD_DESCRIPTIONS = {
 class Mechanism:
     """In-line slider-crank with a rigid crank and an elastic pin-ended coupler.
 
-    Fields (defaults: the thesis example mechanism, see ``THESIS_EXAMPLE_SOURCE``):
+    Every field is checked on construction (``flexmech.model.checks``) and stored as a
+    float (``n_masses``: an int). Defaults: the thesis example mechanism, see
+    ``THESIS_EXAMPLE_SOURCE``; names, frames and units: ``docs/conventions.md``, Section 6.
 
-    - ``L3``: coupler length [m]
-    - ``length_ratio``: crank to coupler length ratio L2/L3 [1], in (0, 1)
-    - ``mass_ratio``: slider to coupler mass ratio M4/M3 [1], > 0
-    - ``E``: Young's modulus of the coupler [Pa]
-    - ``rho``: density of the coupler [kg/m^3]
-    - ``b``: width of the coupler's rectangular section [m]
-    - ``h``: height of the section, in the plane of bending [m]
-    - ``omega2``: constant crank speed [rad/s], counter-clockwise
-    - ``n_masses``: number of equal lumped masses on the coupler [1]
-    - ``rayleigh_alpha``, ``rayleigh_beta``: Rayleigh damping [1/s], [s], default 0 (the
-      thesis is undamped); mode k then has damping ratio alpha/(2 omega_k) + beta omega_k/2
-      (see ``with_damping_ratio``)
+    Parameters
+    ----------
+    L3 : float
+        Coupler length [m], > 0.
+    length_ratio : float
+        Crank to coupler length ratio L2/L3 [1], in (0, 1).
+    mass_ratio : float
+        Slider to coupler mass ratio M4/M3 [1], > 0.
+    E : float
+        Young's modulus of the coupler [Pa], > 0.
+    rho : float
+        Density of the coupler [kg/m^3], > 0.
+    b : float
+        Width of the coupler's rectangular section [m], > 0.
+    h : float
+        Height of the section, in the plane of bending [m], > 0.
+    omega2 : float
+        Constant crank speed [rad/s], counter-clockwise, > 0.
+    n_masses : int
+        Number of equal lumped masses on the coupler [1], >= 1.
+    rayleigh_alpha, rayleigh_beta : float
+        Rayleigh damping [1/s], [s], >= 0, default 0 (the thesis is undamped); mode k
+        then has damping ratio alpha/(2 omega_k) + beta omega_k/2 (see
+        ``with_damping_ratio``).
+
+    Raises
+    ------
+    ParameterError
+        If a field is outside its range (the message names the field and the range).
     """
 
     L3: float = 0.3048
@@ -81,14 +100,54 @@ class Mechanism:
 
     @classmethod
     def field_names(cls) -> tuple[str, ...]:
+        """The names of the fields, in declaration order (``L3`` .. ``rayleigh_beta``).
+
+        Returns
+        -------
+        tuple of str
+            The field names, as keywords of the constructor.
+        """
         return tuple(f.name for f in fields(cls))
 
     @classmethod
     def describe(cls, name: str) -> str:
-        """The field's meaning with its unit, e.g. ``'coupler length L3 [m]'``."""
+        """The field's meaning with its unit, e.g. ``'coupler length L3 [m]'``.
+
+        Parameters
+        ----------
+        name : str
+            A field name (``field_names``).
+
+        Returns
+        -------
+        str
+            Its entry in ``FIELD_DESCRIPTIONS``.
+
+        Raises
+        ------
+        KeyError
+            If ``name`` is not a field.
+        """
         return FIELD_DESCRIPTIONS[name]
 
     def replace(self, **changes) -> Mechanism:
+        """A copy with some fields changed, validated as a new mechanism.
+
+        Parameters
+        ----------
+        **changes
+            New values of fields, by name, in the units of the fields.
+
+        Returns
+        -------
+        Mechanism
+            The changed copy.
+
+        Raises
+        ------
+        ParameterError
+            If a name is not a field, or a new value is outside its range.
+        """
         unknown = sorted(set(changes) - set(self.field_names()))
         if unknown:
             raise ParameterError(
@@ -98,48 +157,73 @@ class Mechanism:
         return Mechanism(**{**asdict(self), **changes})
 
     def as_dict(self) -> dict:
+        """The fields as a dict, name to value (SI units).
+
+        Returns
+        -------
+        dict
+            ``{field: value}`` for every field, in declaration order.
+        """
         return asdict(self)
 
     # Derived quantities -------------------------------------------------------------
     @property
     def L2(self) -> float:
-        """crank length [m]"""
+        """Crank length L2 = length_ratio L3 [m]."""
         return self.length_ratio * self.L3
 
     @property
     def A(self) -> float:
-        """section area b*h [m^2]"""
+        """Section area A = b h [m^2]."""
         return self.b * self.h
 
     @property
     def I(self) -> float:  # noqa: E743 - the symbol of beam theory
-        """second moment of area b*h^3/12 about the bending axis [m^4]"""
+        """Second moment of area I = b h^3/12 about the bending axis [m^4]."""
         return self.b * self.h**3 / 12.0
 
     @property
     def EI(self) -> float:
-        """bending stiffness [N m^2]"""
+        """Bending stiffness EI [N m^2]."""
         return self.E * self.I
 
     @property
     def M3(self) -> float:
-        """coupler mass rho*A*L3 [kg]"""
+        """Coupler mass M3 = rho A L3 [kg]."""
         return self.rho * self.A * self.L3
 
     @property
     def M4(self) -> float:
-        """slider mass [kg]"""
+        """Slider mass M4 = mass_ratio M3 [kg]."""
         return self.mass_ratio * self.M3
 
     @property
     def omega1(self) -> float:
-        """first natural frequency of the pinned-pinned coupler at rest [rad/s]"""
+        """First natural frequency of the pinned-pinned coupler at rest, omega1 [rad/s]."""
         return math.pi**2 * math.sqrt(self.EI / (self.rho * self.A * self.L3**4))
 
     def with_damping_ratio(self, zeta: float) -> Mechanism:
-        """Rayleigh damping giving damping ratio ``zeta`` to the first two modes of the
-        pinned beam: alpha = 2 zeta w1 w2/(w1 + w2), beta = 2 zeta/(w1 + w2), w2 = 4 w1
-        (Chopra, Dynamics of Structures, sec. 11.4)."""
+        """A copy with Rayleigh damping of ratio ``zeta`` in the pinned beam's modes 1, 2.
+
+        alpha = 2 zeta w1 w2/(w1 + w2), beta = 2 zeta/(w1 + w2), w2 = 4 w1 (Chopra,
+        Dynamics of Structures, sec. 11.4), with w1 = ``omega1``; the fields
+        ``rayleigh_alpha`` and ``rayleigh_beta`` given before are replaced.
+
+        Parameters
+        ----------
+        zeta : float
+            Modal damping ratio [1], >= 0.
+
+        Returns
+        -------
+        Mechanism
+            The damped copy.
+
+        Raises
+        ------
+        ParameterError
+            If ``zeta`` is negative or not a finite number.
+        """
         zeta = non_negative("damping_ratio", zeta, "modal damping ratio [1]")
         w1, w2 = self.omega1, 4.0 * self.omega1
         return self.replace(
@@ -148,5 +232,5 @@ class Mechanism:
 
     @property
     def cycle_time(self) -> float:
-        """duration of one crank revolution 2*pi/omega2 [s]"""
+        """Duration of one crank revolution, 2 pi/omega2 [s]."""
         return 2.0 * math.pi / self.omega2

@@ -38,20 +38,24 @@ def summaries(
     n : ndarray of int, shape (cases,)
         Masses of each case.
     geometry : ndarray, shape (cases, g)
-        The linkage's geometry of each case (slider-crank: L2/L3).
+        The linkage's dimensionless geometry of each case (slider-crank: L2/L3) [1].
     steps : ndarray of int, shape (cases,)
-        Steps per revolution of each case.
+        RK4 steps per revolution of each case (below its stability limit: not checked
+        here).
     nonlinear : bool
         All terms, or the linearised variant.
     cycles : float
-        Revolutions from rest.
+        Revolutions from rest [1].
 
     Returns
     -------
     status, stop_step : ndarray of int64, shape (cases,)
-        Status of each case and the step it stopped at.
+        Status of each case (``flexmech.core.layout``: OK, NONFINITE, DIVERGED) and the
+        step it stopped at (round(cycles * steps) if OK).
     summary : ndarray, shape (cases, N_SUMMARY)
-        Summary measures (``flexmech.core.layout``).
+        Summary measures (``flexmech.core.layout``, ``S_*``): peak and RMS midpoint
+        deflection [m], peak bending stress [Pa] and its 1-based station, peak joint
+        forces at A and B [N]; for a case that stopped, those up to its stop only.
     """
     code = SLIDER_CRANK.code
     count = p.shape[0]

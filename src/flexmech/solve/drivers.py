@@ -37,16 +37,16 @@ MAX_NEWTON_ITERATIONS = 50
 
 @dataclass(frozen=True)
 class Run:
-    """Raw result of one case.
+    """Raw result of one case: the stored states on the sample angles.
 
-    Attributes
+    Parameters
     ----------
     theta : ndarray, shape (samples,)
-        Crank angle of each sample [rad].
+        Crank angle of each sample [rad], from 0 (``sample_angles``).
     V, VD : ndarray, shape (samples, n)
-        Deflections [m] and rates [m/s].
+        Deflections [m] and rates [m/s] at the stations (NaN for a failed case).
     steps_per_cycle : int
-        Integration steps per revolution.
+        Integration steps per revolution [1].
     dt : float
         Time step [s].
     """
@@ -59,8 +59,19 @@ class Run:
 
 
 def midpoint(V: np.ndarray) -> np.ndarray:
-    """Deflection at x = L3/2 from station histories V (..., n) [m]: the middle mass for
-    odd n, the mean of the two middle masses for even n."""
+    """Deflection at x = L3/2 from station histories: the middle mass for odd n, the mean
+    of the two middle masses for even n (as ``flexmech.core.beam.midpoint``).
+
+    Parameters
+    ----------
+    V : ndarray, shape (..., n)
+        Deflections at the n stations, stations last [m].
+
+    Returns
+    -------
+    ndarray, shape (...)
+        The midpoint deflection [m].
+    """
     n = V.shape[-1]
     if n % 2:
         return V[..., n // 2]
@@ -68,12 +79,37 @@ def midpoint(V: np.ndarray) -> np.ndarray:
 
 
 def case_constants(mech: Mechanism) -> np.ndarray:
-    """Kernel constants (1, N_CONSTANTS) of one case (``linkages.kernel_constants``)."""
+    """Kernel constants of one case (``linkages.kernel_constants``).
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+
+    Returns
+    -------
+    ndarray, shape (1, N_CONSTANTS)
+        Its row of constants (``flexmech.core.layout``, ``P_*``; SI units).
+    """
     return kernel_constants(mech.as_dict(), 1)
 
 
 def rigid_tables(mech: Mechanism, steps: int) -> np.ndarray:
-    """One table (1, 2 steps, width) of crank-angle terms on the half-step grid of RK4."""
+    """One table of crank-angle terms on the half-step grid of RK4, over one revolution.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case (its geometry: L2/L3).
+    steps : int
+        RK4 steps per revolution; the grid is k pi/steps, k = 0 .. 2 steps - 1 [rad].
+
+    Returns
+    -------
+    ndarray, shape (1, 2 steps, width)
+        The table for ``flexmech.core.rk4.rk4`` [scaled units, see
+        ``flexmech.core.slider_crank.coupler.rigid_terms``].
+    """
     table = np.empty((1, 2 * steps, eom.table_width(SLIDER_CRANK.code)))
     eom.rigid_table(
         SLIDER_CRANK.code, 0.0, math.pi / steps, SLIDER_CRANK.geometry(mech.as_dict()), table[0]
@@ -105,8 +141,23 @@ def _rk4(mech, settings, p, start_v, start_vd, steps, n_steps, stride, V, VD):
 
 
 def iteration_matrix(mech: Mechanism, dt: float, coeffs) -> np.ndarray:
-    """Band Cholesky factor (n, 3) of I + dt^2 beta (1 - af)/(1 - am) S, the constant
-    Newton matrix of generalized-alpha; S = (EI/m) T W^-1 T [1/s^2]."""
+    """Band Cholesky factor of I + dt^2 beta (1 - af)/(1 - am) S, the constant Newton
+    matrix of generalized-alpha; S = (EI/m) T W^-1 T [1/s^2].
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case (coupler, section, material, ``n_masses``).
+    dt : float
+        Time step [s].
+    coeffs : sequence of float, length 4
+        alpha_m, alpha_f, gamma, beta [1] (``settings.generalized_alpha_coefficients``).
+
+    Returns
+    -------
+    ndarray, shape (n, 3)
+        Bands of the factor of the dimensionless matrix (``banded.band_cholesky``).
+    """
     am, af, _, beta = coeffs
     n = mech.n_masses
     bp = dt * dt * beta * (1.0 - af) / (1.0 - am)
@@ -143,13 +194,43 @@ METHODS = {"rk4": _rk4, "generalized-alpha": _generalized_alpha}
 
 
 def sample_angles(settings: Settings) -> np.ndarray:
-    """Crank angles [rad] of the stored samples of a run from theta2 = 0."""
+    """Crank angles of the stored samples of a run from theta2 = 0, both ends included.
+
+    Parameters
+    ----------
+    settings : Settings
+        Its ``cycles`` and ``samples_per_cycle``.
+
+    Returns
+    -------
+    ndarray, shape (cycles * samples_per_cycle + 1,)
+        0 .. 2 pi cycles, uniformly spaced [rad].
+    """
     n_samples = round(settings.cycles * settings.samples_per_cycle)
     return np.linspace(0.0, 2.0 * np.pi * settings.cycles, n_samples + 1)
 
 
 def failed_run(mech: Mechanism, settings: Settings) -> Run:
-    """A Run of NaN, the shape of a completed one: a failed case keeps its place in a grid."""
+    """A Run of NaN, the shape of a completed one: a failed case keeps its place in a grid.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+    settings : Settings
+        How it was to be integrated (samples, and the step it would have taken).
+
+    Returns
+    -------
+    Run
+        ``theta`` of ``sample_angles``, ``V`` and ``VD`` (samples, n) of NaN, and the
+        step of ``settings.resolve_steps``.
+
+    Raises
+    ------
+    ParameterError
+        If ``settings.resolve_steps`` refuses the step.
+    """
     steps = resolve_steps(mech, settings)
     theta = sample_angles(settings)
     nan = np.full((theta.size, mech.n_masses), np.nan)
@@ -171,9 +252,12 @@ def run_case(mech: Mechanism, settings: Settings, v0=None, vd0=None) -> Run:
     Returns
     -------
     Run
+        The stored states on ``sample_angles(settings)``.
 
     Raises
     ------
+    ParameterError
+        If the step is refused (``settings.resolve_steps``).
     SolverError
         If the state became non-finite, Newton failed, or |v| grew beyond L3.
     """
@@ -224,6 +308,12 @@ def revolution(
     Returns
     -------
     v, vd : ndarray, shape (n, B)
+        The states one revolution later, at theta2 = 2 pi [m], [m/s].
+
+    Raises
+    ------
+    SolverError
+        If any of the B runs stopped (its status: non-finite, or |v| beyond the bound).
     """
     n, B = v0.shape
     p = np.repeat(case_constants(mech), B, axis=0)
@@ -303,7 +393,24 @@ def response(
 
 
 def histories(mech: Mechanism, run: Run, nonlinear: bool) -> tuple[np.ndarray, np.ndarray]:
-    """Joint forces (samples, 4) [N] and bending moments (samples, n) [N m] along a run."""
+    """Joint forces and bending moments along a run, from its stored states.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+    run : Run
+        Its stored states.
+    nonlinear : bool
+        The model the run was integrated with.
+
+    Returns
+    -------
+    forces : ndarray, shape (samples, 4)
+        F23_x, F23_y, F43_x, F43_y on the coupler in its frame [N].
+    moments : ndarray, shape (samples, n)
+        Bending moments M_i at the stations [N m], sagging positive.
+    """
     forces = np.empty((run.theta.size, 4, 1))
     moments = np.empty((*run.V.shape, 1))
     eom.histories(

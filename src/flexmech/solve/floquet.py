@@ -52,6 +52,27 @@ def monodromy(
     (|R| = 1): no mode's instability is hidden by numerical damping. "rk4" runs the 2n + 1
     columns in lockstep in one kernel call; it damps each mode by about (omega h)^6/144 per
     step, so its high modes look more stable than they are (it serves as a cross-check).
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case; its Rayleigh damping, if any, is part of the linearised system.
+    steps_per_cycle : int, optional
+        Steps per revolution; default ``STEP_REFINEMENT`` times the RK4 default of
+        ``settings.resolve_steps``. Rounded up by ``resolve_steps`` as for a run.
+    method : str
+        ``"trapezoidal"`` or ``"rk4"`` (``METHODS``).
+
+    Returns
+    -------
+    ndarray, shape (2n, 2n)
+        The monodromy matrix [1], deflections first; all ``inf`` if a run failed
+        (non-finite state or Newton failure), so that the case reads as unstable.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown ``method``, or a step count ``resolve_steps`` refuses.
     """
     if method not in METHODS:
         raise ParameterError(
@@ -119,7 +140,19 @@ def monodromy(
 
 
 def multipliers(phi: np.ndarray) -> np.ndarray:
-    """Floquet multipliers (eigenvalues of Phi), largest modulus first."""
+    """Floquet multipliers (eigenvalues of Phi), largest modulus first.
+
+    Parameters
+    ----------
+    phi : ndarray, shape (m, m)
+        A monodromy matrix (``monodromy``) [1].
+
+    Returns
+    -------
+    ndarray of complex, shape (m,)
+        Its eigenvalues [1], by decreasing modulus (ties in their original order); all
+        ``inf`` if ``phi`` is not finite.
+    """
     if not np.all(np.isfinite(phi)):
         return np.full(phi.shape[0], np.inf + 0j)
     mu = np.linalg.eigvals(phi)
@@ -127,11 +160,43 @@ def multipliers(phi: np.ndarray) -> np.ndarray:
 
 
 def largest_modulus(mech: Mechanism, steps_per_cycle: int | None = None) -> float:
+    """The largest |Floquet multiplier| of the case, by the default (trapezoidal) method.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+    steps_per_cycle : int, optional
+        Steps per revolution (``monodromy``).
+
+    Returns
+    -------
+    float
+        max |mu| [1]: the case is unstable where it exceeds 1 + ``STABILITY_TOL``
+        (``inf`` if a run failed).
+    """
     return float(np.abs(multipliers(monodromy(mech, steps_per_cycle))[0]))
 
 
 def state_matrix(mech: Mechanism, theta2: float) -> np.ndarray:
-    """A(theta2) of the linearised homogeneous system in the scaled state, from the kernel."""
+    """A(theta2) of the linearised homogeneous system in the scaled state, from the kernel.
+
+    The columns are differences of ``drivers.response`` (linear model) for unit
+    perturbations of the scaled state (v/L3, dv/(L3 omega1)), exact for the affine
+    model; time stays in seconds.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+    theta2 : float
+        Crank angle [rad].
+
+    Returns
+    -------
+    ndarray, shape (2n, 2n)
+        A with d/dt (scaled y) = A (scaled y) [1/s], deflections first.
+    """
     n = mech.n_masses
     sv, svd = mech.L3, mech.L3 * mech.omega1
     zero = np.zeros(n)
@@ -147,7 +212,25 @@ def state_matrix(mech: Mechanism, theta2: float) -> np.ndarray:
 
 
 def floquet_of(A_of_t, period: float, steps: int, dim: int) -> np.ndarray:
-    """RK4 monodromy of y' = A(t) y over ``period`` in ``steps`` steps (numpy)."""
+    """RK4 monodromy of y' = A(t) y over ``period`` in ``steps`` steps (numpy).
+
+    Parameters
+    ----------
+    A_of_t : callable
+        ``A_of_t(t)`` -> ndarray, shape (dim, dim): the system matrix at time t [1/unit
+        of t].
+    period : float
+        The period of A, in the unit of t.
+    steps : int
+        RK4 steps over one period.
+    dim : int
+        Dimension of the state.
+
+    Returns
+    -------
+    ndarray, shape (dim, dim)
+        Y(period) with Y(0) = I [1].
+    """
     Y = np.eye(dim)
     h = period / steps
     for k in range(steps):
@@ -161,7 +244,23 @@ def floquet_of(A_of_t, period: float, steps: int, dim: int) -> np.ndarray:
 
 
 def mathieu_monodromy(delta: float, eps: float, steps: int = 2000) -> np.ndarray:
-    """x'' + (delta + eps cos t) x = 0 over t in [0, 2 pi]."""
+    """Monodromy of the Mathieu equation x'' + (delta + eps cos t) x = 0 over t in [0, 2 pi].
+
+    The check of the method: its stability chart is known (tongues delta = 1/4 +- eps/2
+    and 1 - eps^2/12 < delta < 1 + 5 eps^2/12, Nayfeh & Mook 1979).
+
+    Parameters
+    ----------
+    delta, eps : float
+        The Mathieu parameters [1].
+    steps : int
+        RK4 steps over the period 2 pi.
+
+    Returns
+    -------
+    ndarray, shape (2, 2)
+        The monodromy of (x, x') [1].
+    """
     return floquet_of(
         lambda t: np.array([[0.0, 1.0], [-(delta + eps * math.cos(t)), 0.0]]), 2 * math.pi, steps, 2
     )

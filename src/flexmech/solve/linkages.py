@@ -18,14 +18,37 @@ from ..core import layout
 
 @dataclass(frozen=True)
 class Linkage:
-    """One linkage: its name, its code in ``flexmech.core.layout``, its geometry fields."""
+    """One linkage: its name, its code in ``flexmech.core.layout``, its geometry fields.
+
+    Parameters
+    ----------
+    name : str
+        Its name in ``LINKAGES`` (e.g. ``"slider-crank"``).
+    code : int
+        The code the kernels dispatch on (``flexmech.core.eom``).
+    geometry_fields : tuple of str
+        The mechanism fields of its dimensionless geometry, in the order of the kernels'
+        geometry row (slider-crank: ``("length_ratio",)``).
+    """
 
     name: str
     code: int
     geometry_fields: tuple[str, ...]
 
     def geometry(self, columns: Mapping) -> np.ndarray:
-        """The kernels' geometry row (g,) of one case, from its mechanism fields."""
+        """The kernels' geometry row of one case, from its mechanism fields.
+
+        Parameters
+        ----------
+        columns : mapping
+            The case's mechanism fields by name (e.g. ``Mechanism.as_dict()``), at least
+            ``geometry_fields``; each a scalar.
+
+        Returns
+        -------
+        ndarray of float64, shape (g,)
+            The values of ``geometry_fields`` [1], g = len(geometry_fields).
+        """
         return np.array([float(columns[k]) for k in self.geometry_fields], dtype=np.float64)
 
 
@@ -48,8 +71,9 @@ def kernel_constants(columns: Mapping, count: int) -> np.ndarray:
     Returns
     -------
     ndarray, shape (count, N_CONSTANTS)
-        L2, L3, omega2, m = M3/n, M4, EI, l = L3/(2n), (h/2)/I, the divergence bound L3,
-        and the Rayleigh alpha, beta of each case.
+        L2 [m], L3 [m], omega2 [rad/s], m = M3/n [kg], M4 [kg], EI [N m^2],
+        l = L3/(2n) [m], (h/2)/I [1/m^3], the divergence bound L3 [m], and the Rayleigh
+        alpha [1/s], beta [s] of each case, in the columns ``P_*``.
     """
     col = {k: np.broadcast_to(np.asarray(v), count) for k, v in columns.items()}
     n = col["n_masses"].astype(np.int64)

@@ -1,7 +1,7 @@
 """How a case is integrated: the settings, their validation and the step they resolve to.
 
 Arrays in, arrays out: nothing here labels data. The step limits come from the lumped
-model's highest frequency at rest (``flexmech.model.frequencies``).
+model's highest frequency at rest (``flexmech.model.lumped.highest_frequency``).
 """
 
 from __future__ import annotations
@@ -32,16 +32,37 @@ NEWTON_TOL = 1e-10
 class Settings:
     """How one case is integrated and sampled.
 
-    - ``cycles``: number of crank revolutions from theta2 = 0 [1], > 0
-    - ``integrator``: ``"rk4"`` (explicit, step limited by the highest lumped frequency)
-      or ``"generalized-alpha"`` (implicit, Chung & Hulbert 1993)
-    - ``steps_per_cycle``: integration steps per crank revolution [1]; ``None`` picks a
-      default (RK4: 80 % of its stability limit; generalized-alpha: 4096)
-    - ``dt``: step [s], an alternative to ``steps_per_cycle``; rounded down so that the
-      samples fall on steps
-    - ``samples_per_cycle``: stored samples per revolution [1] (360: one per degree)
-    - ``model``: ``"nonlinear"`` (all terms of 2.79) or ``"linear"`` (products with v dropped)
-    - ``rho_inf``: spectral radius at infinite step of generalized-alpha [1], in [0, 1]
+    Every field is checked on construction; the step itself is resolved against a
+    mechanism by ``resolve_steps``. Defaults and units: ``docs/conventions.md``,
+    Section 6.
+
+    Parameters
+    ----------
+    cycles : float
+        Number of crank revolutions from theta2 = 0 [1], > 0; cycles *
+        samples_per_cycle must be a whole number.
+    integrator : str
+        ``"rk4"`` (explicit, step limited by the highest lumped frequency) or
+        ``"generalized-alpha"`` (implicit, Chung & Hulbert 1993).
+    steps_per_cycle : int or None
+        Integration steps per crank revolution [1]; ``None`` picks a default (RK4: 80 %
+        of its stability limit; generalized-alpha: 4096). Rounded up to a multiple of
+        ``samples_per_cycle``.
+    dt : float or None
+        Step [s], an alternative to ``steps_per_cycle`` (not both); rounded down so that
+        the samples fall on steps.
+    samples_per_cycle : int
+        Stored samples per revolution [1] (360: one per degree).
+    model : str
+        ``"nonlinear"`` (all terms of 2.79) or ``"linear"`` (products with v dropped).
+    rho_inf : float
+        Spectral radius at infinite step of generalized-alpha [1], in [0, 1].
+
+    Raises
+    ------
+    ParameterError
+        If a field is outside its range, both ``steps_per_cycle`` and ``dt`` are
+        given, or cycles * samples_per_cycle is not a whole number.
     """
 
     cycles: float = 2.0
@@ -100,18 +121,55 @@ class Settings:
             )
 
     def as_dict(self) -> dict:
+        """The fields as a dict, name to value (the keywords of the constructor).
+
+        Returns
+        -------
+        dict
+            ``{field: value}`` for every field, in declaration order.
+        """
         return asdict(self)
 
 
 def rk4_step_limit(mech: Mechanism) -> float:
-    """Largest stable RK4 step: 2 sqrt(2) / (highest lumped frequency at rest) [s]."""
+    """Largest stable RK4 step: 2 sqrt(2) / (highest lumped frequency at rest) [s].
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case (its coupler and ``n_masses`` set the highest frequency).
+
+    Returns
+    -------
+    float
+        The step limit [s].
+    """
     return RK4_STABILITY_BOUND / highest_frequency(mech)
 
 
 def resolve_steps(mech: Mechanism, settings: Settings) -> int:
     """Steps per revolution actually used: a multiple of samples_per_cycle.
 
-    Raises ParameterError for an RK4 step above its stability limit.
+    The wanted count (``steps_per_cycle``, or one revolution over ``dt``, or the
+    integrator's default) is rounded up to a multiple of ``samples_per_cycle``.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+    settings : Settings
+        How it is integrated.
+
+    Returns
+    -------
+    int
+        Steps per crank revolution [1]; the step is ``mech.cycle_time`` / steps [s].
+
+    Raises
+    ------
+    ParameterError
+        For an RK4 step above its stability limit (the message gives the least step
+        count allowed), or fewer than ``MIN_STEPS_PER_CYCLE`` generalized-alpha steps.
     """
     spc = settings.samples_per_cycle
     T = mech.cycle_time
@@ -148,7 +206,14 @@ def generalized_alpha_coefficients(rho_inf: float) -> tuple[float, float, float,
     Parameters
     ----------
     rho_inf : float
-        Spectral radius at infinite step, in [0, 1] (1: the trapezoidal rule).
+        Spectral radius at infinite step [1], in [0, 1] (1: the trapezoidal rule).
+
+    Returns
+    -------
+    alpha_m, alpha_f, gamma, beta : float
+        alpha_m = (2 rho_inf - 1)/(rho_inf + 1), alpha_f = rho_inf/(rho_inf + 1),
+        gamma = 1/2 + alpha_f - alpha_m, beta = (gamma + 1/2)^2 / 4 [1]
+        (``docs/model.md``, Section 5).
     """
     am = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0)
     af = rho_inf / (rho_inf + 1.0)

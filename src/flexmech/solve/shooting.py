@@ -22,7 +22,39 @@ def shoot(
     mech: Mechanism, settings: Settings | None = None, tol: float = 1e-10, max_iter: int = 20
 ):
     """(v0, vd0, residuals): the periodic state at theta2 = 0 and |P(y) - y| per iteration
-    (scaled by L3 and L3 omega1, relative to the largest state)."""
+    (scaled by L3 and L3 omega1, relative to the largest state).
+
+    Newton from rest on P(y) = y, J = dP/dy by forward differences of 1e-6 in the scaled
+    state; each iteration is one lockstep RK4 call of 2n + 1 revolutions.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case; it should be damped (``Mechanism.with_damping_ratio``), or the periodic
+        state need not be unique or attracting.
+    settings : Settings, optional
+        Its step (``resolve_steps``, integrator taken as RK4) and ``model``; default
+        ``Settings()``.
+    tol : float
+        Largest accepted residual [1]: max |P(y) - y| over max |P(y)| in the scaled state.
+    max_iter : int
+        Newton iterations allowed.
+
+    Returns
+    -------
+    v0 : ndarray, shape (n,)
+        Deflections of the periodic state at theta2 = 0 [m].
+    vd0 : ndarray, shape (n,)
+        Their rates [m/s].
+    residuals : list of float
+        The relative residual of each iteration [1], the last one <= ``tol``.
+
+    Raises
+    ------
+    ParameterError
+        If a revolution fails (its SolverError is turned into the message), or Newton
+        does not converge in ``max_iter`` iterations.
+    """
     settings = settings or Settings()
     steps = resolve_steps(mech, settings)
     n = mech.n_masses
@@ -56,7 +88,35 @@ def settled(
     mech: Mechanism, settings: Settings | None = None, tol: float = 1e-9, max_cycles: int = 400
 ):
     """Integrate from rest until two successive revolutions differ by < tol (relative):
-    the brute-force steady state; returns (last revolution's midpoint, revolutions)."""
+    the brute-force steady state; returns (last revolution's midpoint, revolutions).
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case (damped, for a steady state to be reached).
+    settings : Settings, optional
+        Integrator, step, samples and model of each revolution (``cycles`` is replaced
+        by 1); default ``Settings()``.
+    tol : float
+        Largest accepted max |difference| of the midpoint histories of two successive
+        revolutions, relative to the later one's max |v_mid| [1].
+    max_cycles : int
+        Revolutions allowed.
+
+    Returns
+    -------
+    mid : ndarray, shape (samples_per_cycle + 1,)
+        Midpoint deflection over the last revolution [m], theta2 from 0 to 2 pi.
+    revolutions : int
+        Revolutions integrated from rest.
+
+    Raises
+    ------
+    ParameterError
+        If the revolutions still differ after ``max_cycles``.
+    SolverError
+        If a revolution stops early (``drivers.run_case``).
+    """
     settings = settings or Settings()
     state_v, state_vd = None, None
     previous = None

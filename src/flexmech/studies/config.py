@@ -7,7 +7,7 @@ key, its default and its meaning are listed in ``config/README.md``.
 
 from __future__ import annotations
 
-import json
+import copy
 from pathlib import Path
 
 import yaml
@@ -16,12 +16,30 @@ from ..errors import ParameterError
 from ..model.mechanism import Mechanism
 from ..solve.settings import Settings, resolve_steps
 
-SCHEMA = Path(__file__).resolve().parents[1] / "config.schema.json"
+SCHEMA = Path(__file__).resolve().parents[1] / "config.schema.yaml"
 
 
 def schema() -> dict:
-    """The config schema as a mapping."""
-    return json.loads(SCHEMA.read_text())
+    """The config schema as a mapping (a fresh one each call)."""
+    return yaml.safe_load(SCHEMA.read_text())
+
+
+def _filling_validator():
+    """Draft202012Validator extended to fill in defaults (the jsonschema FAQ's recipe, as
+    ``snakemake.utils.validate`` does it), each default a copy of its own."""
+    import jsonschema
+
+    base = jsonschema.Draft202012Validator
+    properties = base.VALIDATORS["properties"]
+
+    def fill_then_check(validator, props, instance, subschema):
+        if validator.is_type(instance, "object"):
+            for key, sub in props.items():
+                if "default" in sub and key not in instance:
+                    instance[key] = copy.deepcopy(sub["default"])
+        yield from properties(validator, props, instance, subschema)
+
+    return jsonschema.validators.extend(base, {"properties": fill_then_check})
 
 
 def _check(key, make):
@@ -32,23 +50,20 @@ def _check(key, make):
 
 
 def validate_config(config: dict) -> dict:
-    """Check ``config``; a ParameterError names the first bad key and what is allowed.
+    """Check ``config`` and fill in the schema's defaults; a ParameterError names the first
+    bad key and what is allowed.
 
     Parameters
     ----------
     config : dict
-        The parsed config.
+        The parsed config; the keys it leaves out are set to their defaults, in place.
 
     Returns
     -------
     dict
-        ``config`` itself.
+        ``config`` itself, with every default filled in.
     """
-    import jsonschema
-
-    errors = sorted(
-        jsonschema.Draft202012Validator(schema()).iter_errors(config), key=lambda e: list(e.path)
-    )
+    errors = sorted(_filling_validator()(schema()).iter_errors(config), key=lambda e: list(e.path))
     if errors:
         err = errors[0]
         where = ".".join(str(p) for p in err.absolute_path) or "(top level)"
@@ -65,11 +80,10 @@ def validate_config(config: dict) -> dict:
         **config["mechanism"], omega2=min(grid["omega2"]), n_masses=max(grid["n_masses"])
     )
     _check("integration.steps_per_cycle", lambda: resolve_steps(worst, s))
-    figure_n = config.get("figure_n_masses")
-    if figure_n is not None and figure_n not in config["grid"]["n_masses"]:
+    figure_n = config["figure_n_masses"]
+    if figure_n not in grid["n_masses"]:
         raise ParameterError(
-            f"config key figure_n_masses: {figure_n} is not in grid.n_masses "
-            f"{config['grid']['n_masses']}"
+            f"config key figure_n_masses: {figure_n} is not in grid.n_masses {grid['n_masses']}"
         )
     return config
 

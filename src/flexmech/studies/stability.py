@@ -65,13 +65,17 @@ def axial_load_parameter(mech: Mechanism) -> float:
 def chart(name: str, spec: dict, mechanism: dict) -> xr.Dataset:
     """Largest Floquet modulus over a grid of speed ratio omega2/omega1 and either
     (length_ratio, mass_ratio) or axial_load (the mass ratio set to give that
-    M4 L2 omega2^2 / P_euler at each speed); one monodromy per point."""
-    base = Mechanism(**mechanism, n_masses=spec.get("n_masses", 5))
+    M4 L2 omega2^2 / P_euler at each speed); one monodromy per point.
+
+    ``spec`` is one chart of a validated config (``studies.config.validate_config``), its
+    defaults filled in."""
+    base = Mechanism(**mechanism, n_masses=spec["n_masses"])
     ratio = axis("speed_ratio", spec["speed_ratio"])
-    lams = axis("length_ratio", spec.get("length_ratio", [base.length_ratio]))
+    lams = axis("length_ratio", spec["length_ratio"])
     if "axial_load" in spec:
         second_name, second = "axial_load", axis("axial_load", spec["axial_load"])
     else:
+        # No schema default for mass_ratio (it excludes axial_load): the base value if absent.
         second_name, second = (
             "mass_ratio",
             axis("mass_ratio", spec.get("mass_ratio", [base.mass_ratio])),

@@ -39,7 +39,7 @@ def chapter3(config: dict) -> xr.Dataset:
     """Steady-state midpoint deflection over a revolution for the Chapter 3 cases, and its
     peak against omega2 (config ``steady_state``: damping_ratio, n_masses, peak_speeds)."""
     spec = config["steady_state"]
-    base = Mechanism(**config["mechanism"], n_masses=spec.get("n_masses", 9)).with_damping_ratio(
+    base = Mechanism(**config["mechanism"], n_masses=spec["n_masses"]).with_damping_ratio(
         spec["damping_ratio"]
     )
     grid = config["grid"]

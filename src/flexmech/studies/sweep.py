@@ -59,23 +59,24 @@ class Sweep:
 
     @classmethod
     def from_config(cls, config: dict, name: str) -> Sweep:
-        sweeps = config.get("sweeps", {})
+        # The config has been validated, which filled in every default of the schema.
+        sweeps = config["sweeps"]
         if name not in sweeps:
             raise ParameterError(
                 f"sweep {name!r} is not in the config: its sweeps are {', '.join(sweeps) or 'none'}"
             )
         spec = sweeps[name]
-        integration = spec.get("integration", {})
+        integration = spec["integration"]
         return cls(
             name=name,
             axes={k: axis(k, v) for k, v in spec["parameters"].items()},
-            mechanism=dict(config.get("mechanism", {})),
-            cycles=integration.get("cycles", 2.0),
-            steps_per_cycle=integration.get("steps_per_cycle"),
-            cases_per_job=spec.get("cases_per_job", 4096),
-            histories=spec.get("histories", {}),
-            model=integration.get("model", "nonlinear"),
-            stability=bool(spec.get("stability", False)),
+            mechanism=dict(config["mechanism"]),
+            cycles=integration["cycles"],
+            steps_per_cycle=integration["steps_per_cycle"],
+            cases_per_job=spec["cases_per_job"],
+            histories=spec["histories"],
+            model=integration["model"],
+            stability=spec["stability"],
         )
 
     def __post_init__(self):

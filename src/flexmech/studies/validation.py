@@ -148,7 +148,8 @@ def galerkin_part(config: dict, index: int) -> xr.Dataset:
     The validation grid is the config's ``validation.grid`` over its ``grid`` (one
     workflow job per speed: the Galerkin model is plain scipy, ~1.4 s a case).
     """
-    base = {**config["grid"], **config.get("validation", {}).get("grid", {})}
+    # No schema default for validation.grid: absent, it is the Chapter 3 grid.
+    base = {**config["grid"], **config["validation"].get("grid", {})}
     return galerkin_comparison(
         Mechanism(**config["mechanism"]), {**base, "omega2": [base["omega2"][index]]}
     )

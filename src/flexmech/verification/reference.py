@@ -3,7 +3,7 @@
 It follows the thesis's own route literally and shares no code with ``lumped``: the
 acceleration of each mass from the vector formula 2.41 projected on the coupler frame,
 the D'Alembert forces 2.71/2.72, the joint forces 2.73-2.77 (as corrected in
-CONVENTIONS), the bending moment 2.78 as explicit sums, and the difference matrix 2.82
+``docs/conventions.md``), the bending moment 2.78 as explicit sums, and the difference matrix 2.82
 built from the node spacings. The moment is affine in the unknown accelerations, so its
 matrix is assembled column by column and solved densely (O(n^3)). The linearised model
 replaces, wherever a force multiplies a deflection, that force by its rigid-body value
@@ -20,7 +20,23 @@ from ..model.mechanism import Mechanism
 
 
 def difference_matrix(n: int, L3: float) -> np.ndarray:
-    """(d2v/dx2)_i on the nodes 0, x_1..x_n, L3 (2.82) with v = 0 at both pins [1/m^2]."""
+    """(d2v/dx2)_i on the nodes 0, x_1..x_n, L3 (2.82) with v = 0 at both pins [1/m^2].
+
+    Built from the node spacings by the three-point formula of unequal spacing, not from
+    the closed form 2.83, so that it checks the corrected 2.83 independently.
+
+    Parameters
+    ----------
+    n : int
+        Number of masses.
+    L3 : float
+        Coupler length [m].
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+        K with (K v)_i the second difference at station i [1/m^2].
+    """
     nodes = np.concatenate([[0.0], (2.0 * np.arange(1, n + 1) - 1.0) * L3 / (2 * n), [L3]])
     K = np.zeros((n, n))
     for i in range(1, n + 1):
@@ -58,12 +74,14 @@ def _moment(mech: Mechanism, theta2, v, vd, vdd, linear=False):
     th3, om3, al3, aAx, aAy, dds4 = _rigid_state(mech, theta2)
 
     def dalembert(v, vd, vdd):
+        """D'Alembert forces (D_x, D_y) [N] of the masses for the state (v, vd, vdd)."""
         # 2.41 with s = x i, u = v j, k x i = j, k x j = -i, projected on (i, j).
         ax = aAx + al3 * (-v) - om3**2 * x + 2.0 * om3 * (-vd)
         ay = aAy + al3 * x - om3**2 * v + vdd
         return -m * ax, -m * ay  # 2.71, 2.72
 
     def joint_forces(v, Dx, Dy, Dx_v):
+        """(F23x, F23y, F43x, F43y) [N] from the D'Alembert forces (2.73-2.77, corrected)."""
         F43y = -np.sum(x * Dy) / L3 + np.sum(v * Dx_v) / L3  # 2.73
         F23y = -F43y - np.sum(Dy)  # 2.74
         F43X = -mech.M4 * dds4  # 2.77: the force on the coupler
@@ -87,7 +105,26 @@ def _moment(mech: Mechanism, theta2, v, vd, vdd, linear=False):
 
 
 def accelerations(mech: Mechanism, theta2: float, v, vd, linear: bool = False):
-    """ddv of the lumped model, and the joint forces, from EI K v = M by a dense solve."""
+    """ddv of the lumped model, and the joint forces, from EI K v = M by a dense solve.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case (undamped: Rayleigh damping is not part of this implementation).
+    theta2 : float
+        Crank angle [rad].
+    v, vd : array_like, shape (n,)
+        Deflections [m] and their rates [m/s].
+    linear : bool
+        The linearised variant (forces that multiply v at their rigid value) if True.
+
+    Returns
+    -------
+    vdd : ndarray, shape (n,)
+        Accelerations [m/s^2].
+    forces : tuple of float
+        (F23x, F23y, F43x, F43y) on the coupler in its frame [N].
+    """
     n = mech.n_masses
     v, vd = np.asarray(v, dtype=float), np.asarray(vd, dtype=float)
     zero = np.zeros(n)
@@ -107,17 +144,50 @@ def accelerations(mech: Mechanism, theta2: float, v, vd, linear: bool = False):
 
 
 def joint_forces(mech: Mechanism, theta2: float, v, vd, vdd, linear: bool = False):
-    """(F23x, F23y, F43x, F43y) [N] for given deflections, rates and accelerations."""
+    """(F23x, F23y, F43x, F43y) [N] for given deflections, rates and accelerations.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+    theta2 : float
+        Crank angle [rad].
+    v, vd, vdd : array_like, shape (n,)
+        Deflections [m], rates [m/s] and accelerations [m/s^2].
+    linear : bool
+        The linearised variant if True.
+
+    Returns
+    -------
+    tuple of float
+        F23x, F23y (on the coupler by the crank at A), F43x, F43y (by the slider at B),
+        coupler frame [N].
+    """
     return _moment(
         mech, theta2, np.asarray(v, float), np.asarray(vd, float), np.asarray(vdd, float), linear
     )[1]
 
 
 def first_order_rhs(mech: Mechanism, nonlinear: bool = True):
-    """f(t, y) for y = (v, dv), for scipy.integrate.solve_ivp."""
+    """f(t, y) for y = (v, dv), for scipy.integrate.solve_ivp.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+    nonlinear : bool
+        All terms, or the linearised variant.
+
+    Returns
+    -------
+    callable
+        ``f(t, y)``: t [s] from theta2 = 0, y = (v [m], dv [m/s]) of shape (2n,);
+        returns (dv, ddv) of shape (2n,).
+    """
     n = mech.n_masses
 
     def f(t, y):
+        """dy/dt = (dv, ddv) at time t [s], by ``accelerations``."""
         vdd, _ = accelerations(mech, mech.omega2 * t, y[:n], y[n:], linear=not nonlinear)
         return np.concatenate([y[n:], vdd])
 

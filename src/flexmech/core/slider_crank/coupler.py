@@ -83,6 +83,28 @@ def rigid_terms(theta2, lam):
     omega2, M4 L3 omega2^2 and 1 (``case_rigid``). They depend on theta2 alone, so a
     fixed-step integrator tabulates them over one revolution, once for all the cases of
     a block.
+
+    Parameters
+    ----------
+    theta2 : float
+        Crank angle [rad].
+    lam : float
+        Length ratio L2/L3 [1], in (0, 1).
+
+    Returns
+    -------
+    aAx, aAy : float
+        Crank-pin acceleration along the coupler's i and j axes [units of L3 omega2^2].
+    omega3_sq : float
+        omega3^2 [units of omega2^2].
+    alpha3 : float
+        Coupler angular acceleration [units of omega2^2] (2.25, alpha2 = 0).
+    omega3 : float
+        Coupler angular velocity [units of omega2] (2.19).
+    FX_sec : float
+        F43_X / cos theta3 [units of M4 L3 omega2^2] (2.75, 2.77 corrected).
+    tan_theta3 : float
+        tan theta3 [1].
     """
     th3, om3, al3 = coupler_angle(theta2, lam, 1.0)
     c2 = math.cos(theta2)
@@ -120,6 +142,20 @@ def case_rigid(rigid_tables, table_of_case, row, p, acc):
     """acc[0:7, c] = the terms of rigid_tables[table_of_case[c], row] scaled to case c.
 
     The scale factors are those of ``rigid_terms``; shapes as in ``coupler_response``.
+
+    Parameters
+    ----------
+    rigid_tables : ndarray, shape (tables, rows, N_RIGID)
+        Tables of ``rigid_terms`` [scaled units, see ``rigid_terms``].
+    table_of_case : ndarray of int64, shape (B,)
+        The table of each case.
+    row : int
+        The row of the tables to read.
+    p : ndarray, shape (B, N_CONSTANTS)
+        Constants of each case (``flexmech.core.layout``): omega2, L3 and M4 are read.
+    acc : ndarray, shape (N_ACC, B)
+        Output: rows 0-6 get aA_x, aA_y [m/s^2], omega3^2 [1/s^2], alpha3 [rad/s^2],
+        omega3 [rad/s], F43_X sec theta3 [N], tan theta3 [1] of each case.
     """
     for c in range(p.shape[0]):
         t = table_of_case[c]
@@ -157,13 +193,21 @@ def coupler_response(rigid_tables, table_of_case, row, v, vd, p, nonlinear, vdd,
     vdd : ndarray, shape (n, B)
         Output: the accelerations ddv_i [m/s^2].
     work : ndarray, shape (N_WORK, n, B)
-        Scratch per station: 0 D_x, 1 z = T v, 2 r, 3 T r, 4 a copy of v; row 1 is read
-        afterwards by ``bending_moments``.
+        Scratch per station: 0 D_x [N], 1 z = T v [1], 2 r [N m], 3 T r, then w
+        [m/s^2], 4 a copy of v [m] (rows 0, 2, 4 are reused by the damping); row 1 is
+        read afterwards by ``bending_moments``.
     acc : ndarray, shape (N_ACC, B)
-        Scratch per case (sums, and 1/(2l), 1/m, 1/L3).
+        Scratch per case (rows 0-6 the scaled ``rigid_terms`` of ``case_rigid``, sums,
+        and 1/(2l) [1/m], 1/m [1/kg], 1/L3 [1/m] in the rows ``A_INV2L``, ``A_INV_M``,
+        ``A_INV_L3``); the 1/(2l) row is read afterwards by ``bending_moments``.
     forces : ndarray, shape (B, 4)
         Output: the joint forces on the coupler in its own frame [N], x along A->B:
         F23_x, F23_y (by the crank at A), F43_x, F43_y (by the slider at B).
+
+    Notes
+    -----
+    Rayleigh damping (``P_ALPHA``, ``P_BETA`` of ``p``) is applied to ``vdd`` when any
+    case of the block has it; the joint forces are those of the undamped accelerations w.
     """
     n = v.shape[0]
     B = v.shape[1]
@@ -282,9 +326,9 @@ def bending_moments(work, p, acc, out):
 
     Parameters
     ----------
-    work, acc : ndarray
-        The scratch of the ``coupler_response`` call that holds z = T v in work[1] and
-        1/(2l) in acc.
+    work, acc : ndarray, shapes (N_WORK, n, B) and (N_ACC, B)
+        The scratch of the ``coupler_response`` call that holds z = T v in work[1] [1] and
+        1/(2l) in acc[A_INV2L] [1/m].
     p : ndarray, shape (B, N_CONSTANTS)
         Constants of each case.
     out : ndarray, shape (n, B)
@@ -371,7 +415,18 @@ def summarise(v, forces, p, c, last, summary, moments):
 
 @njit(cache=True)
 def finish_summary(summary, c, rms_samples):
-    """Turn case c's running sums into the RMS and the peak force magnitudes."""
+    """Turn case c's running sums into the RMS and the peak force magnitudes.
+
+    Parameters
+    ----------
+    summary : ndarray, shape (B, N_SUMMARY)
+        Running summary of ``summarise``, finished in place: the RMS column becomes the
+        RMS of the midpoint deflection [m], the force columns the peak magnitudes [N].
+    c : int
+        The case (row of ``summary``).
+    rms_samples : int
+        Number of samples summed into the RMS column (>= 1).
+    """
     summary[c, S_RMS_MID] = math.sqrt(summary[c, S_RMS_MID] / rms_samples)
     summary[c, S_PEAK_FA] = math.sqrt(summary[c, S_PEAK_FA])
     summary[c, S_PEAK_FB] = math.sqrt(summary[c, S_PEAK_FB])

@@ -20,6 +20,24 @@ def coupler_angle(theta2, lam, omega2):
     omega3 = -lam omega2 cos theta2 / cos theta3                     (2.19)
     alpha3 = (lam omega2^2 sin theta2 + omega3^2 sin theta3)/cos theta3  (2.25, alpha2 = 0)
     with lam = L2/L3.
+
+    Parameters
+    ----------
+    theta2 : float
+        Crank angle from the X axis [rad].
+    lam : float
+        Length ratio L2/L3 [1], in (0, 1) (so that cos theta3 > 0).
+    omega2 : float
+        Constant crank speed [rad/s].
+
+    Returns
+    -------
+    theta3 : float
+        Coupler angle from the X axis [rad], in (-pi/2, pi/2).
+    omega3 : float
+        Coupler angular velocity [rad/s].
+    alpha3 : float
+        Coupler angular acceleration [rad/s^2].
     """
     s2 = math.sin(theta2)
     c2 = math.cos(theta2)
@@ -38,6 +56,24 @@ def slider_motion(theta2, L2, L3, omega2):
     s4 = L2 cos theta2 + L3 cos theta3                                (2.12)
     ds4 = -L2 omega2 sin(theta2 - theta3)/cos theta3                  (2.20, corrected sign)
     dds4 = -L2 omega2^2 cos theta2 - L3 alpha3 sin theta3 - L3 omega3^2 cos theta3   (2.26)
+
+    Parameters
+    ----------
+    theta2 : float
+        Crank angle [rad].
+    L2, L3 : float
+        Crank and coupler lengths [m], L2 < L3.
+    omega2 : float
+        Constant crank speed [rad/s].
+
+    Returns
+    -------
+    s4 : float
+        Slider position, the distance O-B along X [m].
+    ds4 : float
+        Slider velocity [m/s].
+    dds4 : float
+        Slider acceleration [m/s^2].
     """
     theta3, omega3, alpha3 = coupler_angle(theta2, L2 / L3, omega2)
     s4 = L2 * math.cos(theta2) + L3 * math.cos(theta3)
@@ -55,6 +91,21 @@ def crank_point_acceleration(theta2, omega2, g2):
     """Global (X, Y) acceleration of the crank point at distance g2 from O [m/s^2].
 
     Eqs. 2.28, 2.29 with alpha2 = 0.
+
+    Parameters
+    ----------
+    theta2 : float
+        Crank angle [rad].
+    omega2 : float
+        Constant crank speed [rad/s].
+    g2 : float
+        Distance of the point from the crank pivot O along the crank [m] (L2/2: its
+        mass centre; L2: the crank pin A).
+
+    Returns
+    -------
+    aX, aY : float
+        Acceleration along the global X and Y axes [m/s^2].
     """
     w2 = omega2 * omega2
     return -g2 * w2 * math.cos(theta2), -g2 * w2 * math.sin(theta2)
@@ -62,7 +113,25 @@ def crank_point_acceleration(theta2, omega2, g2):
 
 @njit(cache=True)
 def coupler_centre_acceleration(theta2, L2, L3, omega2, g3):
-    """Global (X, Y) acceleration of the coupler point at distance g3 from A (2.30, 2.31)."""
+    """Global (X, Y) acceleration of the coupler point at distance g3 from A (2.30, 2.31).
+
+    Parameters
+    ----------
+    theta2 : float
+        Crank angle [rad].
+    L2, L3 : float
+        Crank and coupler lengths [m], L2 < L3.
+    omega2 : float
+        Constant crank speed [rad/s].
+    g3 : float
+        Distance of the point from the crank pin A along the rigid coupler [m] (L3/2:
+        its mass centre).
+
+    Returns
+    -------
+    aX, aY : float
+        Acceleration along the global X and Y axes [m/s^2].
+    """
     theta3, omega3, alpha3 = coupler_angle(theta2, L2 / L3, omega2)
     c2 = math.cos(theta2)
     s2 = math.sin(theta2)
@@ -80,8 +149,30 @@ def rigid_joint_forces(theta2, L2, L3, omega2, M3, M4, IG):
 
     The coupler (mass M3, centroidal inertia IG [kg m^2], centre at L3/2) carries the
     crank-pin force F23 at A and the slider force F43 at B; the slider's X balance gives
-    F43_X = -M4 * dds4 (CONVENTIONS, corrected 2.59). Returns (F23_x, F23_y, F43_x, F43_y)
-    in the coupler frame (x along A->B, y = x rotated +90 degrees) [N].
+    F43_X = -M4 * dds4 (``docs/conventions.md``, corrected 2.59). Returns (F23_x, F23_y,
+    F43_x, F43_y) in the coupler frame (x along A->B, y = x rotated +90 degrees) [N].
+    There is no gravity, as everywhere in the model (``docs/conventions.md``).
+
+    Parameters
+    ----------
+    theta2 : float
+        Crank angle [rad].
+    L2, L3 : float
+        Crank and coupler lengths [m], L2 < L3.
+    omega2 : float
+        Constant crank speed [rad/s].
+    M3, M4 : float
+        Coupler and slider masses [kg].
+    IG : float
+        Centroidal moment of inertia of the coupler about z [kg m^2] (M3 L3^2/12 for a
+        slender bar).
+
+    Returns
+    -------
+    F23_x, F23_y : float
+        Force on the coupler by the crank at A, along and across the coupler [N].
+    F43_x, F43_y : float
+        Force on the coupler by the slider at B, along and across the coupler [N].
     """
     theta3, omega3, alpha3 = coupler_angle(theta2, L2 / L3, omega2)
     c3 = math.cos(theta3)

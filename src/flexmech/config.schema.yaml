@@ -1,0 +1,345 @@
+# The flexmech workflow configuration: JSON Schema (draft 2020-12), written in YAML.
+# Validation (flexmech.studies.config.validate_config, and snakemake.utils.validate in the
+# workflow) fills in every `default` below. Every key is listed in config/README.md, whose
+# tables must agree with this file (tests/test_config.py checks it).
+$schema: https://json-schema.org/draft/2020-12/schema
+title: flexmech workflow configuration
+description: >-
+  Mechanism, integration and the grid of cases of a flexmech study, and the optional
+  sweeps, stability charts, steady state and validation report (SI units).
+type: object
+additionalProperties: false
+required: [mechanism, integration, grid, cases_per_job, figure_n_masses]
+properties:
+  mechanism:
+    type: object
+    description: >-
+      Fixed properties of the coupler (a uniform elastic beam); omega2, mass_ratio,
+      length_ratio and n_masses come from the grid.
+    additionalProperties: false
+    required: [L3, E, rho, b, h]
+    properties:
+      L3:
+        type: number
+        exclusiveMinimum: 0
+        description: coupler length L3 [m]
+      E:
+        type: number
+        exclusiveMinimum: 0
+        description: Young's modulus of the coupler [Pa]
+      rho:
+        type: number
+        exclusiveMinimum: 0
+        description: density of the coupler [kg/m^3]
+      b:
+        type: number
+        exclusiveMinimum: 0
+        description: width of the rectangular section [m]
+      h:
+        type: number
+        exclusiveMinimum: 0
+        description: height of the rectangular section, in the plane of bending [m]
+      rayleigh_alpha:
+        type: number
+        minimum: 0
+        default: 0.0
+        description: mass-proportional Rayleigh damping alpha [1/s] (0 is undamped)
+      rayleigh_beta:
+        type: number
+        minimum: 0
+        default: 0.0
+        description: stiffness-proportional Rayleigh damping beta [s] (0 is undamped)
+  integration:
+    type: object
+    description: how every case of the grid is integrated and sampled
+    additionalProperties: false
+    required: [integrator, cycles, samples_per_cycle, model]
+    properties:
+      integrator:
+        enum: [rk4, generalized-alpha]
+        description: >-
+          time integrator: rk4 (explicit, step limited by the highest lumped frequency) or
+          generalized-alpha (implicit, Chung & Hulbert 1993)
+      steps_per_cycle:
+        type: [integer, "null"]
+        minimum: 1
+        default: null
+        description: >-
+          integration steps per crank revolution [1]; null: RK4 at 80 % of its stability
+          limit (2 sqrt 2 / omega_max), generalized-alpha 4096
+      cycles:
+        type: number
+        exclusiveMinimum: 0
+        description: crank revolutions from rest at theta2 = 0 [1]
+      samples_per_cycle:
+        type: integer
+        minimum: 1
+        description: stored samples per crank revolution [1] (360 is one per degree)
+      model:
+        enum: [nonlinear, linear]
+        description: >-
+          equations of motion: nonlinear (all terms of eq. 2.79) or linear (the products
+          with the deflection dropped)
+      rho_inf:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.9
+        description: >-
+          spectral radius at infinite step of generalized-alpha [1], in [0, 1] (unused by
+          rk4)
+  grid:
+    type: object
+    description: the cases of the Chapter 3 study, the product of the four lists
+    additionalProperties: false
+    required: [omega2, mass_ratio, length_ratio, n_masses]
+    properties:
+      omega2:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0}
+        description: crank speeds omega2 [rad/s]
+      mass_ratio:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0}
+        description: slider to coupler mass ratios M4/M3 [1]
+      length_ratio:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+        description: crank to coupler length ratios L2/L3 [1], in (0, 1)
+      n_masses:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 1}
+        description: numbers of lumped masses n of the coupler [1]
+  cases_per_job:
+    type: integer
+    minimum: 1
+    description: cases of the grid run by one Snakemake job [1]
+  figure_n_masses:
+    type: integer
+    minimum: 1
+    description: number of lumped masses n drawn by the Chapter 3 figures [1]; must be in grid.n_masses
+  figures:
+    type: array
+    uniqueItems: true
+    items:
+      type: string
+      pattern: ^fig3_(0[1-9]|1[0-5])$
+    default: [fig3_01, fig3_02, fig3_03, fig3_04, fig3_05, fig3_06, fig3_07, fig3_08, fig3_09,
+              fig3_10, fig3_11, fig3_12, fig3_13, fig3_14, fig3_15]
+    description: the Chapter 3 figures to make, fig3_01 to fig3_15 (default all of 3.1-3.15)
+  sweeps:
+    type: object
+    default: {}
+    description: named design-space sweeps (summary measures per case); none by default
+    additionalProperties:
+      type: object
+      description: one sweep, named by its key
+      additionalProperties: false
+      required: [parameters]
+      properties:
+        parameters:
+          type: object
+          description: >-
+            the axes of the sweep (at least one); its cases are their product; a parameter
+            not given takes the value of `mechanism`, or the Mechanism default for a grid
+            parameter (omega2 50 rad/s, mass_ratio 0.25, length_ratio 0.5, n_masses 9)
+          additionalProperties: false
+          minProperties: 1
+          properties:
+            omega2: {$ref: "#/$defs/axis", description: "crank speeds omega2 [rad/s]"}
+            mass_ratio: {$ref: "#/$defs/axis", description: "mass ratios M4/M3 [1]"}
+            length_ratio: {$ref: "#/$defs/axis", description: "length ratios L2/L3 [1]"}
+            n_masses: {$ref: "#/$defs/axis", description: "numbers of lumped masses n [1]"}
+            L3: {$ref: "#/$defs/axis", description: "coupler lengths [m]"}
+            E: {$ref: "#/$defs/axis", description: "Young's moduli [Pa]"}
+            rho: {$ref: "#/$defs/axis", description: "densities [kg/m^3]"}
+            b: {$ref: "#/$defs/axis", description: "section widths [m]"}
+            h: {$ref: "#/$defs/axis", description: "section heights [m]"}
+        cases_per_job:
+          type: integer
+          minimum: 1
+          default: 4096
+          description: cases per Snakemake job (one numba-parallel kernel call) [1]
+        integration:
+          type: object
+          description: how the cases of the sweep are integrated (always RK4)
+          additionalProperties: false
+          default: {}
+          properties:
+            cycles:
+              type: number
+              exclusiveMinimum: 0
+              default: 2.0
+              description: crank revolutions from rest [1]
+            steps_per_cycle:
+              type: [integer, "null"]
+              minimum: 1
+              default: null
+              description: >-
+                RK4 steps per crank revolution [1]; null: 50 % of the RK4 stability limit of
+                each case
+            model:
+              enum: [nonlinear, linear]
+              default: nonlinear
+              description: equations of motion, nonlinear or linear
+        histories:
+          type: object
+          additionalProperties: false
+          default: {}
+          description: >-
+            keep the full histories of the cases whose values are all listed here (a
+            parameter not listed is not filtered on); none are kept when empty
+          properties:
+            omega2: {type: array, items: {type: number}, description: "crank speeds [rad/s]"}
+            mass_ratio: {type: array, items: {type: number}, description: "mass ratios M4/M3 [1]"}
+            length_ratio:
+              type: array
+              items: {type: number}
+              description: length ratios L2/L3 [1]
+            n_masses:
+              type: array
+              items: {type: number}
+              description: numbers of lumped masses [1]
+            L3: {type: array, items: {type: number}, description: "coupler lengths [m]"}
+            E: {type: array, items: {type: number}, description: "Young's moduli [Pa]"}
+            rho: {type: array, items: {type: number}, description: "densities [kg/m^3]"}
+            b: {type: array, items: {type: number}, description: "section widths [m]"}
+            h: {type: array, items: {type: number}, description: "section heights [m]"}
+        map:
+          type: boolean
+          default: false
+          description: draw the design maps of this sweep (needs omega2, length_ratio, mass_ratio axes)
+        stability:
+          type: boolean
+          default: false
+          description: also store the largest Floquet modulus per case (one monodromy per case)
+  stability_charts:
+    type: object
+    default: {}
+    description: named Floquet stability charts of the linearised equations; none by default
+    additionalProperties:
+      type: object
+      description: >-
+        one chart, named by its key: the largest Floquet modulus over speed_ratio and either
+        (length_ratio, mass_ratio) or (length_ratio, axial_load)
+      additionalProperties: false
+      required: [speed_ratio]
+      properties:
+        speed_ratio:
+          $ref: "#/$defs/axis"
+          description: crank speed over the first natural frequency, omega2/omega1 [1]
+        length_ratio:
+          $ref: "#/$defs/axis"
+          default: [0.5]
+          description: length ratios L2/L3 [1]
+        mass_ratio:
+          $ref: "#/$defs/axis"
+          description: >-
+            mass ratios M4/M3 [1]; excludes axial_load; when neither is given the chart is
+            over mass_ratio [0.25] (no schema default, since a default would exclude
+            axial_load)
+        axial_load:
+          $ref: "#/$defs/axis"
+          description: >-
+            axial load parameter M4 L2 omega2^2 / P_Euler [1] (the mass ratio is set to give
+            it at each speed); excludes mass_ratio
+        n_masses:
+          type: integer
+          minimum: 1
+          default: 5
+          description: number of lumped masses n of the chart [1]
+      not:
+        required: [mass_ratio, axial_load]
+  validation:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: settings of the validation report
+    properties:
+      grid:
+        type: object
+        additionalProperties: false
+        description: >-
+          cases of the Galerkin comparison; absent: the Chapter 3 grid; a key not given takes
+          its values from `grid`
+        properties:
+          omega2:
+            type: array
+            minItems: 1
+            items: {type: number}
+            description: crank speeds omega2 [rad/s] (one Snakemake job each)
+          mass_ratio:
+            type: array
+            minItems: 1
+            items: {type: number}
+            description: mass ratios M4/M3 [1]
+          length_ratio:
+            type: array
+            minItems: 1
+            items: {type: number}
+            description: length ratios L2/L3 [1]
+  steady_state:
+    type: object
+    additionalProperties: false
+    description: >-
+      the steady state of the damped coupler, found by shooting; optional: its presence
+      switches the study on
+    required: [damping_ratio, peak_speeds]
+    properties:
+      damping_ratio:
+        type: number
+        exclusiveMinimum: 0
+        description: modal damping ratio of the first two modes, by Rayleigh damping [1]
+      n_masses:
+        type: integer
+        minimum: 1
+        default: 9
+        description: number of lumped masses n [1]
+      peak_speeds:
+        $ref: "#/$defs/axis"
+        description: crank speeds omega2 of the peak curve [rad/s]
+$defs:
+  axis:
+    description: >-
+      values of one parameter: a list of values, or {linspace: [start, stop, count]}, or
+      {logspace: [start, stop, count]} (count values from start to stop, both included)
+    oneOf:
+      - type: array
+        minItems: 1
+        items: {type: number}
+      - type: object
+        additionalProperties: false
+        required: [linspace]
+        properties:
+          linspace:
+            type: array
+            description: "[start, stop, count]: count values evenly spaced from start to stop"
+            prefixItems:
+              - {type: number}
+              - {type: number}
+              - {type: integer, minimum: 1}
+            minItems: 3
+            maxItems: 3
+      - type: object
+        additionalProperties: false
+        required: [logspace]
+        properties:
+          logspace:
+            type: array
+            description: >-
+              [start, stop, count]: count values evenly spaced in log from start to stop,
+              both > 0
+            prefixItems:
+              - {type: number, exclusiveMinimum: 0}
+              - {type: number, exclusiveMinimum: 0}
+              - {type: integer, minimum: 1}
+            minItems: 3
+            maxItems: 3

@@ -1,0 +1,1 @@
+../../src/flexmech/config.schema.yaml
