@@ -30,8 +30,8 @@ report: figures
 # ruff (lint and format), the layer contracts of pyproject.toml, and Snakemake's linter
 # on the reduced test configuration.
 lint: venv
-	$(BIN)/ruff check src tests benchmarks workflow/scripts
-	$(BIN)/ruff format --check src tests benchmarks workflow/scripts
+	$(BIN)/ruff check src tests benchmarks examples workflow/scripts
+	$(BIN)/ruff format --check src tests benchmarks examples workflow/scripts
 	$(BIN)/lint-imports
 	$(BIN)/snakemake --lint --configfile .test/config/config.yaml
 

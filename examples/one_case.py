@@ -53,7 +53,12 @@ top.set_ylabel("midpoint deflection [mm]")
 top.set_xticks(np.arange(0, 721, 90))
 top.legend()
 xi = ds["x"] / ds["coupler_length"]
-bottom.plot(xi, 1e-6 * at_peak["bending_stress"], "o-", label=f"at {float(at_peak.crank_angle):g}° (peak deflection)")
+bottom.plot(
+    xi,
+    1e-6 * at_peak["bending_stress"],
+    "o-",
+    label=f"at {float(at_peak.crank_angle):g}° (peak deflection)",
+)
 bottom.set_xlabel(r"position along the coupler $x/L_3$ [1]")
 bottom.set_ylabel("bending stress [MPa]")
 bottom.set_xlim(0, 1)

@@ -10,11 +10,8 @@ along omega2 with xr.concat. Writes, into the folder given by FLEXMECH_EXAMPLES_
     archive_omega2_40.nc, archive_omega2_50.nc, archive_omega2_60.nc   one case each
     read_archive.png     the midpoint deflection of the three, against crank angle
 
-Run it with::
-
-    .venv/bin/python examples/read_archive.py
-
-FLEXMECH_EXAMPLES_QUICK=1 uses 5 lumped masses and one revolution (for the test suite).
+Run it with ``.venv/bin/python examples/read_archive.py``; FLEXMECH_EXAMPLES_QUICK=1 uses
+5 lumped masses and one revolution (for the test suite).
 """
 
 import os
@@ -31,8 +28,7 @@ N_MASSES, CYCLES = (5, 1.0) if QUICK else (9, 2.0)
 paths = [OUT / f"archive_omega2_{w:g}.nc" for w in SPEEDS]
 
 
-def up_to_date(path):
-    """An existing file made with the same settings is reused."""
+def up_to_date(path):  # an existing file made with the same settings is reused
     if not path.is_file():
         return False
     with xr.open_dataset(path) as ds:
@@ -65,9 +61,8 @@ for key in ["flexmech_version", "flexmech_git_commit", "Conventions", "integrato
 combined = xr.concat(parts, dim="omega2", coords="different", compat="equals", join="exact")
 at_90 = combined["midpoint_deflection"].sel(crank_angle=90.0)
 peak = abs(combined["midpoint_deflection"]).max("crank_angle")
-print("omega2 [rad/s]  midpoint deflection at 90 deg [mm]  peak |midpoint deflection| [mm]")
-for w in combined["omega2"].values:
-    print(f"{w:14g}  {1e3 * float(at_90.sel(omega2=w)):34.6f}  {1e3 * float(peak.sel(omega2=w)):.6f}")
+table = xr.Dataset({"mid_at_90deg_mm": 1e3 * at_90, "peak_abs_mid_mm": 1e3 * peak})
+print(table.reset_coords(drop=True).to_pandas().to_string(float_format="%.6f"))
 
 fig, ax = plt.subplots(figsize=(7, 4))
 for w in combined["omega2"].values:
@@ -77,11 +72,7 @@ ax.axvline(90.0, color="0.6", lw=0.8, ls=":", label="90 degree (the selection)")
 ax.set_xticks(range(0, int(combined["crank_angle"].max()) + 1, 90))
 ax.set_xlabel(f"crank angle [{combined['crank_angle'].attrs['units']}]")
 ax.set_ylabel("midpoint deflection [mm]")
-ax.set_title(
-    f"Read back with xarray: n = {int(first['n_masses'])}, M4/M3 = {float(first['mass_ratio']):g},"
-    f" L2/L3 = {float(first['length_ratio']):g}",
-    fontsize=10,
-)
+ax.set_title(f"Read back with xarray: n = {int(first['n_masses'])}, thesis example", fontsize=10)
 ax.legend()
 fig.tight_layout()
 fig.savefig(OUT / "read_archive.png", dpi=150)

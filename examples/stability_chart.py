@@ -56,7 +56,10 @@ save(fig, [OUT / "stability_chart.png"])
 
 omega1 = ds.attrs["first_natural_frequency"]
 print(f"n_masses = {int(ds['n_masses'])}, omega1 = {omega1:.4g} rad/s, M4/M3 = 0.25")
-print(f"{ds.sizes['speed_ratio']} speed ratios from 0.05 to 2; unstable: modulus > 1 + {STABILITY_TOL:g}")
+print(
+    f"{ds.sizes['speed_ratio']} speed ratios from 0.05 to 2;"
+    f" unstable: largest modulus > 1 + {STABILITY_TOL:g}"
+)
 ratio = ds["speed_ratio"].values
 for lam in ds["length_ratio"].values:
     modulus = ds["largest_floquet_modulus"].sel(length_ratio=lam, mass_ratio=0.25).values

@@ -105,7 +105,8 @@ def test_the_check_finds_offenders(tmp_path, monkeypatch):
         "    def _private(self):\n"
         "        pass\n\n"
         "def outer(a, b):\n"
-        '    """Outer.\n\n    Parameters\n    ----------\n    a, b : int\n        Numbers.\n    """\n\n'
+        '    """Outer.\n\n    Parameters\n    ----------\n'
+        '    a, b : int\n        Numbers.\n    """\n\n'
         "    def helper(x, y):\n"
         '        """A nested helper: one line is enough."""\n\n'
         "    def undocumented():\n"

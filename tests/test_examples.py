@@ -10,6 +10,7 @@ import os
 import re
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -54,21 +55,22 @@ def check_custom_sweep(out: Path, stdout: str) -> None:
     ds = xr.load_dataset(out / "custom_sweep.nc")
     assert ds.sizes["case"] == 5 * 3 * 2 * 1  # omega2 x length_ratio x mass_ratio x n_masses
     assert int((ds["status"] != 0).sum()) == 0
-    worst = ds.isel(case=int(ds["peak_midpoint_deflection"].argmax()))
+    worst = ds.isel(case=int(ds["peak_midpoint_deflection"].argmax("case")))
     peak = number(r"largest peak \|midpoint deflection\|: ([\d.]+) mm", stdout)
     assert peak == pytest.approx(1e3 * float(worst["peak_midpoint_deflection"]), abs=2e-6)
-    # The same case, simulated alone with its own (finer) step: the sweep's step keeps the
-    # peak within 1e-4 of converged, and the stored samples are within a degree of it.
-    alone = flexmech.simulate(
-        omega2=float(worst.omega2),
-        mass_ratio=float(worst.mass_ratio),
-        length_ratio=float(worst.length_ratio),
-        n_masses=5,
-        cycles=2.0,
-        samples_per_cycle=3600,
-    )
+    # The same case simulated alone (another driver, its own step, the peak over stored
+    # samples, not steps): 4e-4 apart. It is a large deflection (6.7 % of L3): warned about.
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", flexmech.FlexmechWarning)
+        alone = flexmech.simulate(
+            omega2=float(worst.omega2),
+            mass_ratio=float(worst.mass_ratio),
+            length_ratio=float(worst.length_ratio),
+            n_masses=5,
+            cycles=2.0,
+        )
     assert float(abs(alone["midpoint_deflection"]).max()) == pytest.approx(
-        float(worst["peak_midpoint_deflection"]), rel=2e-3
+        float(worst["peak_midpoint_deflection"]), rel=1e-3
     )
 
 
@@ -88,7 +90,7 @@ def check_read_archive(out: Path, stdout: str) -> None:
     parts = [xr.load_dataset(out / name) for name in OUTPUTS["read_archive"][:3]]
     combined = xr.concat(parts, dim="omega2", coords="different", compat="equals", join="exact")
     np.testing.assert_array_equal(combined["omega2"].values, [40.0, 50.0, 60.0])
-    at_90 = number(r"\n\s+50\s+(-?[\d.]+)", stdout)
+    at_90 = number(r"\n\s*50(?:\.0)?\s+(-?[\d.]+)", stdout)  # the table's row omega2 = 50
     assert at_90 == pytest.approx(1e3 * float(parts[1].midpoint_deflection.sel(crank_angle=90)))
 
 

@@ -18,6 +18,7 @@ from .studies import grid, stability, sweep
 from .studies.chunks import write_failures
 from .studies.config import load_config
 
+#: The thesis example mechanism: the defaults of the case options.
 DEFAULTS = Mechanism()
 
 
@@ -25,6 +26,7 @@ class Parser(argparse.ArgumentParser):
     """argparse, with its errors in one line (no usage dump): what was wrong, where to look."""
 
     def error(self, message):
+        """Exit with status 2 and one line: the message and a pointer to --help."""
         self.exit(2, f"flexmech: error: {message} (see {self.prog} --help)\n")
 
 
@@ -102,6 +104,18 @@ def _add_integration_options(parser: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The parser of the ``flexmech`` command and its subcommands.
+
+    Subcommands: ``simulate`` (one case), ``grid`` (a config's grid, in this process),
+    ``sweep`` (a design-space sweep on dask), ``stability`` (Floquet multipliers of one
+    case) and ``info`` (summarise a dataset). Numbers are passed on as typed, to be
+    checked by ``Mechanism`` and ``Settings``.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        A ``Parser``: its errors are one line, exit status 2.
+    """
     parser = Parser(
         prog="flexmech",
         description="Dynamics of the slider-crank mechanism with an elastic coupler (Çömen 2011). "
@@ -259,7 +273,26 @@ def _grid(args) -> int:
 
 
 def parse_range(name: str, text: str):
-    """'a:b:count' -> {linspace: [a, b, count]}; 'a,b,c' -> [a, b, c]; 'a' -> [a]."""
+    """'a:b:count' -> {linspace: [a, b, count]}; 'a,b,c' -> [a, b, c]; 'a' -> [a].
+
+    Parameters
+    ----------
+    name : str
+        The sweep parameter, for the message (e.g. ``"omega2"``).
+    text : str
+        The range as given on the command line, in the parameter's SI unit.
+
+    Returns
+    -------
+    dict or list of float
+        A sweep axis spec (``flexmech.studies.axes.axis``): ``{"linspace": [a, b,
+        count]}`` or the list of values.
+
+    Raises
+    ------
+    ParameterError
+        If ``text`` is none of the three forms.
+    """
     try:
         if ":" in text:
             a, b, count = text.split(":")
@@ -353,6 +386,7 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):
 
 
 def main(argv=None) -> int:
+    """Run the ``flexmech`` command; exit status 0 ok, 1 a failed run or cases, 2 bad input."""
     args = build_parser().parse_args(argv)
     warnings.showwarning = _show_warning
     try:

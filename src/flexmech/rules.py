@@ -22,14 +22,38 @@ class FailedCases(RuntimeError):
 
 
 def check_failures(listing) -> None:
-    """Raise FailedCases if the failure table ``listing`` has any row."""
+    """Raise FailedCases if the failure table ``listing`` has any row.
+
+    Parameters
+    ----------
+    listing : str or Path
+        A failure table of ``flexmech.studies.chunks.write_failures`` (CSV with a header).
+
+    Raises
+    ------
+    FailedCases
+        If the table lists any case; the message gives their number and the file.
+    """
     rows = Path(listing).read_text().splitlines()[1:]
     if rows:
         raise FailedCases(f"{len(rows)} case(s) failed, listed in {listing}")
 
 
 def write_config(config: dict, path) -> None:
-    """The config as YAML, for the report and for a reader of results/."""
+    """The config as YAML, for the report and for a reader of results/.
+
+    Parameters
+    ----------
+    config : dict
+        The validated workflow config.
+    path : str or Path
+        The YAML file, written atomically, keys sorted.
+
+    Raises
+    ------
+    DatasetError
+        If the folder of ``path`` is missing or not writable.
+    """
     write_text(path, yaml.safe_dump(config, sort_keys=True))
 
 
@@ -40,7 +64,19 @@ def job(smk):
     Parameters
     ----------
     smk : snakemake.script.Snakemake
-        The ``snakemake`` object of the job (it is yielded back).
+        The ``snakemake`` object of the job (it is yielded back); ``smk.log[0]`` is the
+        log file, overwritten.
+
+    Yields
+    ------
+    snakemake.script.Snakemake
+        ``smk``.
+
+    Raises
+    ------
+    SystemExit
+        With status 1, in place of a FailedCases, ParameterError, SolverError or
+        DatasetError of the step, whose message goes to the log and to the terminal.
     """
     with (
         open(smk.log[0], "w") as log,

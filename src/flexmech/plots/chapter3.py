@@ -16,7 +16,20 @@ from .common import LABELS, save
 
 @dataclass(frozen=True)
 class FigureSpec:
-    """One thesis figure: its caption, the case values held fixed, and the one varied."""
+    """One thesis figure: its caption, the case values held fixed, and the one varied.
+
+    Parameters
+    ----------
+    number : str
+        The figure's number in the thesis, e.g. ``"3.4"``.
+    caption : str
+        Its caption, as printed.
+    fixed : dict
+        Case coordinates held fixed, by name (``omega2`` [rad/s], ``mass_ratio`` [1],
+        ``length_ratio`` [1]).
+    vary : str or None
+        The case coordinate that varies from curve to curve; None for one curve.
+    """
 
     number: str
     caption: str
@@ -87,6 +100,27 @@ def plot_histories(ds: xr.Dataset, spec: FigureSpec, n_masses: int):
     When the crank speed varies, the time axis is the common window in which the fastest
     crank completes its revolutions (as in the thesis), and a second panel shows every
     curve against crank angle, so that each completes all its revolutions.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The Chapter 3 grid (``flexmech.studies.grid.assemble``): ``midpoint_deflection``
+        [m], ``status`` and ``failure_crank_angle`` [degree] on the case coordinates.
+    spec : FigureSpec
+        The figure.
+    n_masses : int
+        The number of masses whose cases are drawn.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The midpoint deflection [mm] against time [s] (and crank angle [degree]); a
+        failed case is named in the legend, not drawn.
+
+    Raises
+    ------
+    ValueError
+        If ``ds`` lacks a case of the figure.
     """
     values = [None] if spec.vary is None else list(ds[spec.vary].values)
     two_panels = spec.vary == "omega2"
@@ -146,7 +180,21 @@ def plot_histories(ds: xr.Dataset, spec: FigureSpec, n_masses: int):
 
 
 def plot_mechanism(mech: Mechanism, theta2_deg: float = 60.0):
-    """The slider-crank drawn to scale at crank angle ``theta2_deg``, with its properties."""
+    """The slider-crank drawn to scale at crank angle ``theta2_deg``, with its properties.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The mechanism (its lengths are drawn to scale, its properties listed).
+    theta2_deg : float
+        Crank angle of the drawing [degree].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Figure 3.1: the linkage [m] with an exaggerated first bending mode, and a table
+        of the properties.
+    """
     th2 = math.radians(theta2_deg)
     L2, L3 = mech.L2, mech.L3
     A = np.array([L2 * math.cos(th2), L2 * math.sin(th2)])
@@ -210,7 +258,27 @@ def plot_mechanism(mech: Mechanism, theta2_deg: float = 60.0):
 
 
 def make(figure: str, ds: xr.Dataset | None, mech: Mechanism, n_masses: int, paths) -> None:
-    """Draw Chapter 3 figure ``figure`` (e.g. 'fig3_04') and save it to ``paths``."""
+    """Draw Chapter 3 figure ``figure`` (e.g. 'fig3_04') and save it to ``paths``.
+
+    Parameters
+    ----------
+    figure : str
+        A key of ``CHAPTER3`` (file stem), e.g. ``"fig3_04"``.
+    ds : xarray.Dataset or None
+        The Chapter 3 grid (``plot_histories``); unused, and may be None, for
+        ``"fig3_01"``.
+    mech : Mechanism
+        The mechanism of Figure 3.1 (``plot_mechanism``).
+    n_masses : int
+        The number of masses whose cases are drawn.
+    paths : iterable of str or Path
+        The files to write (``common.save``: .png, .pdf).
+
+    Raises
+    ------
+    ValueError
+        If ``figure`` is not a Chapter 3 figure, or ``ds`` lacks one of its cases.
+    """
     if figure not in CHAPTER3:
         raise ValueError(f"figure {figure!r} is not allowed: choose one of {', '.join(CHAPTER3)}")
     spec = CHAPTER3[figure]

@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt
 
 from ..io.storage import atomic_write
 
+#: Axis symbol (matplotlib mathtext) and unit of each case coordinate, for legends.
 LABELS = {
     "omega2": (r"$\omega_2$", "rad/s"),
     "mass_ratio": (r"$M_4/M_3$", ""),

@@ -16,7 +16,23 @@ CHAPTER3_LENGTH_RATIOS = (0.3, 0.4, 0.5)
 def plot_design_map(summary: xr.Dataset, name: str):
     """Maps of peak midpoint deflection and peak bending stress over (omega2, L2/L3), one
     column per mass ratio, with omega2/omega1 on the top axis and the Chapter 3 cases
-    marked. Failed cases are left blank (grey), never coloured as data."""
+    marked. Failed cases are left blank (grey), never coloured as data.
+
+    Parameters
+    ----------
+    summary : xarray.Dataset
+        A sweep's summary on ``case`` (``flexmech.studies.sweep``): at least
+        ``peak_midpoint_deflection`` [m], ``peak_bending_stress`` [Pa] and
+        ``first_natural_frequency`` [rad/s], with omega2 and length_ratio swept. Any
+        other swept axis is held at its first value.
+    name : str
+        The sweep's name, for the title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two rows (deflection [mm], stress [MPa]) by one column per mass ratio.
+    """
     g = grid(summary)
     for k in [d for d in g.dims if d not in ("omega2", "length_ratio", "mass_ratio")]:
         g = g.isel({k: 0})

@@ -11,7 +11,24 @@ from ..solve.floquet import STABILITY_TOL
 
 def plot_stability_chart(ds: xr.Dataset, name: str):
     """Unstable regions (largest |Floquet multiplier| > 1 + tol) over omega2/omega1 and a
-    second parameter, one panel per remaining value; colour: log10 of the largest modulus."""
+    second parameter, one panel per remaining value; colour: log10 of the largest modulus.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A stability chart (``flexmech.studies.stability.chart``):
+        ``largest_floquet_modulus`` [1] on (``speed_ratio``, ``length_ratio``,
+        ``axial_load``) (one panel, at the first length ratio only) or on
+        (``speed_ratio``, ``length_ratio``, ``mass_ratio``) (one panel per mass ratio);
+        optionally the ``euler_speed_ratio`` attribute [1], drawn as a line.
+    name : str
+        The chart's name, for the title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The chart; tol is ``flexmech.solve.floquet.STABILITY_TOL``.
+    """
     second = "axial_load" if "axial_load" in ds.dims else "mass_ratio"
     panels = "length_ratio" if second == "mass_ratio" else None
     values = ds[second].values if panels else [None]

@@ -8,7 +8,22 @@ import xarray as xr
 
 
 def plot_validation(ds: xr.Dataset):
-    """The validation report in four panels: n, dt, and the Galerkin discretisation."""
+    """The validation report in four panels: n, dt, and the Galerkin discretisation.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The validation report (``flexmech.studies.validation``): frequency errors by
+        ``n_ladder`` and ``mode``, peak deflections by n [m] with their Richardson
+        limit, step errors by ``steps``, and the Galerkin and lumped-limit midpoint
+        histories [m] on the Chapter 3 grid.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Natural frequency errors, peak deflection against n [mm], step errors, and the
+        midpoint history of the thesis example by both discretisations [mm].
+    """
     fig, ax = plt.subplots(2, 2, figsize=(11, 8))
     a = ax[0, 0]
     n = ds["n_ladder"].values
@@ -83,7 +98,21 @@ def plot_validation(ds: xr.Dataset):
 
 def plot_steady_state(ds: xr.Dataset):
     """Steady-state midpoint deflection over a revolution for the Chapter 3 cases, one
-    panel per mass ratio (speeds and length ratios as curves), and its peak against omega2."""
+    panel per mass ratio (speeds and length ratios as curves), and its peak against omega2.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The steady-state dataset (``flexmech.studies.steady``):
+        ``steady_midpoint_deflection`` [m] on (omega2, mass_ratio, length_ratio,
+        crank_angle), ``steady_peak_midpoint_deflection`` [m] on (``peak_speed``,
+        length_ratio), and the ``damping_ratio`` attribute [1].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel per mass ratio [mm] and the peak curve [mm].
+    """
     mus = ds["mass_ratio"].values
     fig, axes = plt.subplots(1, len(mus) + 1, figsize=(4.2 * (len(mus) + 1), 4.2), squeeze=False)
     styles = ["-", "--", ":"]

@@ -13,6 +13,26 @@ def axis(name: str, spec) -> np.ndarray:
 
     Values are rounded to 12 significant digits, so that they print as the decimals they
     are meant to be (file names, Paramspace-like labels, selections).
+
+    Parameters
+    ----------
+    name : str
+        The axis (a mechanism field, ``speed_ratio``, ``axial_load``, ...), for messages;
+        ``"n_masses"`` makes the values whole numbers >= 1.
+    spec : list of float, float, or dict
+        The values, one value, or ``{"linspace": [a, b, count]}`` /
+        ``{"logspace": [a, b, count]}`` (a geometric range, a, b > 0), in the axis's unit.
+
+    Returns
+    -------
+    ndarray, shape (count,)
+        The values (float; int for ``n_masses``), in the axis's unit.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown range kind, a count that is not a whole number >= 1, a logspace
+        bound <= 0, or an ``n_masses`` value that is not a whole number >= 1.
     """
     if isinstance(spec, dict):
         ((kind, args),) = spec.items()

@@ -20,7 +20,20 @@ from ..io.variables import STATUS_FLAGS
 
 
 def n_chunks(n_cases: int, cases_per_job: int) -> int:
-    """Number of chunks of at most ``cases_per_job`` cases."""
+    """Number of chunks of at most ``cases_per_job`` cases.
+
+    Parameters
+    ----------
+    n_cases : int
+        Size of the study.
+    cases_per_job : int
+        Largest chunk, >= 1.
+
+    Returns
+    -------
+    int
+        ceil(n_cases / cases_per_job).
+    """
     return math.ceil(n_cases / cases_per_job)
 
 
@@ -35,6 +48,16 @@ def case_range(n_cases: int, cases_per_job: int, index: int, what: str) -> tuple
         The chunk.
     what : str
         The study, for the message (e.g. "sweep 'design'").
+
+    Returns
+    -------
+    lo, hi : int
+        The chunk's first case and one past its last.
+
+    Raises
+    ------
+    ParameterError
+        If ``index`` is not in 0 .. n_chunks - 1.
     """
     last = n_chunks(n_cases, cases_per_job) - 1
     if not 0 <= index <= last:
@@ -79,7 +102,18 @@ def collect(parts) -> xr.Dataset:
 
 
 def part_warnings(parts) -> list[str]:
-    """The distinct physical warnings recorded in the parts (files or datasets), sorted."""
+    """The distinct physical warnings recorded in the parts (files or datasets), sorted.
+
+    Parameters
+    ----------
+    parts : list of paths, or list of xarray.Dataset
+        The chunk parts; files are opened only for their attributes.
+
+    Returns
+    -------
+    list of str
+        The messages of their ``warnings`` attributes ("; "-separated), each once.
+    """
     found = set()
     for part in parts:
         if isinstance(part, xr.Dataset):
@@ -92,7 +126,22 @@ def part_warnings(parts) -> list[str]:
 
 
 def failed_rows(ds: xr.Dataset, names: list[str]) -> list[list[str]]:
-    """Rows (values of ``names``, reason, crank angle) of the failed cases of ``ds``."""
+    """Rows (values of ``names``, reason, crank angle) of the failed cases of ``ds``.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A study's dataset with ``status`` and ``failure_crank_angle``, on a ``case``
+        dimension or on the grid dimensions ``names``.
+    names : list of str
+        The case coordinates to list.
+
+    Returns
+    -------
+    list of list of str
+        Per failed case: the values of ``names`` (12 significant digits), the status
+        flag meaning (``io.variables.STATUS_FLAGS``), the crank angle [degree].
+    """
     flat = ds if "case" in ds.dims else ds.stack(case=[k for k in names if k in ds.dims])
     rows = []
     for i in np.flatnonzero(flat["status"].values != 0):
@@ -116,6 +165,11 @@ def write_failures(ds: xr.Dataset, names: list[str], path) -> int:
         The case coordinates, the columns before the reason.
     path : str or Path
         The CSV file, written atomically.
+
+    Returns
+    -------
+    int
+        The number of failed cases.
     """
     rows = failed_rows(ds, names)
     lines = [",".join([*names, "reason", "failure_crank_angle_deg"])] + [",".join(r) for r in rows]

@@ -16,7 +16,17 @@ from .sweep import Sweep, chunk_summary
 
 
 def progress_line(done: int, total: int, started: float, stream=sys.stderr) -> None:
-    """Rewrite one line: a bar, cases done, cases per second, time left."""
+    """Rewrite one line: a bar, cases done, cases per second, time left.
+
+    Parameters
+    ----------
+    done, total : int
+        Cases done so far and in all (total >= 1); a newline follows when they match.
+    started : float
+        ``time.perf_counter()`` at the start [s].
+    stream : file-like
+        Where to write (default: ``sys.stderr`` as it was at import).
+    """
     elapsed = time.perf_counter() - started
     rate = done / elapsed if elapsed > 0 else 0.0
     left = (total - done) / rate if rate > 0 else float("nan")

@@ -30,7 +30,19 @@ TITLE = "flexmech: elastic slider-crank coupler over the Chapter 3 grid of Çöm
 
 @dataclass(frozen=True)
 class Case:
-    """One case of the grid: omega2 [rad/s], M4/M3 [1], L2/L3 [1], n [1]."""
+    """One case of the grid: omega2 [rad/s], M4/M3 [1], L2/L3 [1], n [1].
+
+    Parameters
+    ----------
+    omega2 : float
+        Crank speed [rad/s].
+    mass_ratio : float
+        Slider to coupler mass ratio M4/M3 [1].
+    length_ratio : float
+        Crank to coupler length ratio L2/L3 [1].
+    n_masses : int
+        Number of lumped masses [1].
+    """
 
     omega2: float
     mass_ratio: float
@@ -39,29 +51,103 @@ class Case:
 
 
 def cases(config: dict) -> list[Case]:
-    """Every case of the grid, in the order omega2, mass_ratio, length_ratio, n_masses."""
+    """Every case of the grid, in the order omega2, mass_ratio, length_ratio, n_masses.
+
+    Parameters
+    ----------
+    config : dict
+        A validated workflow config (``grid``: a list of values per case coordinate).
+
+    Returns
+    -------
+    list of Case
+        The product of the grid's values, n_masses varying fastest.
+    """
     grid = config["grid"]
     return [Case(*values) for values in itertools.product(*(grid[k] for k in CASE_COORDS))]
 
 
 def n_chunks(config: dict) -> int:
-    """Number of chunks (workflow jobs) of the grid."""
+    """Number of chunks (workflow jobs) of the grid.
+
+    Parameters
+    ----------
+    config : dict
+        A validated workflow config (``grid``, ``cases_per_job``).
+
+    Returns
+    -------
+    int
+        ceil(cases / cases_per_job).
+    """
     return chunks.n_chunks(len(cases(config)), config["cases_per_job"])
 
 
 def chunk_cases(config: dict, index: int) -> list[Case]:
-    """The cases of chunk ``index``."""
+    """The cases of chunk ``index``.
+
+    Parameters
+    ----------
+    config : dict
+        A validated workflow config.
+    index : int
+        The chunk, 0 .. ``n_chunks(config)`` - 1.
+
+    Returns
+    -------
+    list of Case
+        Its cases, in grid order.
+
+    Raises
+    ------
+    ParameterError
+        If ``index`` is not a chunk of the grid.
+    """
     lo, hi = chunks.case_range(len(cases(config)), config["cases_per_job"], index, "the grid")
     return cases(config)[lo:hi]
 
 
 def settings(config: dict) -> Settings:
-    """The integration settings of the config."""
+    """The integration settings of the config.
+
+    Parameters
+    ----------
+    config : dict
+        A validated workflow config (``integration``: the fields of ``Settings``).
+
+    Returns
+    -------
+    Settings
+        The same for every case of the grid.
+
+    Raises
+    ------
+    ParameterError
+        If a field is outside its range.
+    """
     return Settings(**config["integration"])
 
 
 def mechanism(config: dict, case: Case) -> Mechanism:
-    """The mechanism of one case: the config's fixed fields and the case's values."""
+    """The mechanism of one case: the config's fixed fields and the case's values.
+
+    Parameters
+    ----------
+    config : dict
+        A validated workflow config (``mechanism``: the fixed fields, SI units).
+    case : Case
+        The case's omega2, mass_ratio, length_ratio and n_masses.
+
+    Returns
+    -------
+    Mechanism
+        The case's mechanism.
+
+    Raises
+    ------
+    ParameterError
+        If a value is outside its range.
+    """
     return Mechanism(
         omega2=case.omega2,
         mass_ratio=case.mass_ratio,
@@ -72,12 +158,44 @@ def mechanism(config: dict, case: Case) -> Mechanism:
 
 
 def config_attribute(config: dict) -> str:
-    """The config as canonical JSON, stored in every dataset it made."""
+    """The config as canonical JSON, stored in every dataset it made.
+
+    Parameters
+    ----------
+    config : dict
+        The workflow config.
+
+    Returns
+    -------
+    str
+        JSON with sorted keys and no spaces (the ``flexmech_config`` attribute).
+    """
     return json.dumps(config, sort_keys=True, separators=(",", ":"))
 
 
 def run_chunk(config: dict, index: int) -> xr.Dataset:
-    """The cases of chunk ``index``, stacked along a ``case`` dimension."""
+    """The cases of chunk ``index``, stacked along a ``case`` dimension.
+
+    A failed case keeps its place, marked by its status (``io.case.case_or_failure``).
+
+    Parameters
+    ----------
+    config : dict
+        A validated workflow config.
+    index : int
+        The chunk.
+
+    Returns
+    -------
+    xarray.Dataset
+        The histories and scalars of its cases on ``case`` (without ``x``), with the
+        ``chunk`` and ``flexmech_config`` attributes.
+
+    Raises
+    ------
+    ParameterError
+        If ``index`` is not a chunk of the grid, or a case's input is refused.
+    """
     s = settings(config)
     parts = [
         case_or_failure(mechanism(config, case), s).drop_vars("x")
@@ -129,6 +247,13 @@ def assemble(collected: xr.Dataset, config: dict, doubts: list[str]) -> xr.Datas
         The config that made them.
     doubts : list of str
         The physical warnings of the parts (``chunks.part_warnings``).
+
+    Returns
+    -------
+    xarray.Dataset
+        The grid on (omega2, mass_ratio, length_ratio, n_masses, crank_angle, station),
+        with ``time`` and ``x`` [m] (NaN beyond n) as coordinates, labelled
+        (``docs/conventions.md``, Section 5).
     """
     first_attrs = dict(collected.attrs)
     ds = collected.load().drop_vars("time").set_index(case=list(CASE_COORDS)).unstack("case")
@@ -156,18 +281,61 @@ def assemble(collected: xr.Dataset, config: dict, doubts: list[str]) -> xr.Datas
 
 
 def run(config: dict) -> xr.Dataset:
-    """The whole grid in this process: every chunk, then ``assemble``."""
+    """The whole grid in this process: every chunk, then ``assemble``.
+
+    Parameters
+    ----------
+    config : dict
+        A validated workflow config.
+
+    Returns
+    -------
+    xarray.Dataset
+        As ``assemble``.
+    """
     parts = [run_chunk(config, k) for k in range(n_chunks(config))]
     return assemble(chunks.collect(parts), config, chunks.part_warnings(parts))
 
 
 def write_chunk(config: dict, index: int, path) -> Path:
-    """Run chunk ``index`` and write it to ``path``."""
+    """Run chunk ``index`` and write it to ``path``.
+
+    Parameters
+    ----------
+    config : dict
+        A validated workflow config.
+    index : int
+        The chunk.
+    path : str or Path
+        The NetCDF part to write, chunked one case at a time.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     return write_dataset(run_chunk(config, index), path, case_dims=("case",))
 
 
 def write_collected(config: dict, part_paths, path, failures_path) -> int:
-    """Collect the parts into ``path``; list failed cases in ``failures_path``; their number."""
+    """Collect the parts into ``path``; list failed cases in ``failures_path``; their number.
+
+    Parameters
+    ----------
+    config : dict
+        The validated workflow config that made the parts.
+    part_paths : list of str or Path
+        The NetCDF parts of ``write_chunk``, every chunk once.
+    path : str or Path
+        The grid's NetCDF file (``assemble``).
+    failures_path : str or Path
+        The CSV of failed cases (``chunks.write_failures``).
+
+    Returns
+    -------
+    int
+        The number of failed cases.
+    """
     collected = chunks.collect(part_paths)
     try:
         ds = assemble(collected, config, chunks.part_warnings(part_paths))
