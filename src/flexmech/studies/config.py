@@ -33,6 +33,7 @@ def _filling_validator():
     properties = base.VALIDATORS["properties"]
 
     def fill_then_check(validator, props, instance, subschema):
+        """Set the missing keys of an object to copies of their defaults, then validate it."""
         if validator.is_type(instance, "object"):
             for key, sub in props.items():
                 if "default" in sub and key not in instance:

@@ -20,7 +20,21 @@ from .axes import axis
 
 
 def stability_dataset(mech: Mechanism, steps_per_cycle: int | None = None) -> xr.Dataset:
-    """Floquet multipliers of one case, with their largest modulus and the verdict."""
+    """Floquet multipliers of one case, with their largest modulus and the verdict.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case (its linearised equations about v = 0).
+    steps_per_cycle : int, optional
+        Steps per revolution of the monodromy; default ``floquet.monodromy``'s.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``floquet_multiplier_real``, ``_imag``, ``_modulus`` (largest first),
+        ``largest_floquet_modulus`` and the attribute ``stable``.
+    """
     mu = multipliers(monodromy(mech, steps_per_cycle))
     largest = float(np.abs(mu[0]))
     ds = xr.Dataset(
@@ -63,12 +77,27 @@ def axial_load_parameter(mech: Mechanism) -> float:
 
 
 def chart(name: str, spec: dict, mechanism: dict) -> xr.Dataset:
-    """Largest Floquet modulus over a grid of speed ratio omega2/omega1 and either
-    (length_ratio, mass_ratio) or axial_load (the mass ratio set to give that
-    M4 L2 omega2^2 / P_euler at each speed); one monodromy per point.
+    """Largest Floquet modulus over a chart of the config.
 
-    ``spec`` is one chart of a validated config (``studies.config.validate_config``), its
-    defaults filled in."""
+    Over a grid of speed ratio omega2/omega1 and either (length_ratio, mass_ratio) or
+    axial_load (the mass ratio set at each speed to give that M4 L2 omega2^2 / P_Euler);
+    one monodromy per point.
+
+    Parameters
+    ----------
+    name : str
+        The chart's name (for the title).
+    spec : dict
+        The chart's config section, defaults filled in (``config.validate_config``):
+        speed_ratio, length_ratio, n_masses, and mass_ratio or axial_load (axes).
+    mechanism : dict
+        The fixed mechanism fields (SI units).
+
+    Returns
+    -------
+    xarray.Dataset
+        ``largest_floquet_modulus`` on (speed_ratio, length_ratio, mass_ratio or axial_load).
+    """
     base = Mechanism(**mechanism, n_masses=spec["n_masses"])
     ratio = axis("speed_ratio", spec["speed_ratio"])
     lams = axis("length_ratio", spec["length_ratio"])

@@ -21,7 +21,20 @@ from .axes import axis
 
 
 def steady_state_dataset(mech: Mechanism, settings: Settings | None = None) -> xr.Dataset:
-    """One revolution of the periodic steady state, labelled like a case dataset."""
+    """One revolution of the periodic steady state, labelled like a case dataset.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        A damped case (``Mechanism.with_damping_ratio``).
+    settings : Settings, optional
+        Integration settings (``cycles`` is set to 1).
+
+    Raises
+    ------
+    ParameterError
+        If the shooting does not converge.
+    """
     settings = Settings(**{**(settings or Settings()).as_dict(), "cycles": 1.0})
     v0, vd0, residuals = shoot(mech, settings)
     ds = case_dataset(mech, settings, run_case(mech, settings, v0, vd0))
@@ -50,6 +63,7 @@ def chapter3(config: dict) -> xr.Dataset:
     iterations = np.zeros(shape, np.int32)
 
     def periodic(mech):
+        """The steady midpoint deflection of one case and its iterations, or NaN and 0."""
         # A case without a steady state (unstable, or shooting does not converge) is NaN:
         # kept in place, never drawn as data; 0 iterations.
         try:

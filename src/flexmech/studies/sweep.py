@@ -59,6 +59,20 @@ class Sweep:
 
     @classmethod
     def from_config(cls, config: dict, name: str) -> Sweep:
+        """A named sweep of a validated config (``config.validate_config``).
+
+        Parameters
+        ----------
+        config : dict
+            The config, its defaults filled in.
+        name : str
+            A key of ``config["sweeps"]``.
+
+        Raises
+        ------
+        ParameterError
+            If the config has no sweep of that name.
+        """
         # The config has been validated, which filled in every default of the schema.
         sweeps = config["sweeps"]
         if name not in sweeps:
@@ -101,28 +115,64 @@ class Sweep:
 
     @property
     def names(self) -> list[str]:
+        """The swept parameters, in ``SWEEP_PARAMETERS`` order."""
         return [k for k in SWEEP_PARAMETERS if k in self.axes]
 
     @property
     def n_cases(self) -> int:
+        """Number of cases: the product of the axis lengths."""
         return math.prod(len(self.axes[k]) for k in self.names)
 
     @property
     def n_chunks(self) -> int:
+        """Number of chunks of ``cases_per_job`` cases."""
         return chunks.n_chunks(self.n_cases, self.cases_per_job)
 
     def mechanism_of(self, values: dict) -> Mechanism:
+        """The Mechanism of one case: the fixed fields with ``values`` over them.
+
+        Parameters
+        ----------
+        values : dict
+            Swept parameter values of the case, SI units.
+        """
         return Mechanism(**{**self.mechanism, **values})
 
     def case_values(self, lo: int, hi: int) -> dict:
-        """Columns of parameter values for cases lo..hi-1 (product order, last axis fastest)."""
+        """Columns of parameter values for cases lo..hi-1 (product order, last axis fastest).
+
+        Parameters
+        ----------
+        lo, hi : int
+            The range of cases.
+
+        Returns
+        -------
+        dict
+            Swept parameter name -> ndarray of shape (hi - lo,).
+        """
         shape = [len(self.axes[k]) for k in self.names]
         idx = np.unravel_index(np.arange(lo, hi), shape)
         return {k: self.axes[k][i] for k, i in zip(self.names, idx)}
 
 
 def columns(sweep: Sweep, values: dict, count: int) -> dict:
-    """Every Mechanism field for cases of ``values``: the swept columns, else the fixed value."""
+    """Every Mechanism field for a range of cases: the swept column, else the fixed value.
+
+    Parameters
+    ----------
+    sweep : Sweep
+        The sweep.
+    values : dict
+        Swept columns of the cases (``Sweep.case_values``).
+    count : int
+        Number of cases.
+
+    Returns
+    -------
+    dict
+        Field name -> array of shape (count,) (broadcast views for fixed fields).
+    """
     base = Mechanism(**sweep.mechanism)
     return {
         k: np.broadcast_to(np.asarray(values[k]) if k in values else getattr(base, k), count)
@@ -222,12 +272,33 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
 
 
 def chunk_range(sweep: Sweep, index: int) -> tuple[int, int]:
-    """Cases lo..hi-1 of chunk ``index`` of the sweep."""
+    """Cases lo..hi-1 of chunk ``index`` of the sweep.
+
+    Parameters
+    ----------
+    sweep : Sweep
+        The sweep.
+    index : int
+        The chunk.
+
+    Raises
+    ------
+    ParameterError
+        If the sweep has no such chunk.
+    """
     return chunks.case_range(sweep.n_cases, sweep.cases_per_job, index, f"sweep {sweep.name!r}")
 
 
 def chunk_summary(sweep: Sweep, index: int) -> xr.Dataset:
-    """The summary part of chunk ``index``, with the sweep's attributes."""
+    """The summary part of chunk ``index``, with the sweep's attributes.
+
+    Parameters
+    ----------
+    sweep : Sweep
+        The sweep.
+    index : int
+        The chunk.
+    """
     ds = run_summary(sweep, *chunk_range(sweep, index))
     ds.attrs.update(sweep_attributes(sweep))
     return ds
@@ -253,7 +324,20 @@ def sweep_attributes(sweep: Sweep) -> dict:
 
 
 def chunk_histories(sweep: Sweep, index: int) -> xr.Dataset | None:
-    """Full histories of the chunk's cases selected by ``sweep.histories``, or None."""
+    """Full histories of the chunk's cases that ``sweep.histories`` selects, or None.
+
+    Parameters
+    ----------
+    sweep : Sweep
+        The sweep.
+    index : int
+        The chunk.
+
+    Returns
+    -------
+    xarray.Dataset or None
+        One case dataset per selected case, stacked on ``case``.
+    """
     if not sweep.histories:
         return None
     lo, hi = chunk_range(sweep, index)
@@ -284,7 +368,15 @@ def histories(sweep: Sweep) -> xr.Dataset | None:
 
 
 def write_collected(parts, path) -> Path:
-    """Collect the summary parts (files) lazily and stream them to ``path``."""
+    """Collect the summary parts (files) lazily and stream them to ``path``.
+
+    Parameters
+    ----------
+    parts : list of str or Path
+        The chunk files.
+    path : str or Path
+        The summary file, written atomically.
+    """
     ds = chunks.collect(parts)
     try:
         return write_dataset(ds, path)
@@ -304,6 +396,14 @@ def failed(ds: xr.Dataset) -> int:
 
 
 def write_failures(ds: xr.Dataset, path) -> int:
-    """List the failed cases of a summary as CSV; returns their number."""
+    """List the failed cases of a summary as CSV; returns their number.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A sweep summary (``case`` dimension).
+    path : str or Path
+        The CSV file.
+    """
     names = ["case", *(k for k in SWEEP_PARAMETERS if k in ds.coords)]
     return chunks.write_failures(ds, names, path)

@@ -27,16 +27,45 @@ N_LADDER = (5, 9, 17, 33, 65)
 
 
 def richardson(coarse: float, fine: float, ratio: float, order: float) -> float:
-    """Extrapolated limit of a quantity with error ~ h^order, from h and h/ratio."""
+    """Extrapolated limit of a quantity with error ~ h^order, from h and h/ratio.
+
+    Parameters
+    ----------
+    coarse, fine : float
+        The quantity at h and at h/ratio.
+    ratio : float
+        The refinement ratio.
+    order : float
+        The order of the error.
+    """
     return fine + (fine - coarse) / (ratio**order - 1.0)
 
 
 def observed_order(a: float, b: float, c: float, ratio: float) -> float:
-    """Order p from three values at h, h/ratio, h/ratio^2: ratio^p = (a - b)/(b - c)."""
+    """Order p from three values at h, h/ratio, h/ratio^2: ratio^p = (a - b)/(b - c).
+
+    Parameters
+    ----------
+    a, b, c : float
+        The quantity on three refinements.
+    ratio : float
+        The refinement ratio.
+    """
     return float(np.log(abs(a - b) / abs(b - c)) / np.log(ratio))
 
 
 def frequency_convergence(mech: Mechanism, ns=N_LADDER, modes: int = 3) -> xr.Dataset:
+    """Lumped natural frequencies against the pinned-pinned beam, and their order in n.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The coupler.
+    ns : sequence of int
+        The numbers of masses.
+    modes : int
+        Number of modes.
+    """
     exact = pinned_beam_frequencies(mech, modes)
     lumped = np.array([lumped_frequencies(mech.replace(n_masses=n))[:modes] for n in ns])
     err = np.abs(lumped / exact - 1.0)
@@ -58,6 +87,17 @@ def frequency_convergence(mech: Mechanism, ns=N_LADDER, modes: int = 3) -> xr.Da
 
 
 def deflection_convergence(mech: Mechanism, ns=N_LADDER, model: str = "nonlinear") -> xr.Dataset:
+    """Peak midpoint deflection over n, its observed order and Richardson limit.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+    ns : sequence of int
+        The numbers of masses (the last three give the order).
+    model : str
+        "nonlinear" or "linear".
+    """
     s = Settings(model=model)
     peaks = np.array(
         [float(np.abs(midpoint(run_case(mech.replace(n_masses=n), s).V)).max()) for n in ns]
@@ -76,6 +116,17 @@ def deflection_convergence(mech: Mechanism, ns=N_LADDER, model: str = "nonlinear
 
 
 def step_convergence(mech: Mechanism, base: int = 720, levels: int = 5) -> xr.Dataset:
+    """Midpoint-deflection error of RK4 and generalized-alpha over halving steps.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+    base : int
+        Steps per revolution of the coarsest run.
+    levels : int
+        Number of halvings; the reference has 4x the finest steps.
+    """
     steps = base * 2 ** np.arange(levels)
     ref = midpoint(run_case(mech, Settings(steps_per_cycle=int(steps[-1] * 4))).V)
     err = {}
@@ -110,8 +161,22 @@ GALERKIN_RTOL = 1e-7
 
 
 def galerkin_comparison(mech: Mechanism, grid: dict, ns=(31, 63)) -> xr.Dataset:
-    """Midpoint deflection: Galerkin against the lumped Richardson limit (linear models),
-    for every (omega2, mass_ratio, length_ratio) of ``grid``, with the histories."""
+    """Midpoint deflection: Galerkin against the lumped Richardson limit (linear models).
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The fixed mechanism fields.
+    grid : dict
+        Lists of omega2 [rad/s], mass_ratio, length_ratio: every combination is compared.
+    ns : tuple of int
+        The two numbers of masses of the Richardson limit (order 2).
+
+    Returns
+    -------
+    xarray.Dataset
+        Both histories over two revolutions, their peaks and the largest difference per case.
+    """
     keys = ("omega2", "mass_ratio", "length_ratio")
     shape = [len(grid[k]) for k in keys]
     theta = np.arange(0, 721, 1.0)
@@ -145,8 +210,15 @@ def galerkin_comparison(mech: Mechanism, grid: dict, ns=(31, 63)) -> xr.Dataset:
 def galerkin_part(config: dict, index: int) -> xr.Dataset:
     """The Galerkin comparison at the ``index``-th crank speed of the validation grid.
 
-    The validation grid is the config's ``validation.grid`` over its ``grid`` (one
-    workflow job per speed: the Galerkin model is plain scipy, ~1.4 s a case).
+    The validation grid is the config's ``validation.grid`` over its ``grid`` (one workflow
+    job per speed: the Galerkin model is plain scipy, ~1.4 s a case).
+
+    Parameters
+    ----------
+    config : dict
+        The validated config.
+    index : int
+        The crank speed.
     """
     # No schema default for validation.grid: absent, it is the Chapter 3 grid.
     base = {**config["grid"], **config["validation"].get("grid", {})}
