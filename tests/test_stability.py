@@ -131,3 +131,11 @@ def test_axial_load_chart_sets_the_mass_ratio_for_the_load():
         mech.replace(omega2=omega2, mass_ratio=m4 / mech.M3)
     ) == pytest.approx(0.3)
     assert ds["largest_floquet_modulus"].shape == (1, 1, 1)
+
+
+def test_default_monodromy_step_never_falls_below_the_implicit_minimum():
+    # n = 3 at omega2 = 2 omega1: 4x the RK4 default is 32 steps per revolution, below the
+    # 36 the trapezoidal rule's crank-angle terms need; the default must take the larger.
+    mech = Mechanism(n_masses=3)
+    phi = st.monodromy(mech.replace(omega2=2.0 * mech.omega1))
+    assert phi.shape == (6, 6) and np.all(np.isfinite(phi))

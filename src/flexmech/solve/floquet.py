@@ -26,7 +26,13 @@ from ..errors import ParameterError, SolverError
 from ..model.mechanism import Mechanism
 from .drivers import MAX_NEWTON_ITERATIONS, case_constants, iteration_matrix, response, revolution
 from .linkages import SLIDER_CRANK
-from .settings import NEWTON_TOL, Settings, generalized_alpha_coefficients, resolve_steps
+from .settings import (
+    MIN_STEPS_PER_CYCLE,
+    NEWTON_TOL,
+    Settings,
+    generalized_alpha_coefficients,
+    resolve_steps,
+)
 
 #: A multiplier counts as outside the unit circle beyond 1 + STABILITY_TOL. The
 #: trapezoidal rule keeps an undamped mode's multiplier on the unit circle (|R| = 1), so
@@ -80,7 +86,11 @@ def monodromy(
         )
     n = mech.n_masses
     if steps_per_cycle is None:
-        steps_per_cycle = STEP_REFINEMENT * resolve_steps(mech, Settings(samples_per_cycle=1))
+        # The trapezoidal rule is generalized-alpha: its crank-angle terms need its minimum.
+        steps_per_cycle = max(
+            MIN_STEPS_PER_CYCLE,
+            STEP_REFINEMENT * resolve_steps(mech, Settings(samples_per_cycle=1)),
+        )
     steps = resolve_steps(
         mech,
         Settings(
