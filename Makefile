@@ -7,7 +7,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 CORES  ?= all
 
-.PHONY: venv test figures report lint bench lock clean
+.PHONY: venv test figures report lint docs bench lock clean
 
 $(STAMP): requirements.lock pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -18,7 +18,7 @@ $(STAMP): requirements.lock pyproject.toml
 
 venv: $(STAMP)
 
-test: lint
+test: lint docs
 	$(BIN)/python -m pytest
 
 figures: venv
@@ -34,6 +34,13 @@ lint: venv
 	$(BIN)/ruff format --check src tests benchmarks examples workflow/scripts
 	$(BIN)/lint-imports
 	$(BIN)/snakemake --lint --configfile .test/config/config.yaml
+
+# The documentation site, build/site/ (open build/site/index.html): the figures of the
+# workflow (reduced test configuration) and of the examples are made in build/docs-assets/,
+# each only when missing or older than its sources; then mkdocs build --strict.
+docs: venv
+	$(BIN)/python docs/gen/build_assets.py
+	$(BIN)/mkdocs build --strict --quiet
 
 bench: venv
 	$(BIN)/python benchmarks/run.py

@@ -85,3 +85,9 @@ markdown_extensions:
   - pymdownx.snippets:
       base_path: ["."]
       check_paths: true  # a missing included file fails the build
+
+validation:  # every broken link, anchor or file left out of the nav fails --strict
+  omitted_files: warn
+  absolute_links: warn
+  unrecognized_links: warn
+  anchors: warn

@@ -34,8 +34,6 @@ VERSION = runpy.run_path(str(REPO / "src" / "flexmech" / "_version.py"))["__vers
 # What must never be packaged: bytecode and numba's kernel caches (index, compiled code).
 CACHE_SUFFIXES = (".pyc", ".pyo", ".nbi", ".nbc")
 
-pytestmark = pytest.mark.slow
-
 
 def is_cache(path: str) -> bool:
     return "__pycache__" in path.split("/") or path.endswith(CACHE_SUFFIXES)
@@ -45,7 +43,7 @@ def clone_files() -> list[str]:
     """The files a clone of the working tree holds, relative to REPO (posix)."""
     try:
         listed = subprocess.run(
-            ["git", "-C", str(REPO), "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
+            ["git", "-C", REPO, "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
             capture_output=True,
             check=True,
         ).stdout.decode()
@@ -154,20 +152,18 @@ def small_config(path: Path) -> Path:
     return path
 
 
+@pytest.mark.slow  # about a minute: the fresh install compiles its kernels
 def test_installed_wheel_runs_simulate_sweep_and_info(dists, tmp_path):
     _, wheel, _ = dists
     venv = outside_repo(tmp_path / "venv")
-    run([sys.executable, "-m", "venv", venv], cwd=tmp_path)
+    run([sys.executable, "-m", "venv", "--without-pip", venv], cwd=tmp_path)
     python = venv / "bin" / "python"
-    # Installed before the .pth is written: pip sees an environment with no flexmech.
-    run(
-        [python, "-m", "pip", "install", "--no-deps", "--no-index", "--no-cache-dir", wheel],
-        cwd=tmp_path,
-    )
-    site = Path(
-        run([python, "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"], tmp_path)
-        .stdout.strip()
-    )
+    # Our pip, run by the fresh interpreter (--python), installs into the fresh venv (and
+    # saves the seconds of ensurepip). Before the .pth is written: pip sees no flexmech there.
+    pip = [sys.executable, "-m", "pip", "--python", python, "install", "--no-deps", "--no-index"]
+    run([*pip, "--no-cache-dir", wheel], cwd=tmp_path)
+    purelib = "import sysconfig; print(sysconfig.get_path('purelib'))"
+    site = Path(run([python, "-c", purelib], tmp_path).stdout.strip())
     assert site.is_relative_to(venv)
     ours = dict.fromkeys([sysconfig.get_path("purelib"), sysconfig.get_path("platlib")])
     (site / "_flexmech_test_dependencies.pth").write_text("".join(f"{p}\n" for p in ours))
@@ -183,8 +179,8 @@ def test_installed_wheel_runs_simulate_sweep_and_info(dists, tmp_path):
         PATH=f"{venv / 'bin'}{os.pathsep}{env.get('PATH', '')}",
     )
 
-    # The package and its schema come from the fresh venv, the dependencies from ours, and
-    # nothing from the repository.
+    # The package and its schema come from the fresh venv, the dependencies from ours (the
+    # one path of the .pth: not the repository's src/ that our editable install adds).
     where = run(
         [
             python,
@@ -200,7 +196,8 @@ def test_installed_wheel_runs_simulate_sweep_and_info(dists, tmp_path):
     assert package.resolve().is_relative_to(venv.resolve())
     assert schema.resolve().is_relative_to(venv.resolve()) and schema.is_file()
     assert not numpy_file.resolve().is_relative_to(venv.resolve())
-    assert not [p for p in path if p.resolve().is_relative_to(REPO)]
+    extra = {p.resolve() for p in path} - {Path(p).resolve() for p in ours}
+    assert not [p for p in extra if p.is_relative_to(REPO)]
 
     flexmech = venv / "bin" / "flexmech"
     assert run([flexmech, "--version"], work, env).stdout.strip() == f"flexmech {VERSION}"
