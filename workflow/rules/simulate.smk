@@ -42,10 +42,12 @@ rule collect:
 
 
 rule check_cases:
-    # Fails the run, after the dataset and its list of failed cases are written, when any
-    # case failed: nothing failed passes silently.
+    # Fails the run when any case failed: nothing failed passes silently. It waits for
+    # the dataset, its list of failed cases and the figures (failed cases named, not
+    # drawn), so that a failure never keeps the rest from being made.
     input:
-        "results/datasets/chapter3_failed_cases.csv",
+        failures="results/datasets/chapter3_failed_cases.csv",
+        figures=figure_files(),
     output:
         "results/logs/all_cases_ok",
     log:

@@ -5,5 +5,5 @@ from pathlib import Path
 from flexmech.rules import check_failures, job
 
 with job(snakemake) as smk:  # noqa: F821
-    check_failures(smk.input[0])
+    check_failures(smk.input.failures)
     Path(smk.output[0]).touch()
