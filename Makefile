@@ -37,10 +37,13 @@ lint: venv
 
 # The documentation site, build/site/ (open build/site/index.html): the figures of the
 # workflow (reduced test configuration) and of the examples are made in build/docs-assets/,
-# each only when missing or older than its sources; then mkdocs build --strict.
+# each only when missing or older than its sources; then mkdocs build --strict, into a new
+# folder that replaces build/site/ only when the build passed (tests/test_docs.py reads it).
 docs: venv
 	$(BIN)/python docs/gen/build_assets.py
-	$(BIN)/mkdocs build --strict --quiet
+	rm -rf build/site.new
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --site-dir build/site.new
+	rm -rf build/site && mv build/site.new build/site
 
 bench: venv
 	$(BIN)/python benchmarks/run.py

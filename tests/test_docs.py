@@ -8,6 +8,7 @@ does and the site is built with ``mkdocs build --strict`` into a temporary folde
 
 import argparse
 import html
+import os
 import re
 import subprocess
 import sys
@@ -33,8 +34,9 @@ def site(tmp_path_factory) -> Path:
     subprocess.run([sys.executable, str(REPO / "docs" / "gen" / "build_assets.py")], check=True)
     out = tmp_path_factory.mktemp("site")
     proc = subprocess.run(
-        [str(BIN / "mkdocs"), "build", "--strict", "--quiet", "--site-dir", str(out)],
+        [str(BIN / "mkdocs"), "build", "--strict", "--site-dir", str(out)],
         cwd=REPO,
+        env={**os.environ, "NO_MKDOCS_2_WARNING": "1"},
         capture_output=True,
         text=True,
     )
@@ -71,26 +73,32 @@ def test_every_nav_page_is_built(site):
 
 
 def test_cli_reference_has_every_help(site):
-    page = text_of((site / "cli.html").read_text(encoding="utf-8"))
+    # Wrapping depends on the terminal's width (and breaks at hyphens); the characters and
+    # their order do not: compare without whitespace.
+    page = "".join(text_of((site / "cli.html").read_text(encoding="utf-8")).split())
     parser = build_parser()
     subparsers = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    # Wrapping depends on the terminal's width; the words and their order do not.
     helps = {parser.prog: parser.format_help()}
     helps.update({sub.prog: sub.format_help() for sub in subparsers.choices.values()})
     assert {"flexmech simulate", "flexmech grid", "flexmech sweep"} <= set(helps)
     for prog, text in helps.items():
-        assert " ".join(text.split()) in page, f"the help of {prog!r} is not on cli.html"
+        assert "".join(text.split()) in page, f"the help of {prog!r} is not on cli.html"
 
 
 def test_api_reference_documents_the_public_api(site):
+    import flexmech
+
     page = (site / "api" / "index.html").read_text(encoding="utf-8")
-    for name in ("flexmech.simulate", "flexmech.Mechanism", "flexmech.Settings"):
-        match = re.search(rf'id="{re.escape(name)}"', page)
-        assert match, f"no entry for {name} on api/index.html"
-    # A documented entry: its docstring follows (the summary line of simulate).
-    assert "Simulate" in text_of(page) or "simulate" in text_of(page)
+    for name in ("simulate", "Mechanism", "Settings"):
+        match = re.search(rf'<h2 id="flexmech\.{name}"', page)
+        assert match, f"no entry for flexmech.{name} on api/index.html"
+        entry = page[match.start() : page.find("<h2 ", match.end())]
+        # Documented: its docstring's summary follows its heading (markup dropped).
+        summary = getattr(flexmech, name).__doc__.strip().splitlines()[0]
+        assert " ".join(summary.replace("`", "").split()) in text_of(entry), name
     for layer in ("core", "model", "solve", "io", "studies", "verification", "plots"):
-        assert f'id="flexmech.{layer}' in (site / "api" / f"{layer}.html").read_text("utf-8")
+        layer_page = (site / "api" / f"{layer}.html").read_text(encoding="utf-8")
+        assert f'id="flexmech.{layer}' in layer_page, f"api/{layer}.html documents nothing"
 
 
 class Images(HTMLParser):

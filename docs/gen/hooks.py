@@ -223,7 +223,9 @@ def examples_page() -> str:
                 lines += [f"![{png.name}, made by {script.name}]({uri})", ""]
             if not pngs:
                 lines += ["It draws no figure.", ""]
+            # The build's folder reads as the default one, examples/output (no local path).
             printed = (out / "stdout.txt").read_text(encoding="utf-8")
+            printed = printed.replace(str(out), "examples/output")
             if printed.strip():
                 lines += ["What it printed (quick mode):", "", fence(printed), ""]
         lines += [fence(source, "python", f"examples/{script.name}"), ""]

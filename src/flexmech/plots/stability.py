@@ -9,6 +9,20 @@ import xarray as xr
 from ..solve.floquet import STABILITY_TOL
 
 
+def cell_edges(values) -> np.ndarray:
+    """Edges of the cells centred on ``values`` (sorted), for ``pcolormesh``.
+
+    Midpoints between neighbours, and half a spacing beyond the ends; a single value gets
+    a cell of 10 % of itself (or of 1 at zero), so that a chart of one row still shows.
+    """
+    v = np.asarray(values, dtype=float)
+    if v.size == 1:
+        half = 0.05 * (abs(v[0]) or 1.0)
+        return np.array([v[0] - half, v[0] + half])
+    mid = 0.5 * (v[1:] + v[:-1])
+    return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
+
+
 def plot_stability_chart(ds: xr.Dataset, name: str):
     """Unstable regions (largest |Floquet multiplier| > 1 + tol) over omega2/omega1 and a
     second parameter, one panel per remaining value; colour: log10 of the largest modulus.
@@ -63,7 +77,14 @@ def plot_stability_chart(ds: xr.Dataset, name: str):
         data = np.ma.masked_where(
             ~unstable | ~np.isfinite(sub.values), np.log10(np.clip(sub.values, 1.0, None))
         )
-        mesh = ax.pcolormesh(ds["speed_ratio"], y, data, shading="nearest", cmap="magma_r", vmin=0)
+        mesh = ax.pcolormesh(
+            cell_edges(ds["speed_ratio"]),
+            cell_edges(y),
+            data,
+            shading="flat",
+            cmap="magma_r",
+            vmin=0,
+        )
         # The compressive Euler load of the coupler's own inertia: M3 L2 omega2^2 = pi^2 EI/L3^2.
         euler = ds.attrs.get("euler_speed_ratio")
         if euler is not None:

@@ -327,8 +327,8 @@ def bending_moments(work, p, acc, out):
     Parameters
     ----------
     work, acc : ndarray, shapes (N_WORK, n, B) and (N_ACC, B)
-        The scratch of the ``coupler_response`` call that holds z = T v in work[1] [1] and
-        1/(2l) in acc[A_INV2L] [1/m].
+        The scratch of the ``coupler_response`` call that holds z = T v in ``work[1]``
+        [1/m] and 1/(2l) in ``acc[A_INV2L]`` [1/m].
     p : ndarray, shape (B, N_CONSTANTS)
         Constants of each case.
     out : ndarray, shape (n, B)
