@@ -7,7 +7,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 CORES  ?= all
 
-.PHONY: venv test figures report lint docs bench lock clean
+.PHONY: venv test figures report lint docs browser bench lock clean
 
 $(STAMP): requirements.lock pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -18,7 +18,7 @@ $(STAMP): requirements.lock pyproject.toml
 
 venv: $(STAMP)
 
-test: lint docs
+test: lint docs browser
 	$(BIN)/python -m pytest
 
 figures: venv
@@ -44,6 +44,11 @@ docs: venv
 	rm -rf build/site.new
 	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --site-dir build/site.new
 	rm -rf build/site && mv build/site.new build/site
+
+# Headless Chromium and its driver for tests/test_site_browser.py, from Debian's packages
+# (as root), installed only when /usr/bin/chromium or /usr/bin/chromedriver is missing.
+browser:
+	@[ -x /usr/bin/chromium ] && [ -x /usr/bin/chromedriver ] || { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends chromium chromium-driver >/dev/null; }
 
 bench: venv
 	$(BIN)/python benchmarks/run.py

@@ -7,7 +7,7 @@ site_name: flexmech
 site_description: Dynamics of planar mechanisms with elastic links (Çömen 2011)
 docs_dir: docs
 site_dir: build/site
-use_directory_urls: false  # the site is browsable from file://
+use_directory_urls: false  # pages are plain files: any static server shows them
 strict: true
 
 exclude_docs: |
@@ -43,6 +43,9 @@ theme:
     - navigation.top
     - content.code.copy
     - search.highlight
+
+extra:
+  generator: false  # no "Made with Material" link: the site links nowhere outside itself
 
 hooks:
   - docs/gen/hooks.py
