@@ -16,7 +16,8 @@ def band_cholesky(A):
     ----------
     A : ndarray, shape (n, n)
         Symmetric positive definite, zero beyond the second off-diagonals (in flexmech the
-        dimensionless Newton matrix I + beta' S of generalized-alpha); only its lower
+        dimensionless Newton matrix (1 + gamma' alpha) I + (beta' + gamma' beta) S of
+        generalized-alpha); only its lower
         bands are read.
 
     Returns

@@ -1,10 +1,12 @@
 """The equations of motion the integrators step, by linkage: the one table at kernel level.
 
-The integrators (``rk4``, ``generalized_alpha``) never name a linkage: they call these
-functions with the linkage's code (``flexmech.core.layout``), and each function branches
-to the linkage's own module. A new linkage adds its module (as ``slider_crank``) and one
-branch to each function here; nothing else of ``core`` changes. The branch is taken on
-an integer that is the same for a whole run, so it costs nothing measurable.
+The integrators (``rk4``, ``generalized_alpha``) call these functions with the linkage's
+code (``flexmech.core.layout``), and each function branches to the linkage's own module;
+only the response in the integrators' inner loops branches at the call site itself
+(marked "linkage dispatch", see ``response``). A new linkage adds its module (as
+``slider_crank``), one branch to each function here and one at each marked call site;
+nothing else of ``core`` changes. The branch is taken on an integer that is the same for
+a whole run, so it costs nothing measurable.
 
 Every linkage follows the same array protocol, described in ``response``.
 """
@@ -89,6 +91,12 @@ def response(
     linkage, rigid_tables, table_of_case, row, v, vd, p, nonlinear, vdd, work, acc, forces
 ):
     """Accelerations of the elastic coordinates, and the joint forces, for a block.
+
+    The integrators branch on the linkage at their own call sites instead of calling
+    this function (marked "linkage dispatch" there): a call through it costs about
+    120 ns an evaluation more, a branch at the call site nothing (``make bench``, one
+    case at n = 5: 2.9 against 2.3 us per RK4 step). A new linkage adds its branch there
+    as here.
 
     Parameters
     ----------

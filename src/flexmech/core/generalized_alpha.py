@@ -14,7 +14,8 @@ from numba import njit
 
 from . import eom
 from .banded import band_solve
-from .layout import NEWTON_FAILED, NONFINITE, OK, P_BOUND, P_L2, P_OMEGA2
+from .layout import NEWTON_FAILED, NONFINITE, OK, P_BOUND, P_L2, P_OMEGA2, SLIDER_CRANK
+from .slider_crank import coupler
 from .status import check_state
 
 
@@ -44,7 +45,8 @@ def generalized_alpha(
         dv_{k+1} = dv_k + dt ((1 - gamma) a_k + gamma a_{k+1})
         ddv_{k+1} = f(t_{k+1}, v_{k+1}, dv_{k+1})
     solved for ddv_{k+1} by Newton iterations with the constant iteration matrix
-    I + beta' S (S: the bending stiffness per mass, pentadiagonal; beta' = dt^2 beta
+    (1 + gamma' alpha) I + (beta' + gamma' beta) S (S: the bending stiffness per mass,
+    pentadiagonal; alpha, beta of Rayleigh damping; beta' = dt^2 beta
     (1-af)/(1-am)), given as its band Cholesky factor; the other terms of the Jacobian
     are small at the steps that resolve the physical band. Convergence is tested on the
     increment, relative to the larger of |ddv| and the crank-pin acceleration
@@ -75,7 +77,7 @@ def generalized_alpha(
         ``generalized_alpha_coefficients``).
     J_chol : ndarray, shape (n, 3)
         Bands of the Cholesky factor of the dimensionless iteration matrix
-        I + beta' S (``banded.band_cholesky``).
+        (1 + gamma' alpha) I + (beta' + gamma' beta) S (``banded.band_cholesky``).
     tol : float
         Newton tolerance [1], relative to the acceleration scale.
     max_iter : int
@@ -101,7 +103,8 @@ def generalized_alpha(
     vd = vd0.copy()
     acc = np.empty((n, 1))
     eom.rigid_table(linkage, 0.0, 0.0, geometry, rigid[0])
-    eom.response(linkage, rigid, tab, 0, v, vd, p, nonlinear, acc, work, accs, forces)
+    if linkage == SLIDER_CRANK:  # linkage dispatch: see eom.response
+        coupler.coupler_response(rigid, tab, 0, v, vd, p, nonlinear, acc, work, accs, forces)
     a = acc.copy()
     vhat = np.empty(n)
     vdhat = np.empty(n)
@@ -129,7 +132,10 @@ def generalized_alpha(
             for i in range(n):
                 vt[i, 0] = vhat[i] + bp * x[i]
                 vdt[i, 0] = vdhat[i] + gp * x[i]
-            eom.response(linkage, rigid, tab, 0, vt, vdt, p, nonlinear, f, work, accs, forces)
+            if linkage == SLIDER_CRANK:  # linkage dispatch: see eom.response
+                coupler.coupler_response(
+                    rigid, tab, 0, vt, vdt, p, nonlinear, f, work, accs, forces
+                )
             scale = p[0, P_L2] * om2 * om2
             for i in range(n):
                 res[i] = x[i] - f[i, 0]

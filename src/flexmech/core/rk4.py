@@ -16,7 +16,8 @@ import numpy as np
 from numba import njit, prange
 
 from . import eom
-from .layout import N_SUMMARY, OK, P_BOUND, P_OMEGA2
+from .layout import N_SUMMARY, OK, P_BOUND, P_OMEGA2, SLIDER_CRANK
+from .slider_crank import coupler
 from .status import check_state
 
 #: |lambda h| bound of classical RK4 on the imaginary axis: 2 sqrt(2).
@@ -106,9 +107,10 @@ def rk4(
     last_from = n_steps - period_steps
     for step in range(n_steps):
         row = (2 * step) % rows
-        eom.response(
-            linkage, rigid_tables, table_of_case, row, v, vd, p, nonlinear, k1, work, acc, forces
-        )
+        if linkage == SLIDER_CRANK:  # linkage dispatch: see eom.response
+            coupler.coupler_response(
+                rigid_tables, table_of_case, row, v, vd, p, nonlinear, k1, work, acc, forces
+            )
         if not store:  # histories carry everything; the summary is for summary-only runs
             eom.moments(linkage, work, p, acc, moments)
             for c in range(B):
@@ -118,57 +120,57 @@ def rk4(
             for c in range(B):
                 vt[i, c] = v[i, c] + 0.5 * dt[c] * vd[i, c]
                 vdt[i, c] = vd[i, c] + 0.5 * dt[c] * k1[i, c]
-        eom.response(
-            linkage,
-            rigid_tables,
-            table_of_case,
-            row + 1,
-            vt,
-            vdt,
-            p,
-            nonlinear,
-            k2,
-            work,
-            acc,
-            forces,
-        )
+        if linkage == SLIDER_CRANK:  # linkage dispatch: see eom.response
+            coupler.coupler_response(
+                rigid_tables,
+                table_of_case,
+                row + 1,
+                vt,
+                vdt,
+                p,
+                nonlinear,
+                k2,
+                work,
+                acc,
+                forces,
+            )
         for i in range(n):
             for c in range(B):
                 h2 = 0.5 * dt[c]
                 vt[i, c] = v[i, c] + h2 * (vd[i, c] + h2 * k1[i, c])
                 vdt[i, c] = vd[i, c] + h2 * k2[i, c]
-        eom.response(
-            linkage,
-            rigid_tables,
-            table_of_case,
-            row + 1,
-            vt,
-            vdt,
-            p,
-            nonlinear,
-            k3,
-            work,
-            acc,
-            forces,
-        )
+        if linkage == SLIDER_CRANK:  # linkage dispatch: see eom.response
+            coupler.coupler_response(
+                rigid_tables,
+                table_of_case,
+                row + 1,
+                vt,
+                vdt,
+                p,
+                nonlinear,
+                k3,
+                work,
+                acc,
+                forces,
+            )
         for i in range(n):
             for c in range(B):
                 vt[i, c] = v[i, c] + dt[c] * (vd[i, c] + 0.5 * dt[c] * k2[i, c])
                 vdt[i, c] = vd[i, c] + dt[c] * k3[i, c]
-        eom.response(
-            linkage,
-            rigid_tables,
-            table_of_case,
-            (row + 2) % rows,
-            vt,
-            vdt,
-            p,
-            nonlinear,
-            k4,
-            work,
-            acc,
-            forces,
-        )
+        if linkage == SLIDER_CRANK:  # linkage dispatch: see eom.response
+            coupler.coupler_response(
+                rigid_tables,
+                table_of_case,
+                (row + 2) % rows,
+                vt,
+                vdt,
+                p,
+                nonlinear,
+                k4,
+                work,
+                acc,
+                forces,
+            )
         for i in range(n):
             for c in range(B):
                 h = dt[c]
@@ -190,20 +192,20 @@ def rk4(
             V[(step + 1) // stride] = v
             VD[(step + 1) // stride] = vd
     if not store:
-        eom.response(
-            linkage,
-            rigid_tables,
-            table_of_case,
-            (2 * n_steps) % rows,
-            v,
-            vd,
-            p,
-            nonlinear,
-            k1,
-            work,
-            acc,
-            forces,
-        )
+        if linkage == SLIDER_CRANK:  # linkage dispatch: see eom.response
+            coupler.coupler_response(
+                rigid_tables,
+                table_of_case,
+                (2 * n_steps) % rows,
+                v,
+                vd,
+                p,
+                nonlinear,
+                k1,
+                work,
+                acc,
+                forces,
+            )
         eom.moments(linkage, work, p, acc, moments)
         for c in range(B):
             if status[c] == OK:
