@@ -6,7 +6,11 @@ from snakemake.utils import min_version
 min_version("8.0")
 
 
-configfile: "config/config.yaml"
+# A config file given with --configfile replaces config/config.yaml, never merges into
+# it (config/README.md, "Overriding the configuration").
+if not workflow.overwrite_configfiles:
+
+    configfile: "config/config.yaml"
 
 
 report: "workflow/report/workflow.rst"
@@ -27,6 +31,6 @@ rule all:
         figure_files(),
         sweep_files(),
         stability_files(),
-        "results/datasets/validation.nc",
+        validation_files(),
         steady_state_files(),
     default_target: True

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import warnings
 from pathlib import Path
@@ -10,8 +11,8 @@ from pathlib import Path
 from ._version import __version__
 from .errors import DatasetError, ParameterError, SolverError
 from .io.case import simulate
-from .io.storage import check_writable, read_dataset, write_dataset
-from .model.checks import positive_int
+from .io.storage import check_output, read_dataset, write_dataset
+from .model.checks import NUMBER_FORM, WHOLE_FORM, positive_int, real
 from .model.mechanism import FIELD_DESCRIPTIONS, Mechanism
 from .solve.settings import INTEGRATORS, MODELS
 from .studies import grid, stability, sweep
@@ -32,6 +33,14 @@ class Parser(argparse.ArgumentParser):
 
 # Numbers are passed on as typed and checked by Mechanism and Settings, so that the
 # command line and the Python API give the same message for the same mistake.
+
+#: The one rule for numbers (``flexmech.model.checks``), told by every ``--help``.
+NUMBERS_HELP = (
+    f"Numbers: {NUMBER_FORM}, finite (not 5_0, 0x10, inf or nan); a whole number (a count "
+    f"such as --n-masses) may be written with a fraction of zero ({WHOLE_FORM}); no value "
+    "may be given twice in a list or range. The same rule holds for the Python API and the "
+    "config files."
+)
 
 
 def _add_case_options(parser: argparse.ArgumentParser) -> None:
@@ -120,11 +129,13 @@ def build_parser() -> argparse.ArgumentParser:
         prog="flexmech",
         description="Dynamics of the slider-crank mechanism with an elastic coupler (Çömen 2011). "
         "All quantities in SI units.",
+        epilog=NUMBERS_HELP,
     )
     parser.add_argument("--version", action="version", version=f"flexmech {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     sim = sub.add_parser(
         "simulate",
+        epilog=NUMBERS_HELP,
         help="simulate one case from rest and write its NetCDF dataset",
         description="Simulate one case from rest at theta2 = 0 and write its dataset (NetCDF-4, "
         "names and units of docs/conventions.md).",
@@ -136,6 +147,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     grid = sub.add_parser(
         "grid",
+        epilog=NUMBERS_HELP,
         help="run the grid of a workflow config in this process (no Snakemake)",
         description="Run every case of the grid in a config file (the format of "
         "config/config.yaml) "
@@ -148,6 +160,7 @@ def build_parser() -> argparse.ArgumentParser:
     grid.add_argument("--output", "-o", required=True, metavar="FILE", help="NetCDF file to write")
     sw = sub.add_parser(
         "sweep",
+        epilog=NUMBERS_HELP,
         help="run a design-space sweep on a dask.distributed cluster, summary measures per case",
         description="Run a sweep: named in a config (--config FILE --name NAME) or given here, "
         "each "
@@ -201,6 +214,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     stab = sub.add_parser(
         "stability",
+        epilog=NUMBERS_HELP,
         help="Floquet multipliers of the linearised coupler over one revolution",
         description="Dynamic stability of one case: the Floquet multipliers of the equations "
         "linearised about v = 0 (monodromy over one crank revolution). Writes "
@@ -220,6 +234,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     info = sub.add_parser(
         "info",
+        epilog=NUMBERS_HELP,
         help="summarise a flexmech dataset",
         description="Summarise a flexmech NetCDF dataset.",
     )
@@ -228,7 +243,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _simulate(args) -> int:
-    check_writable(args.output)  # before computing
+    check_output(args.output)  # before computing
     ds = simulate(
         omega2=args.omega2,
         mass_ratio=args.mass_ratio,
@@ -260,10 +275,11 @@ def _simulate(args) -> int:
 
 def _grid(args) -> int:
     config = load_config(args.config)
-    out = check_writable(args.output)
+    # Both outputs before computing: each a regular file or absent, neither the config.
+    out = check_output(args.output, inputs=[args.config])
+    listing = check_output(out.with_name(out.stem + "_failed_cases.csv"), inputs=[args.config])
     ds = grid.run(config)
-    write_dataset(ds, out, case_dims=grid.CASE_COORDS)
-    listing = out.with_name(out.stem + "_failed_cases.csv")
+    write_dataset(ds, out, case_dims=grid.CASE_COORDS, inputs=[args.config])
     failed = write_failures(ds, list(grid.CASE_COORDS), listing)
     print(f"wrote {out}: {len(grid.cases(config))} cases")
     if failed:
@@ -274,6 +290,10 @@ def _grid(args) -> int:
 
 def parse_range(name: str, text: str):
     """'a:b:count' -> {linspace: [a, b, count]}; 'a,b,c' -> [a, b, c]; 'a' -> [a].
+
+    Each number follows the one rule of ``flexmech.model.checks`` (plain decimal or
+    scientific notation, no spaces; a count may be written 9, 9.0 or 9e0). The values
+    are checked further (each once, each a valid mechanism) by the sweep.
 
     Parameters
     ----------
@@ -291,22 +311,36 @@ def parse_range(name: str, text: str):
     Raises
     ------
     ParameterError
-        If ``text`` is none of the three forms.
+        If ``text`` is none of the three forms, or a number in it is not of the rule.
     """
-    try:
-        if ":" in text:
-            a, b, count = text.split(":")
-            return {"linspace": [float(a), float(b), int(count)]}
-        return [float(x) for x in text.split(",")]
-    except ValueError:
+    what = FIELD_DESCRIPTIONS.get(name, name)
+    if not isinstance(text, str):  # argparse gives [] for --omega2=--
         raise ParameterError(
             f"{name} = {text!r} is not allowed: give start:stop:count, a comma-separated list, "
             "or one number"
-        ) from None
+        )
+    if ":" in text:
+        parts = text.split(":")
+        if len(parts) != 3:
+            raise ParameterError(
+                f"{name} = {text!r} is not allowed: give start:stop:count, a comma-separated "
+                "list, or one number"
+            )
+        start, stop, count = parts
+        return {
+            "linspace": [
+                real(f"{name} start", start, what),
+                real(f"{name} stop", stop, what),
+                positive_int(f"{name} count", count, "number of values"),
+            ]
+        }
+    return [real(name, x, what) for x in text.split(",")]
 
 
 def _sweep(args) -> int:
-    out = check_writable(args.output)
+    inputs = [args.config] if args.config else []
+    out = check_output(args.output, inputs=inputs)
+    listing = check_output(out.with_name(out.stem + "_failed_cases.csv"), inputs=inputs)
     ranges = {
         f: parse_range(f, getattr(args, f))
         for f in sweep.SWEEP_PARAMETERS
@@ -326,29 +360,40 @@ def _sweep(args) -> int:
         sw = sweep.Sweep(
             name=Path(out).stem, axes=ranges, cycles=args.cycles, cases_per_job=args.cases_per_job
         )
-    workers = (
-        positive_int("workers", args.workers, "number of workers")
-        if args.workers is not None
-        else None
-    )
+    workers = None
+    if args.workers is not None:
+        if args.scheduler:
+            raise ParameterError(
+                "--workers sets the processes of a LocalCluster: it is not allowed with "
+                "--scheduler (the scheduler's cluster has its own workers)"
+            )
+        cores = os.cpu_count() or 1
+        workers = positive_int("workers", args.workers, "number of workers")
+        if workers > 4 * cores:
+            raise ParameterError(
+                f"workers = {workers} is not allowed: give at most {4 * cores} worker "
+                f"processes (4 per core of this machine's {cores})"
+            )
     # dask.distributed takes about a second to import: only this command needs it.
     from .studies import distributed
 
     ds = distributed.run(sw, out, scheduler=args.scheduler, workers=workers)
-    failed = sweep.failed(ds)
+    # Always written (a header alone when none failed), as the workflow does: a rerun
+    # leaves no earlier list that claims failures.
+    failed = sweep.write_failures(ds, listing)
     print(f"wrote {out}: {sw.n_cases} cases")
     if failed:
-        listing = out.with_name(out.stem + "_failed_cases.csv")
-        sweep.write_failures(ds, listing)
         print(f"flexmech: {failed} case(s) failed, listed in {listing}", file=sys.stderr)
         return 1
     return 0
 
 
 def _stability(args) -> int:
-    out = check_writable(args.output)
+    out = check_output(args.output)
     mech = Mechanism(**{f: getattr(args, f) for f in Mechanism.field_names()})
+    # A monodromy that fails raises SolverError: "flexmech: failed: ...", status 1, no file.
     ds = stability.stability_dataset(mech, args.steps_per_cycle)
+    stability.issue_warnings(ds)
     write_dataset(ds, out)
     verdict = "stable" if ds.attrs["stable"] else "UNSTABLE"
     print(
@@ -358,8 +403,35 @@ def _stability(args) -> int:
     return 0
 
 
+#: The variables ``info`` summarises, and those each needs beside it.
+_SUMMARISED = {
+    "midpoint_deflection": (),
+    "peak_midpoint_deflection": ("peak_bending_stress",),
+    "peak_bending_stress": (),
+    "status": (),
+}
+
+
+def _check_summarised(ds, path) -> None:
+    """A DatasetError unless the variables ``info`` reads are numeric and complete."""
+    for name, needs in _SUMMARISED.items():
+        if name not in ds:
+            continue
+        if ds[name].dtype.kind not in "biuf":
+            raise DatasetError(
+                f"{path}: variable {name!r} holds {ds[name].dtype} values, not numbers: not a "
+                "dataset flexmech wrote"
+            )
+        for other in needs:
+            if other not in ds:
+                raise DatasetError(
+                    f"{path}: variable {name!r} without {other!r}: not a dataset flexmech wrote"
+                )
+
+
 def _info(args) -> int:
     ds = read_dataset(args.dataset)
+    _check_summarised(ds, args.dataset)
     print(f"{args.dataset}: {ds.attrs.get('title', '')}")
     print(f"  dimensions: {', '.join(f'{k}={v}' for k, v in ds.sizes.items())}")
     print(
@@ -386,23 +458,63 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):
 
 
 def main(argv=None) -> int:
-    """Run the ``flexmech`` command; exit status 0 ok, 1 a failed run or cases, 2 bad input."""
+    """Run the ``flexmech`` command; exit status 0 ok, 1 a failed run or cases, 2 bad input.
+
+    Every failure is one line on stderr: ``flexmech: error: ...`` (bad input, status 2),
+    ``flexmech: failed: ...`` (status 1) or ``flexmech: interrupted`` (Ctrl-C, status
+    130); a closed stdout (``flexmech info FILE | head``) ends the command quietly.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status.
+    """
     args = build_parser().parse_args(argv)
     warnings.showwarning = _show_warning
     try:
-        return {
+        status = {
             "simulate": _simulate,
             "grid": _grid,
             "sweep": _sweep,
             "stability": _stability,
             "info": _info,
         }[args.command](args)
+        sys.stdout.flush()  # here, so that a closed pipe is caught below
+        return status
     except (ParameterError, DatasetError) as exc:
         print(f"flexmech: error: {exc}", file=sys.stderr)
         return 2
     except SolverError as exc:
         print(f"flexmech: failed: {exc}", file=sys.stderr)
         return 1
+    except MemoryError:
+        print(
+            "flexmech: failed: not enough memory for this run (give fewer cases, masses or steps)",
+            file=sys.stderr,
+        )
+        return 1
+    except KeyboardInterrupt:
+        print("flexmech: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        # The reader of stdout has gone (e.g. `| head`): nothing more is wanted. Point stdout
+        # at devnull so that the interpreter's own flush at exit raises nothing.
+        _drop_stdout()
+        return 141
+
+
+def _drop_stdout() -> None:
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):
+        pass  # stdout is not a file (captured in process): nothing is flushed at exit
 
 
 if __name__ == "__main__":

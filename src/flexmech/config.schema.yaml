@@ -198,25 +198,29 @@ properties:
             keep the full histories of the cases whose values are all listed here (a
             parameter not listed is not filtered on); none are kept when empty
           properties:
-            omega2: {type: array, items: {type: number}, description: "crank speeds [rad/s]"}
-            mass_ratio: {type: array, items: {type: number}, description: "mass ratios M4/M3 [1]"}
+            omega2: {type: array, uniqueItems: true, items: {type: number}, description: "crank speeds [rad/s]"}
+            mass_ratio: {type: array, uniqueItems: true, items: {type: number}, description: "mass ratios M4/M3 [1]"}
             length_ratio:
               type: array
+              uniqueItems: true
               items: {type: number}
               description: length ratios L2/L3 [1]
             n_masses:
               type: array
+              uniqueItems: true
               items: {type: number}
               description: numbers of lumped masses [1]
-            L3: {type: array, items: {type: number}, description: "coupler lengths [m]"}
-            E: {type: array, items: {type: number}, description: "Young's moduli [Pa]"}
-            rho: {type: array, items: {type: number}, description: "densities [kg/m^3]"}
-            b: {type: array, items: {type: number}, description: "section widths [m]"}
-            h: {type: array, items: {type: number}, description: "section heights [m]"}
+            L3: {type: array, uniqueItems: true, items: {type: number}, description: "coupler lengths [m]"}
+            E: {type: array, uniqueItems: true, items: {type: number}, description: "Young's moduli [Pa]"}
+            rho: {type: array, uniqueItems: true, items: {type: number}, description: "densities [kg/m^3]"}
+            b: {type: array, uniqueItems: true, items: {type: number}, description: "section widths [m]"}
+            h: {type: array, uniqueItems: true, items: {type: number}, description: "section heights [m]"}
         map:
           type: boolean
           default: false
-          description: draw the design maps of this sweep (needs omega2, length_ratio, mass_ratio axes)
+          description: >-
+            draw the design maps of this sweep (needs omega2 and length_ratio axes; one
+            column per mass_ratio)
         stability:
           type: boolean
           default: false
@@ -264,6 +268,12 @@ properties:
     default: {}
     description: settings of the validation report
     properties:
+      enabled:
+        type: boolean
+        default: true
+        description: >-
+          make the validation report (convergence in n and in the time step, the Galerkin
+          comparison); false switches it off
       grid:
         type: object
         additionalProperties: false
@@ -274,16 +284,19 @@ properties:
           omega2:
             type: array
             minItems: 1
+            uniqueItems: true
             items: {type: number}
             description: crank speeds omega2 [rad/s] (one Snakemake job each)
           mass_ratio:
             type: array
             minItems: 1
+            uniqueItems: true
             items: {type: number}
             description: mass ratios M4/M3 [1]
           length_ratio:
             type: array
             minItems: 1
+            uniqueItems: true
             items: {type: number}
             description: length ratios L2/L3 [1]
   steady_state:

@@ -34,7 +34,7 @@ def check_failures(listing) -> None:
     FailedCases
         If the table lists any case; the message gives their number and the file.
     """
-    rows = Path(listing).read_text().splitlines()[1:]
+    rows = Path(listing).read_text(encoding="utf-8").splitlines()[1:]
     if rows:
         raise FailedCases(f"{len(rows)} case(s) failed, listed in {listing}")
 

@@ -1,15 +1,23 @@
 # Helpers shared by the rules: config validation, the chunks of the grid, the figures.
 # The schema fills in every default (config/README.md lists them), so optional keys are
 # read by plain indexing below; only steady_state is looked for, its presence switches it on.
+import sys
+
 from snakemake.utils import validate
 
+from flexmech.errors import ParameterError
 from flexmech.plots.chapter3 import CHAPTER3
-from flexmech.studies.config import validate_config
+from flexmech.studies.config import validate_config, validation_grid
 from flexmech.studies.grid import n_chunks
 from flexmech.studies.sweep import Sweep
 
+# flexmech checks every section first (one line naming the bad key, also in a dry run),
+# then Snakemake's own validation of the same schema.
+try:
+    validate_config(config)
+except ParameterError as exc:
+    sys.exit(f"flexmech: error: {exc}")
 validate(config, schema="../schemas/config.schema.yaml")
-validate_config(config)
 
 CHUNKS = [f"{k:04d}" for k in range(n_chunks(config))]
 FIGURES = config["figures"]
@@ -56,8 +64,12 @@ def stability_files():
 
 def validation_parts():
     # validation.grid has no default: absent (or without omega2), the Chapter 3 speeds.
-    speeds = config["validation"].get("grid", {}).get("omega2", config["grid"]["omega2"])
+    speeds = validation_grid(config)["omega2"]
     return [f"results/validation/galerkin_{i}.nc" for i in range(len(speeds))]
+
+
+def validation_files():
+    return ["results/datasets/validation.nc"] if config["validation"]["enabled"] else []
 
 
 def steady_state_files():

@@ -99,7 +99,7 @@ def case_dataset(
     )
     if settings.integrator == "generalized-alpha":
         ds.attrs["rho_inf"] = settings.rho_inf
-    doubts = input_warnings(mech) + step_warnings(mech, run.dt)
+    doubts = input_warnings(mech) + step_warnings(mech, run.dt, settings.integrator)
     if failure is None:
         doubts += response_warnings(mech, float(np.max(np.abs(run.V))))
     if doubts:
@@ -126,8 +126,9 @@ def case_or_failure(mech: Mechanism, settings: Settings) -> xr.Dataset:
     Raises
     ------
     ParameterError
-        If ``settings`` is refused for ``mech`` (the step, ``resolve_steps``): that is
-        not a failure of the case, but of the input.
+        If ``settings`` is refused for ``mech`` (the step, ``resolve_steps``, or the
+        memory or work of the run, ``solve.drivers.check_run``): that is not a failure
+        of the case, but of the input.
     """
     try:
         return case_dataset(mech, settings, run_case(mech, settings))
@@ -177,7 +178,9 @@ def simulate(
     Raises
     ------
     ParameterError
-        For a value outside what the model allows (one line: field and allowed range).
+        For a value outside what the model allows (one line: field and allowed range),
+        or a run whose estimated memory or work is above the limits of
+        ``flexmech.solve.budget`` (one line: the estimate and the limit).
     SolverError
         If the integration stopped early.
     """

@@ -2,28 +2,78 @@
 
 Each names the field, the value and what is allowed, so that the API, the command line
 and the config give the same message for the same mistake.
+
+One rule for numbers, at every entry point: a number is a real number (int, float, a
+numpy scalar; not a bool), or text in plain ASCII decimal or scientific notation
+(``NUMBER``: ``50``, ``-0.5``, ``.5``, ``6.9e10``, ``1E-3``); ``5_0``, full-width digits,
+``0x10``, ``1/2``, spaces, ``inf`` and ``nan`` are refused. A whole number (a count, such
+as ``n_masses``) may be written ``9``, ``9.0`` or ``9e0``: each is taken as 9; ``9.5`` is
+refused.
 """
 
 from __future__ import annotations
 
 import math
 import numbers
+import re
 
 from ..errors import ParameterError
 
+#: The one form of a number given as text: plain ASCII decimal or scientific notation.
+NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?", re.ASCII)
+#: How ``NUMBER`` is told to a user (``--help``, messages).
+NUMBER_FORM = "plain decimal or scientific notation, e.g. 50, 0.25 or 6.9e10"
+#: How a whole number is told to a user.
+WHOLE_FORM = "9, 9.0 and 9e0 are all taken as 9"
+
+
+def _not_finite(name: str, value, what: str) -> ParameterError:
+    return ParameterError(
+        f"{name} = {value!r} is not allowed: {what} must be a finite number ({NUMBER_FORM})"
+    )
+
 
 def _check_real(name: str, value, what: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+    if isinstance(value, str):
+        if not NUMBER.fullmatch(value):
+            raise _not_finite(name, value, what)
+        number = float(value)
+    elif isinstance(value, (bool, bytes, bytearray)) or not hasattr(value, "__float__"):
+        raise _not_finite(name, value, what)
+    else:
         try:
-            value = float(value)
-        except (TypeError, ValueError):
-            raise ParameterError(
-                f"{name} = {value!r} is not allowed: {what} must be a finite number"
-            ) from None
-    value = float(value)
-    if not math.isfinite(value):
-        raise ParameterError(f"{name} = {value!r} is not allowed: {what} must be a finite number")
-    return value
+            number = float(value)
+        except (TypeError, ValueError, OverflowError):
+            raise _not_finite(name, value, what) from None
+    if not math.isfinite(number):  # nan, inf, or text such as 1e999
+        raise _not_finite(name, value, what)
+    return number
+
+
+def real(name: str, value, what: str) -> float:
+    """``value`` as a float, or a ParameterError unless it is a finite number.
+
+    Parameters
+    ----------
+    name : str
+        The field, as the user wrote it (e.g. ``"omega2"``), for the message.
+    value : object
+        The value to check: a real number (not a bool), or text of the form ``NUMBER``.
+    what : str
+        The field's meaning with its unit, for the message (``FIELD_DESCRIPTIONS``).
+
+    Returns
+    -------
+    float
+        ``value`` as a float, in the units of ``what``.
+
+    Raises
+    ------
+    ParameterError
+        If ``value`` is not a finite number, or is text of another form (``5_0``,
+        ``0x10``, full-width digits, ``inf``).
+    """
+    return _check_real(name, value, what)
 
 
 def positive(name: str, value, what: str) -> float:
@@ -34,8 +84,8 @@ def positive(name: str, value, what: str) -> float:
     name : str
         The field, as the user wrote it (e.g. ``"omega2"``), for the message.
     value : object
-        The value to check: a number, or anything ``float()`` accepts (e.g. a string of
-        the command line).
+        The value to check: a real number, or text of the form ``NUMBER`` (e.g. from the
+        command line).
     what : str
         The field's meaning with its unit, for the message (``FIELD_DESCRIPTIONS``).
 
@@ -49,7 +99,7 @@ def positive(name: str, value, what: str) -> float:
     ParameterError
         If ``value`` is not a finite number > 0.
     """
-    value = _check_real(name, value, what)
+    value = real(name, value, what)
     if value <= 0.0:
         raise ParameterError(f"{name} = {value!r} is not allowed: {what} must be > 0")
     return value
@@ -63,8 +113,8 @@ def non_negative(name: str, value, what: str) -> float:
     name : str
         The field, as the user wrote it (e.g. ``"omega2"``), for the message.
     value : object
-        The value to check: a number, or anything ``float()`` accepts (e.g. a string of
-        the command line).
+        The value to check: a real number, or text of the form ``NUMBER`` (e.g. from the
+        command line).
     what : str
         The field's meaning with its unit, for the message (``FIELD_DESCRIPTIONS``).
 
@@ -78,7 +128,7 @@ def non_negative(name: str, value, what: str) -> float:
     ParameterError
         If ``value`` is not a finite number >= 0.
     """
-    value = _check_real(name, value, what)
+    value = real(name, value, what)
     if value < 0.0:
         raise ParameterError(f"{name} = {value!r} is not allowed: {what} must be >= 0")
     return value
@@ -94,8 +144,8 @@ def in_open_unit_interval(name: str, value, what: str) -> float:
     name : str
         The field, as the user wrote it (e.g. ``"omega2"``), for the message.
     value : object
-        The value to check: a number, or anything ``float()`` accepts (e.g. a string of
-        the command line).
+        The value to check: a real number, or text of the form ``NUMBER`` (e.g. from the
+        command line).
     what : str
         The field's meaning with its unit, for the message (``FIELD_DESCRIPTIONS``).
 
@@ -109,7 +159,7 @@ def in_open_unit_interval(name: str, value, what: str) -> float:
     ParameterError
         If ``value`` is not a finite number in the open interval (0, 1).
     """
-    value = _check_real(name, value, what)
+    value = real(name, value, what)
     if not 0.0 < value < 1.0:
         raise ParameterError(
             f"{name} = {value!r} is not allowed: {what} must lie in (0, 1) so the crank turns fully"
@@ -120,13 +170,17 @@ def in_open_unit_interval(name: str, value, what: str) -> float:
 def positive_int(name: str, value, what: str) -> int:
     """``value`` as an int, or a ParameterError unless it is a whole number >= 1.
 
+    A whole number written as a float or in scientific notation is taken as the integer
+    it is (``9.0``, ``"9.0"`` and ``"9e0"`` are 9), everywhere: the API, the command
+    line and the config.
+
     Parameters
     ----------
     name : str
         The field, as the user wrote it (e.g. ``"omega2"``), for the message.
     value : object
-        The value to check: a number, or a whole float or a string of an integer (e.g. from the
-        command line).
+        The value to check: an integer, a whole real number, or text of the form
+        ``NUMBER`` (e.g. from the command line).
     what : str
         The field's meaning with its unit, for the message (``FIELD_DESCRIPTIONS``).
 
@@ -138,23 +192,28 @@ def positive_int(name: str, value, what: str) -> int:
     Raises
     ------
     ParameterError
-        If ``value`` is a bool, not a whole number, or < 1.
+        If ``value`` is a bool, not a finite whole number, or < 1.
     """
+
+    def _refused(shown):
+        return ParameterError(
+            f"{name} = {shown!r} is not allowed: {what} must be a whole number >= 1 ({WHOLE_FORM})"
+        )
+
     if isinstance(value, bool):
-        raise ParameterError(
-            f"{name} = {value!r} is not allowed: {what} must be a whole number >= 1"
-        )
+        raise _refused(value)
     if isinstance(value, numbers.Integral):
-        value = int(value)
-    if isinstance(value, float) and value.is_integer():
-        value = int(value)
-    if isinstance(value, str):
+        count = int(value)
+    elif isinstance(value, str) and re.fullmatch(r"[+-]?\d+", value, re.ASCII):
+        count = int(value)
+    else:
         try:
-            value = int(value)
-        except ValueError:
-            pass
-    if not isinstance(value, int) or value < 1:
-        raise ParameterError(
-            f"{name} = {value!r} is not allowed: {what} must be a whole number >= 1"
-        )
-    return value
+            number = real(name, value, what)
+        except ParameterError:
+            raise _refused(value) from None
+        if not number.is_integer():
+            raise _refused(number if isinstance(value, str) else value)
+        count = int(number)
+    if count < 1:
+        raise _refused(count)
+    return count

@@ -97,6 +97,43 @@ class Mechanism:
             else:
                 checked = positive(f.name, value, what)
             object.__setattr__(self, f.name, checked)
+        self._check_derived()
+
+    def _check_derived(self) -> None:
+        """Refuse fields whose derived quantities overflow or underflow (e.g. rho = 1e-300):
+        every quantity the model computes from them must be a finite number > 0."""
+        n, L3, E, rho, b, h = self.n_masses, self.L3, self.E, self.rho, self.b, self.h
+        spacing = L3 / (2 * n)  # l: half the mass spacing [m]
+        derived = {
+            "section area A = b h [m^2]": lambda: b * h,
+            "second moment of area I = b h^3/12 [m^4]": lambda: b * h**3 / 12.0,
+            "bending stiffness EI [N m^2]": lambda: E * (b * h**3 / 12.0),
+            "coupler mass M3 = rho b h L3 [kg]": lambda: rho * b * h * L3,
+            "slider mass M4 [kg]": lambda: self.mass_ratio * (rho * b * h * L3),
+            "crank length L2 [m]": lambda: self.length_ratio * L3,
+            "revolution time 2 pi/omega2 [s]": lambda: 2.0 * math.pi / self.omega2,
+            "first natural frequency omega1 [rad/s]": lambda: (
+                math.pi**2 * math.sqrt(E * (b * h**3 / 12.0) / (rho * b * h * L3**4))
+            ),
+            # EI/(m l^3), m = M3/n, with a margin of 1e3 for the entries of the lumped
+            # operator (up to ~16/l^3): its eigenvalues are the squared lumped frequencies.
+            "lumped stiffness scale 1e3 EI n/(M3 l^3) [1/s^2]": lambda: (
+                1e3 * E * (b * h**3 / 12.0) / (rho * b * h * L3 / n) / spacing**3
+            ),
+        }
+        for what, compute in derived.items():
+            try:
+                value = compute()
+            except (OverflowError, ZeroDivisionError):
+                value = math.nan
+            if not (math.isfinite(value) and value > 0.0):
+                given = ", ".join(
+                    f"{k} = {getattr(self, k):g}" for k in self.field_names() if "rayleigh" not in k
+                )
+                raise ParameterError(
+                    f"the mechanism {given} is not allowed: its {what} comes to {value:g}, "
+                    "but it must be a finite number > 0 (give the fields of a physical coupler)"
+                )
 
     @classmethod
     def field_names(cls) -> tuple[str, ...]:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -11,66 +10,12 @@ import xarray as xr
 
 from ..io.variables import STATUS_FLAGS
 from ..model.mechanism import Mechanism
+from ..studies.figures import CHAPTER3, FigureSpec
 from .common import LABELS, save
 
-
-@dataclass(frozen=True)
-class FigureSpec:
-    """One thesis figure: its caption, the case values held fixed, and the one varied.
-
-    Parameters
-    ----------
-    number : str
-        The figure's number in the thesis, e.g. ``"3.4"``.
-    caption : str
-        Its caption, as printed.
-    fixed : dict
-        Case coordinates held fixed, by name (``omega2`` [rad/s], ``mass_ratio`` [1],
-        ``length_ratio`` [1]).
-    vary : str or None
-        The case coordinate that varies from curve to curve; None for one curve.
-    """
-
-    number: str
-    caption: str
-    fixed: dict = field(default_factory=dict)
-    vary: str | None = None
-
-
-def _chapter3() -> dict[str, FigureSpec]:
-    figs = {
-        "fig3_01": FigureSpec("3.1", "Mechanism with significant properties"),
-        "fig3_02": FigureSpec(
-            "3.2",
-            "Elastic deflections of the midpoint of coupler",
-            dict(omega2=50.0, mass_ratio=0.25, length_ratio=0.5),
-        ),
-        "fig3_03": FigureSpec(
-            "3.3",
-            "Elastic deflections for various mass properties",
-            dict(omega2=50.0, length_ratio=0.5),
-            "mass_ratio",
-        ),
-    }
-    for k, mu in enumerate((0.10, 0.25, 0.50)):
-        figs[f"fig3_{4 + k:02d}"] = FigureSpec(
-            f"3.{4 + k}",
-            f"Effect of the operation speed on elastic behavior for mass ratio {mu:.2f}",
-            dict(mass_ratio=mu, length_ratio=0.5),
-            "omega2",
-        )
-    for k, (mu, w) in enumerate((mu, w) for mu in (0.10, 0.25, 0.50) for w in (40.0, 50.0, 60.0)):
-        figs[f"fig3_{7 + k:02d}"] = FigureSpec(
-            f"3.{7 + k}",
-            f"Effect of crank length for ω2 = {w:g} rad/s and mass ratio {mu:.2f}",
-            dict(omega2=w, mass_ratio=mu),
-            "length_ratio",
-        )
-    return figs
-
-
-#: Every figure of Chapter 3, by file stem.
-CHAPTER3 = _chapter3()
+# The figures' table (their captions and the cases each draws) is shared with the config
+# check, which makes sure the grid holds those cases; it is re-exported here.
+__all__ = ["CHAPTER3", "FigureSpec", "make", "plot_histories", "plot_mechanism"]
 
 
 def _fmt(name, value):

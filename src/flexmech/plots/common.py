@@ -10,6 +10,7 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 
+from ..errors import DatasetError
 from ..io.storage import atomic_write
 
 #: Axis symbol (matplotlib mathtext) and unit of each case coordinate, for legends.
@@ -19,6 +20,12 @@ LABELS = {
     "length_ratio": (r"$L_2/L_3$", ""),
 }
 
+#: The figure formats, each with the metadata that would change from run to run removed.
+FORMATS = {
+    "png": {"Software": None},
+    "pdf": {"Creator": None, "Producer": None, "CreationDate": None},
+}
+
 
 def save(fig, paths) -> None:
     """Write ``fig`` to each path (.png, .pdf) atomically, with reproducible metadata.
@@ -26,16 +33,26 @@ def save(fig, paths) -> None:
     Parameters
     ----------
     fig : matplotlib.figure.Figure
-        Closed once written.
+        Closed once written, or when writing failed.
     paths : iterable of str or Path
         The files; the suffix picks the format.
+
+    Raises
+    ------
+    DatasetError
+        If a path has another suffix, may not be written
+        (``flexmech.io.storage.check_output``) or writing failed; figures already written
+        stay.
     """
-    for path in map(Path, paths):
-        fmt = path.suffix.lstrip(".")
-        meta = (
-            {"Software": None}
-            if fmt == "png"
-            else {"Creator": None, "Producer": None, "CreationDate": None}
-        )
-        atomic_write(path, lambda tmp: fig.savefig(tmp, format=fmt, dpi=150, metadata=meta))
-    plt.close(fig)
+    try:
+        for path in map(Path, paths):
+            fmt = path.suffix.lstrip(".").lower()
+            if fmt not in FORMATS:
+                raise DatasetError(
+                    f"cannot write {path}: a figure is written as {' or '.join(FORMATS)} "
+                    "(the suffix picks the format)"
+                )
+            meta = FORMATS[fmt]
+            atomic_write(path, lambda tmp: fig.savefig(tmp, format=fmt, dpi=150, metadata=meta))
+    finally:
+        plt.close(fig)

@@ -21,8 +21,15 @@ from ..core.rk4 import rk4
 from ..errors import SolverError
 from ..model.lumped import stiffness_operator
 from ..model.mechanism import Mechanism
+from . import budget
 from .linkages import SLIDER_CRANK, kernel_constants
-from .settings import NEWTON_TOL, Settings, generalized_alpha_coefficients, resolve_steps
+from .settings import (
+    NEWTON_TOL,
+    Settings,
+    generalized_alpha_coefficients,
+    least_steps,
+    resolve_steps,
+)
 
 #: Why a run stopped, by status.
 MESSAGES = {
@@ -120,34 +127,83 @@ def rigid_tables(mech: Mechanism, steps: int) -> np.ndarray:
 def _rk4(mech, settings, p, start_v, start_vd, steps, n_steps, stride, V, VD):
     status, stop_step = np.empty(1, np.int64), np.empty(1, np.int64)
     summary = np.empty((1, layout.N_SUMMARY))
-    rk4(
-        SLIDER_CRANK.code,
-        p,
-        rigid_tables(mech, steps),
-        np.zeros(1, np.int64),
-        settings.model == "nonlinear",
-        start_v,
-        start_vd,
-        steps,
-        n_steps,
-        stride,
-        V,
-        VD,
-        status,
-        stop_step,
-        summary,
+    n = mech.n_masses
+    if n_steps * n <= budget.PROGRESS_WORK:
+        rk4(
+            SLIDER_CRANK.code,
+            p,
+            rigid_tables(mech, steps),
+            np.zeros(1, np.int64),
+            settings.model == "nonlinear",
+            start_v,
+            start_vd,
+            steps,
+            n_steps,
+            stride,
+            V,
+            VD,
+            status,
+            stop_step,
+            summary,
+        )
+        return int(status[0]), int(stop_step[0])
+    # A long run: in segments of whole samples, with a progress line between them. The
+    # kernel starts a segment at row 0 of its table, so segment k gets the view of a
+    # table of two revolutions that starts at its own step's row: every step reads the
+    # numbers it would read in one call, and the result is the same bit for bit.
+    table = rigid_tables(mech, steps)
+    doubled = np.concatenate([table, table], axis=1)
+    segment = stride * max(1, round(budget.SEGMENT_WORK / (n * stride)))
+    progress = budget.Progress(
+        f"RK4, {n} masses, {settings.cycles:g} revolutions, {n_steps} steps", n_steps
     )
-    return int(status[0]), int(stop_step[0])
+    done = 0
+    try:
+        while done < n_steps:
+            count = min(segment, n_steps - done)
+            row = 2 * (done % steps)
+            first = done // stride
+            rk4(
+                SLIDER_CRANK.code,
+                p,
+                doubled[:, row : row + 2 * steps],
+                np.zeros(1, np.int64),
+                settings.model == "nonlinear",
+                V[first].copy(),
+                VD[first].copy(),
+                steps,
+                count,
+                stride,
+                V[first : first + count // stride + 1],
+                VD[first : first + count // stride + 1],
+                status,
+                stop_step,
+                summary,
+            )
+            if status[0] != layout.OK:
+                return int(status[0]), done + int(stop_step[0])
+            done += count
+            progress.update(done)
+    finally:
+        progress.close()
+    return layout.OK, n_steps
 
 
 def iteration_matrix(mech: Mechanism, dt: float, coeffs) -> np.ndarray:
-    """Band Cholesky factor of I + dt^2 beta (1 - af)/(1 - am) S, the constant Newton
-    matrix of generalized-alpha; S = (EI/m) T W^-1 T [1/s^2].
+    """Band Cholesky factor of the constant Newton matrix of generalized-alpha,
+    I + beta' S + gamma' (alpha I + beta_R S), S = (EI/m) T W^-1 T [1/s^2].
+
+    Newton solves x - f(vhat + beta' x, vdhat + gamma' x) = 0 for the acceleration x of
+    the step's end, beta' = dt^2 beta (1 - af)/(1 - am), gamma' = dt gamma (1 - af)/(1 - am);
+    at rest f = -S v - (alpha I + beta_R S) dv + ..., so the Jacobian is this matrix
+    (the crank-angle terms left out are small at steps that resolve the physical band).
+    Without damping (alpha = beta_R = 0) it is I + beta' S, the same numbers bit for bit.
+    Symmetric positive definite and pentadiagonal.
 
     Parameters
     ----------
     mech : Mechanism
-        The case (coupler, section, material, ``n_masses``).
+        The case (coupler, section, material, ``n_masses``, Rayleigh alpha and beta_R).
     dt : float
         Time step [s].
     coeffs : sequence of float, length 4
@@ -157,16 +213,37 @@ def iteration_matrix(mech: Mechanism, dt: float, coeffs) -> np.ndarray:
     -------
     ndarray, shape (n, 3)
         Bands of the factor of the dimensionless matrix (``banded.band_cholesky``).
+
+    Raises
+    ------
+    ParameterError
+        If its dense n x n construction would not fit in memory (``budget``).
     """
-    am, af, _, beta = coeffs
+    am, af, gamma, beta = coeffs
     n = mech.n_masses
+    budget.require_memory(
+        f"the generalized-alpha iteration matrix of n_masses = {n} (dense {n} x {n})",
+        budget.dense_bytes(n, budget.ITERATION_MATRICES),
+    )
     bp = dt * dt * beta * (1.0 - af) / (1.0 - am)
     S = mech.EI / (mech.M3 / n) * stiffness_operator(n, mech.L3 / (2 * n))
-    return band_cholesky(np.eye(n) + bp * S)
+    if mech.rayleigh_alpha == 0.0 and mech.rayleigh_beta == 0.0:
+        return band_cholesky(np.eye(n) + bp * S)
+    gp = dt * gamma * (1.0 - af) / (1.0 - am)
+    return band_cholesky(
+        (1.0 + gp * mech.rayleigh_alpha) * np.eye(n) + (bp + gp * mech.rayleigh_beta) * S
+    )
 
 
 def _generalized_alpha(mech, settings, p, start_v, start_vd, steps, n_steps, stride, V, VD):
     dt = mech.cycle_time / steps
+    if n_steps * mech.n_masses > budget.PROGRESS_WORK:
+        # Its steps carry the time and the acceleration-like state inside the kernel: a run
+        # cannot be cut into segments that give the same numbers, so it says it is long.
+        budget.notice(
+            f"generalized-alpha, {mech.n_masses} masses, {n_steps} steps",
+            float(n_steps) * mech.n_masses,
+        )
     coeffs = np.array(generalized_alpha_coefficients(settings.rho_inf))
     status, step = generalized_alpha(
         SLIDER_CRANK.code,
@@ -237,6 +314,56 @@ def failed_run(mech: Mechanism, settings: Settings) -> Run:
     return Run(theta=theta, V=nan, VD=nan.copy(), steps_per_cycle=steps, dt=mech.cycle_time / steps)
 
 
+def check_run(mech: Mechanism, settings: Settings) -> int:
+    """Resolve the step of a run after estimating what it costs; refuse what is too much.
+
+    In order, so that nothing large is allocated or solved first: the stored histories
+    (samples x n), the work of a lower bound of the step count (``least_steps``, no
+    eigenproblem), then the step itself (``resolve_steps``), the work and the memory of
+    the run with it (histories, RK4's crank-angle table).
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+    settings : Settings
+        How it is integrated.
+
+    Returns
+    -------
+    int
+        Steps per revolution (``resolve_steps``).
+
+    Raises
+    ------
+    ParameterError
+        If the step is refused, or the run's memory or work is above its limit
+        (``budget.require_memory``, ``budget.require_work``).
+    """
+    n = mech.n_masses
+    samples = round(settings.cycles * settings.samples_per_cycle) + 1
+    article = "an RK4" if settings.integrator == "rk4" else f"a {settings.integrator}"
+    what = (
+        f"{article} run of {n} masses over {settings.cycles:g} revolutions "
+        f"({samples} stored samples"
+    )
+    history = budget.history_bytes(samples, n)
+    budget.require_memory(what + ")", history)
+    least = least_steps(mech, settings)
+    budget.require_work(
+        what + f", at least {least} steps per revolution)", settings.cycles * least * n
+    )
+    steps = resolve_steps(mech, settings)
+    what += f", {steps} steps per revolution)"
+    budget.require_work(what, settings.cycles * steps * n)
+    table = 0.0
+    if settings.integrator == "rk4":
+        long_run = settings.cycles * steps * n > budget.PROGRESS_WORK
+        table = budget.table_bytes(steps, eom.table_width(SLIDER_CRANK.code), 3 if long_run else 1)
+    budget.require_memory(what, history + table)
+    return steps
+
+
 def run_case(mech: Mechanism, settings: Settings, v0=None, vd0=None) -> Run:
     """Integrate one case from theta2 = 0.
 
@@ -257,11 +384,17 @@ def run_case(mech: Mechanism, settings: Settings, v0=None, vd0=None) -> Run:
     Raises
     ------
     ParameterError
-        If the step is refused (``settings.resolve_steps``).
+        If the step is refused (``settings.resolve_steps``), or the run's memory or work
+        is above its limit (``check_run``).
     SolverError
         If the state became non-finite, Newton failed, or |v| grew beyond L3.
+
+    Notes
+    -----
+    Memory and work are estimated before anything is allocated (``check_run``); a long
+    RK4 run shows a progress line on stderr (``budget.PROGRESS_WORK``).
     """
-    steps = resolve_steps(mech, settings)
+    steps = check_run(mech, settings)
     stride = steps // settings.samples_per_cycle
     theta = sample_angles(settings)
     n_steps = (theta.size - 1) * stride
@@ -312,10 +445,17 @@ def revolution(
 
     Raises
     ------
+    ParameterError
+        If its work or memory is above the limits of ``budget``.
     SolverError
         If any of the B runs stopped (its status: non-finite, or |v| beyond the bound).
     """
     n, B = v0.shape
+    what = f"a lockstep RK4 revolution of {B} runs of {n} masses at {steps} steps"
+    budget.require_work(what, float(steps) * n * B)
+    budget.require_memory(
+        what, budget.table_bytes(steps, eom.table_width(SLIDER_CRANK.code)) + 40.0 * n * B
+    )
     p = np.repeat(case_constants(mech), B, axis=0)
     if bound is not None:
         p[:, layout.P_BOUND] = bound

@@ -23,15 +23,26 @@ import numpy as np
 from ..core import layout
 from ..core.generalized_alpha import generalized_alpha
 from ..errors import ParameterError, SolverError
+from ..model.checks import positive_int
 from ..model.mechanism import Mechanism
-from .drivers import MAX_NEWTON_ITERATIONS, case_constants, iteration_matrix, response, revolution
+from . import budget
+from .drivers import (
+    MAX_NEWTON_ITERATIONS,
+    MESSAGES,
+    case_constants,
+    iteration_matrix,
+    response,
+    revolution,
+)
 from .linkages import SLIDER_CRANK
 from .settings import (
     MIN_STEPS_PER_CYCLE,
     NEWTON_TOL,
     Settings,
     generalized_alpha_coefficients,
+    least_steps,
     resolve_steps,
+    rk4_step_limit,
 )
 
 #: A multiplier counts as outside the unit circle beyond 1 + STABILITY_TOL. The
@@ -45,7 +56,67 @@ STABILITY_TOL = 1e-4
 
 #: Default steps per revolution, in units of RK4's default (80 % of its limit).
 STEP_REFINEMENT = 4
+#: With the default step, a monodromy whose Newton iterations fail is retried with the
+#: step halved, this many times at most: the bending modes' rule does not see the axial
+#: load, which dominates a coupler of little bending stiffness.
+MAX_STEP_HALVINGS = 5
 METHODS = ("trapezoidal", "rk4")
+
+
+def default_steps(mech: Mechanism) -> int:
+    """Default steps per revolution of the monodromy.
+
+    ``STEP_REFINEMENT`` times the RK4 default of the undamped coupler (the trapezoidal
+    rule resolves its modes, and is stable at any step: damping needs no smaller one),
+    never below ``MIN_STEPS_PER_CYCLE``.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+
+    Returns
+    -------
+    int
+        Steps per revolution [1].
+    """
+    undamped = mech.replace(rayleigh_alpha=0.0, rayleigh_beta=0.0)
+    return max(
+        MIN_STEPS_PER_CYCLE,
+        STEP_REFINEMENT * resolve_steps(undamped, Settings(samples_per_cycle=1)),
+    )
+
+
+def _monodromy_steps(mech: Mechanism, steps_per_cycle, method: str) -> int:
+    """The monodromy's step count, checked with messages in the monodromy's own terms."""
+    steps = positive_int("steps_per_cycle", steps_per_cycle, "steps per revolution [1]")
+    if method == "rk4":
+        limit = rk4_step_limit(mech)
+        if mech.cycle_time / steps > limit:
+            raise ParameterError(
+                f"steps_per_cycle = {steps} is not allowed for the RK4 monodromy: its step "
+                f"{mech.cycle_time / steps:.4g} s is above RK4's stability limit {limit:.4g} s; "
+                f"use at least {math.ceil(mech.cycle_time / limit)}, or the trapezoidal rule"
+            )
+    elif steps < MIN_STEPS_PER_CYCLE:
+        raise ParameterError(
+            f"steps_per_cycle = {steps} is not allowed for the monodromy: the crank-angle "
+            f"dependent coefficients need at least {MIN_STEPS_PER_CYCLE} steps per revolution"
+        )
+    return steps
+
+
+def _check_monodromy(mech: Mechanism, steps: int, at_least: bool = False) -> float:
+    """Refuse a monodromy too large for memory or time; return its work [mass-steps]."""
+    n = mech.n_masses
+    what = (
+        f"the monodromy of n_masses = {n} ({2 * n + 1} runs of one revolution at "
+        f"{'at least ' if at_least else ''}{steps} steps)"
+    )
+    budget.require_memory(what, budget.dense_bytes(2 * n, 6) + budget.dense_bytes(n, 9))
+    work = float(2 * n + 1) * steps * n
+    budget.require_work(what, work)
+    return work
 
 
 def monodromy(
@@ -64,46 +135,77 @@ def monodromy(
     mech : Mechanism
         The case; its Rayleigh damping, if any, is part of the linearised system.
     steps_per_cycle : int, optional
-        Steps per revolution; default ``STEP_REFINEMENT`` times the RK4 default of
-        ``settings.resolve_steps``. Rounded up by ``resolve_steps`` as for a run.
+        Steps per revolution; default ``default_steps`` (trapezoidal; the RK4 default of
+        ``settings.resolve_steps`` for "rk4"), halved up to ``MAX_STEP_HALVINGS`` times
+        where the trapezoidal rule's Newton iterations fail.
     method : str
         ``"trapezoidal"`` or ``"rk4"`` (``METHODS``).
 
     Returns
     -------
     ndarray, shape (2n, 2n)
-        The monodromy matrix [1], deflections first; all ``inf`` if a run failed
-        (non-finite state or Newton failure), so that the case reads as unstable.
+        The monodromy matrix [1], deflections first.
 
     Raises
     ------
     ParameterError
-        For an unknown ``method``, or a step count ``resolve_steps`` refuses.
+        For an unknown ``method``, a step count the method cannot take (named in the
+        message), or a monodromy too large for memory or time (``budget``).
+    SolverError
+        If a run failed: its state became non-finite, or Newton did not converge (at the
+        finest default step tried, or at the step given). Never a verdict.
     """
     if method not in METHODS:
         raise ParameterError(
             f"method = {method!r} is not allowed: choose one of {', '.join(METHODS)}"
         )
+    given = steps_per_cycle is not None
+    if method == "rk4":
+        if not given:
+            steps_per_cycle = max(
+                MIN_STEPS_PER_CYCLE,
+                STEP_REFINEMENT * resolve_steps(mech, Settings(samples_per_cycle=1)),
+            )
+        steps = _monodromy_steps(mech, steps_per_cycle, method)
+        work = _check_monodromy(mech, steps)
+        if work > budget.PROGRESS_WORK:
+            budget.notice(f"RK4 monodromy, {2 * mech.n_masses + 1} runs in lockstep", work)
+        v0, vd0, ev, evd = _unit_starts(mech)
+        try:
+            end_v, end_vd = revolution(mech, v0, vd0, steps, nonlinear=False, bound=np.inf)
+        except SolverError as exc:
+            raise SolverError(
+                f"the RK4 monodromy failed: {MESSAGES[exc.status]}", exc.status, math.nan
+            ) from None
+        return _columns(end_v, end_vd, ev, evd)
+    if not given:  # a bound of the default first: no eigenproblem for a monodromy too large
+        undamped = mech.replace(rayleigh_alpha=0.0, rayleigh_beta=0.0)
+        least = STEP_REFINEMENT * least_steps(undamped, Settings(samples_per_cycle=1))
+        _check_monodromy(mech, least, at_least=True)
+    steps = _monodromy_steps(mech, steps_per_cycle if given else default_steps(mech), method)
+    halvings = 0
+    while True:
+        try:
+            return _trapezoidal_monodromy(mech, steps)
+        except SolverError as exc:
+            newton = exc.status == layout.NEWTON_FAILED
+            if newton and not given and halvings < MAX_STEP_HALVINGS:
+                steps *= 2
+                halvings += 1
+                continue
+            if given:
+                where = f"{steps} steps per revolution, as given"
+            elif newton:
+                where = f"at the default step and at it halved {halvings} times"
+            else:
+                where = "at the default step"
+            raise SolverError(f"{exc} ({where})", exc.status, exc.crank_angle_deg) from None
+
+
+def _unit_starts(mech: Mechanism):
+    """The 2n + 1 starts of the columns: rest, then unit deflections, then unit rates."""
     n = mech.n_masses
-    if steps_per_cycle is None:
-        # The trapezoidal rule is generalized-alpha: its crank-angle terms need its minimum.
-        steps_per_cycle = max(
-            MIN_STEPS_PER_CYCLE,
-            STEP_REFINEMENT * resolve_steps(mech, Settings(samples_per_cycle=1)),
-        )
-    steps = resolve_steps(
-        mech,
-        Settings(
-            steps_per_cycle=steps_per_cycle,
-            samples_per_cycle=1,
-            integrator="rk4" if method == "rk4" else "generalized-alpha",
-        ),
-    )
     B = 2 * n + 1
-    p = case_constants(mech)
-    # The linear system has no meaning-of-deflection limit: let the forced run (column 0)
-    # grow as it will, the differences are what count.
-    p[:, layout.P_BOUND] = np.inf
     # Unit initial conditions: any size works for a linear system; 1e-3 L3 keeps the
     # differences well above the rounding of a large forced response.
     ev, evd = 1e-3 * mech.L3, 1e-3 * mech.L3 * mech.omega1
@@ -112,20 +214,36 @@ def monodromy(
     for k in range(n):
         v0[k, 1 + k] = ev
         vd0[k, 1 + n + k] = evd
+    return v0, vd0, ev, evd
+
+
+def _columns(end_v, end_vd, ev, evd) -> np.ndarray:
+    y = np.vstack([end_v / ev, end_vd / evd])
+    return y[:, 1:] - y[:, :1]
+
+
+def _trapezoidal_monodromy(mech: Mechanism, steps: int) -> np.ndarray:
+    """The 2n + 1 columns by the trapezoidal rule, one run each; SolverError if one fails."""
+    n = mech.n_masses
+    work = _check_monodromy(mech, steps)
+    B = 2 * n + 1
+    p = case_constants(mech)
+    # The linear system has no meaning-of-deflection limit: let the forced run (column 0)
+    # grow as it will, the differences are what count.
+    p[:, layout.P_BOUND] = np.inf
+    v0, vd0, ev, evd = _unit_starts(mech)
     end_v, end_vd = np.zeros((n, B)), np.zeros((n, B))
-    if method == "rk4":
-        try:
-            end_v, end_vd = revolution(mech, v0, vd0, steps, nonlinear=False, bound=np.inf)
-        except SolverError:
-            return np.full((2 * n, 2 * n), np.inf)
-    else:
-        coeffs = np.array(generalized_alpha_coefficients(1.0))
-        dt = mech.cycle_time / steps
-        J = iteration_matrix(mech, dt, coeffs)
-        geometry = SLIDER_CRANK.geometry(mech.as_dict())
+    coeffs = np.array(generalized_alpha_coefficients(1.0))
+    dt = mech.cycle_time / steps
+    J = iteration_matrix(mech, dt, coeffs)
+    geometry = SLIDER_CRANK.geometry(mech.as_dict())
+    progress = None
+    if work > budget.PROGRESS_WORK:
+        progress = budget.Progress(f"monodromy, {B} runs of {n} masses at {steps} steps", B)
+    try:
         for c in range(B):
             V, VD = np.zeros((2, n, 1)), np.zeros((2, n, 1))
-            state, _ = generalized_alpha(
+            state, step = generalized_alpha(
                 SLIDER_CRANK.code,
                 p,
                 geometry,
@@ -143,10 +261,20 @@ def monodromy(
                 MAX_NEWTON_ITERATIONS,
             )
             if state != layout.OK:
-                return np.full((2 * n, 2 * n), np.inf)
+                angle = 360.0 * step / steps
+                raise SolverError(
+                    f"the monodromy failed: {MESSAGES[state]} at crank angle {angle:.2f} degrees "
+                    f"in run {c + 1} of {B}",
+                    state,
+                    angle,
+                )
             end_v[:, c], end_vd[:, c] = V[1, :, 0], VD[1, :, 0]
-    y = np.vstack([end_v / ev, end_vd / evd])
-    return y[:, 1:] - y[:, :1]
+            if progress is not None:
+                progress.update(c + 1)
+    finally:
+        if progress is not None:
+            progress.close()
+    return _columns(end_v, end_vd, ev, evd)
 
 
 def multipliers(phi: np.ndarray) -> np.ndarray:
@@ -160,11 +288,17 @@ def multipliers(phi: np.ndarray) -> np.ndarray:
     Returns
     -------
     ndarray of complex, shape (m,)
-        Its eigenvalues [1], by decreasing modulus (ties in their original order); all
-        ``inf`` if ``phi`` is not finite.
+        Its eigenvalues [1], by decreasing modulus (ties in their original order).
+
+    Raises
+    ------
+    SolverError
+        If ``phi`` is not finite: it holds no verdict.
     """
     if not np.all(np.isfinite(phi)):
-        return np.full(phi.shape[0], np.inf + 0j)
+        raise SolverError(
+            "the monodromy matrix is not finite: it has no multipliers", layout.NONFINITE, math.nan
+        )
     mu = np.linalg.eigvals(phi)
     return mu[np.argsort(-np.abs(mu), kind="stable")]
 
@@ -182,8 +316,12 @@ def largest_modulus(mech: Mechanism, steps_per_cycle: int | None = None) -> floa
     Returns
     -------
     float
-        max |mu| [1]: the case is unstable where it exceeds 1 + ``STABILITY_TOL``
-        (``inf`` if a run failed).
+        max |mu| [1]: the case is unstable where it exceeds 1 + ``STABILITY_TOL``.
+
+    Raises
+    ------
+    ParameterError, SolverError
+        As ``monodromy``.
     """
     return float(np.abs(multipliers(monodromy(mech, steps_per_cycle))[0]))
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..core import layout
 from ..errors import ParameterError, SolverError
 from ..model.mechanism import Mechanism
 from .drivers import midpoint, revolution, run_case
@@ -52,8 +53,10 @@ def shoot(
     Raises
     ------
     ParameterError
-        If a revolution fails (its SolverError is turned into the message), or Newton
-        does not converge in ``max_iter`` iterations.
+        If the step is refused, or a revolution is too large (``drivers.revolution``).
+    SolverError
+        If a revolution fails, or Newton does not converge in ``max_iter`` iterations: a
+        failed computation, not bad input.
     """
     settings = settings or Settings()
     steps = resolve_steps(mech, settings)
@@ -70,7 +73,7 @@ def shoot(
                 mech, cols[:n] * sv, cols[n:] * svd, steps, settings.model == "nonlinear"
             )
         except SolverError as exc:
-            raise ParameterError(f"shooting: {exc}") from None
+            raise SolverError(f"shooting: {exc}", exc.status, exc.crank_angle_deg) from None
         P = np.vstack([v / sv, vd / svd])
         r = P[:, 0] - y
         residuals.append(float(np.abs(r).max() / max(np.abs(P[:, 0]).max(), 1e-300)))
@@ -78,9 +81,11 @@ def shoot(
             return y[:n] * sv, y[n:] * svd, residuals
         J = (P[:, 1:] - P[:, :1]) / eps
         y = y + np.linalg.solve(J - np.eye(2 * n), -r)
-    raise ParameterError(
+    raise SolverError(
         f"shooting did not converge in {max_iter} iterations (last residual {residuals[-1]:.2e}): "
-        "is the case damped and stable?"
+        "is the case damped and stable?",
+        layout.NEWTON_FAILED,
+        float("nan"),
     )
 
 

@@ -164,12 +164,19 @@ def write_failures(ds: xr.Dataset, names: list[str], path) -> int:
     names : list of str
         The case coordinates, the columns before the reason.
     path : str or Path
-        The CSV file, written atomically.
+        The CSV file, written atomically, always: a rerun with no failures leaves a header
+        alone, never an earlier list.
 
     Returns
     -------
     int
         The number of failed cases.
+
+    Raises
+    ------
+    DatasetError
+        If ``path`` may not be written (``flexmech.io.storage.check_output``) or writing
+        failed (a full disk); no temporary file is left.
     """
     rows = failed_rows(ds, names)
     lines = [",".join([*names, "reason", "failure_crank_angle_deg"])] + [",".join(r) for r in rows]

@@ -12,11 +12,13 @@ import math
 import numpy as np
 import xarray as xr
 
+from ..errors import SolverError
 from ..io.provenance import global_attributes
 from ..io.variables import label
 from ..model.mechanism import Mechanism
+from ..model.validity import input_warnings, issue
 from ..solve.floquet import STABILITY_TOL, largest_modulus, monodromy, multipliers
-from .axes import axis
+from .axes import chart_points
 
 
 def stability_dataset(mech: Mechanism, steps_per_cycle: int | None = None) -> xr.Dataset:
@@ -33,7 +35,17 @@ def stability_dataset(mech: Mechanism, steps_per_cycle: int | None = None) -> xr
     -------
     xarray.Dataset
         ``floquet_multiplier_real``, ``_imag``, ``_modulus`` (largest first),
-        ``largest_floquet_modulus`` and the attribute ``stable``.
+        ``largest_floquet_modulus`` and the attribute ``stable``; doubts about the input
+        (``flexmech.model.validity.input_warnings``) go to the ``warnings`` attribute,
+        not issued.
+
+    Raises
+    ------
+    ParameterError
+        For a step count the monodromy cannot take, or a monodromy too large for memory
+        or time (``floquet.monodromy``).
+    SolverError
+        If the monodromy could not be computed: a failure, never a verdict.
     """
     mu = multipliers(monodromy(mech, steps_per_cycle))
     largest = float(np.abs(mu[0]))
@@ -68,7 +80,28 @@ def stability_dataset(mech: Mechanism, steps_per_cycle: int | None = None) -> xr
         "Tadjbakhsh & Younis "
         "(1986); Turhan (1993); Yang & Park (1998)",
     )
+    doubts = input_warnings(mech)
+    if doubts:
+        ds.attrs["warnings"] = "; ".join(doubts)
     return ds
+
+
+def issue_warnings(ds: xr.Dataset) -> list[str]:
+    """Issue the doubts a stability dataset recorded, each as a ``FlexmechWarning``.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A dataset of ``stability_dataset``.
+
+    Returns
+    -------
+    list of str
+        The messages of its ``warnings`` attribute (empty if it has none).
+    """
+    found = [w for w in ds.attrs.get("warnings", "").split("; ") if w]
+    issue(found)
+    return found
 
 
 def axial_load_parameter(mech: Mechanism) -> float:
@@ -96,31 +129,19 @@ def chart(name: str, spec: dict, mechanism: dict) -> xr.Dataset:
     Returns
     -------
     xarray.Dataset
-        ``largest_floquet_modulus`` on (speed_ratio, length_ratio, mass_ratio or axial_load).
+        ``largest_floquet_modulus`` on (speed_ratio, length_ratio, mass_ratio or axial_load);
+        NaN at a point whose monodromy failed (no verdict), counted with the first reason
+        in the attribute ``failures``.
     """
-    base = Mechanism(**mechanism, n_masses=spec["n_masses"])
-    ratio = axis("speed_ratio", spec["speed_ratio"])
-    lams = axis("length_ratio", spec["length_ratio"])
-    if "axial_load" in spec:
-        second_name, second = "axial_load", axis("axial_load", spec["axial_load"])
-    else:
-        # No schema default for mass_ratio (it excludes axial_load): the base value if absent.
-        second_name, second = (
-            "mass_ratio",
-            axis("mass_ratio", spec.get("mass_ratio", [base.mass_ratio])),
-        )
+    (ratio, lams, second_name, second), points = chart_points(spec, mechanism)
     out = np.full((ratio.size, lams.size, second.size), np.nan)
-    for i, r in enumerate(ratio):
-        for j, lam in enumerate(lams):
-            for k, q in enumerate(second):
-                mech = base.replace(omega2=float(r) * base.omega1, length_ratio=float(lam))
-                if second_name == "axial_load":
-                    # M4 = q P_euler / (L2 omega2^2)
-                    m4 = q * math.pi**2 * mech.EI / mech.L3**2 / (mech.L2 * mech.omega2**2)
-                    mech = mech.replace(mass_ratio=m4 / mech.M3)
-                else:
-                    mech = mech.replace(mass_ratio=float(q))
-                out[i, j, k] = largest_modulus(mech)
+    failures = []
+    for index, mech in points:
+        try:
+            out[index] = largest_modulus(mech)
+        except SolverError as exc:
+            failures.append(str(exc))
+    base = Mechanism(**mechanism, n_masses=spec["n_masses"])
     ds = xr.Dataset(
         {"largest_floquet_modulus": (("speed_ratio", "length_ratio", second_name), out)},
         coords={
@@ -145,4 +166,9 @@ def chart(name: str, spec: dict, mechanism: dict) -> xr.Dataset:
         chart_name=name,
         euler_speed_ratio=euler_omega / base.omega1,
     )
+    if failures:
+        ds.attrs["failures"] = (
+            f"{len(failures)} of {out.size} points: the monodromy failed (NaN), first: "
+            f"{failures[0]}"
+        )
     return ds

@@ -21,20 +21,22 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ..core import layout
-from ..errors import ParameterError
+from ..core import eom, layout
+from ..errors import ParameterError, SolverError
 from ..io.case import case_or_failure
 from ..io.provenance import global_attributes
-from ..io.storage import write_dataset
+from ..io.storage import check_output, read_dataset, write_dataset
 from ..io.variables import label
 from ..model.checks import positive_int
 from ..model.mechanism import Mechanism
+from ..model.validity import counted_warnings, issue
+from ..solve import budget
 from ..solve.batch import summaries
 from ..solve.floquet import largest_modulus
 from ..solve.linkages import SLIDER_CRANK, kernel_constants
 from ..solve.settings import Settings, rk4_step_limit
 from . import chunks
-from .axes import axis
+from .axes import axis, check_selection
 
 #: Parameters a sweep may range over: the case coordinates and the mechanism fields.
 SWEEP_PARAMETERS = ("omega2", "mass_ratio", "length_ratio", "n_masses", "L3", "E", "rho", "b", "h")
@@ -94,20 +96,32 @@ class Sweep:
         )
 
     def __post_init__(self):
-        unknown = sorted(set(self.axes) - set(SWEEP_PARAMETERS))
+        if not isinstance(self.axes, dict) or not self.axes:
+            raise ParameterError(
+                f"sweep {self.name!r}: axes = {self.axes!r} is not allowed: give a mapping of at "
+                f"least one of {', '.join(SWEEP_PARAMETERS)} to its values"
+            )
+        unknown = sorted(set(self.axes) - set(SWEEP_PARAMETERS), key=str)
         if unknown:
             raise ParameterError(
                 f"sweep axis {unknown[0]!r} is not allowed: choose from "
                 f"{', '.join(SWEEP_PARAMETERS)}"
             )
-        self.axes = {
-            k: axis(k, v) if not isinstance(v, np.ndarray) else v for k, v in self.axes.items()
-        }
+        if not isinstance(self.mechanism, dict):
+            raise ParameterError(
+                f"sweep {self.name!r}: mechanism = {self.mechanism!r} is not allowed: give a "
+                "mapping of Mechanism fields to values"
+            )
+        Mechanism().replace(**self.mechanism)  # unknown fields: one line, not a TypeError
+        # Every axis through ``axis`` (idempotent on its own output): checked, each value once.
+        self.axes = {k: axis(k, v) for k, v in self.axes.items()}
+        check_selection(self.axes, self.histories, f"sweep {self.name!r} histories")
         checked = Settings(
             cycles=self.cycles, model=self.model, steps_per_cycle=self.steps_per_cycle
         )
         self.cycles, self.steps_per_cycle = checked.cycles, checked.steps_per_cycle
         self.cases_per_job = positive_int("cases_per_job", self.cases_per_job, "cases per job")
+        check_budget(self)  # before the per-value checks below: a sweep too large stops here
         # Every value must make a valid mechanism: checked before anything runs.
         for name, values in self.axes.items():
             for value in values:
@@ -154,6 +168,38 @@ class Sweep:
         shape = [len(self.axes[k]) for k in self.names]
         idx = np.unravel_index(np.arange(lo, hi), shape)
         return {k: self.axes[k][i] for k, i in zip(self.names, idx)}
+
+
+#: Numbers a case holds in a sweep's summary: its variables and coordinates, and the
+#: copy the collect makes of the parts.
+SUMMARY_NUMBERS = 2 * (12 + len(SWEEP_PARAMETERS) + 1)
+#: Numbers a case holds while its chunk runs: constants, summary, columns and variables.
+CHUNK_NUMBERS = 64
+
+
+def check_budget(sweep: Sweep) -> None:
+    """Refuse a sweep whose summary or chunk would not fit in memory, before it runs.
+
+    Parameters
+    ----------
+    sweep : Sweep
+        The sweep (its axes built, ``cases_per_job`` checked).
+
+    Raises
+    ------
+    ParameterError
+        If the summary (``SUMMARY_NUMBERS`` a case) or one chunk (``CHUNK_NUMBERS`` a
+        case) needs more memory than ``flexmech.solve.budget.memory_limit``.
+    """
+    cases = sweep.n_cases
+    budget.require_memory(
+        f"sweep {sweep.name!r} of {cases} cases (its summary)",
+        budget.BYTES * SUMMARY_NUMBERS * float(cases),
+    )
+    budget.require_memory(
+        f"sweep {sweep.name!r}: a chunk of {min(cases, sweep.cases_per_job)} cases",
+        budget.BYTES * CHUNK_NUMBERS * float(min(cases, sweep.cases_per_job)),
+    )
 
 
 def columns(sweep: Sweep, values: dict, count: int) -> dict:
@@ -236,6 +282,11 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
     omega1 = math.pi**2 * np.sqrt(col["E"] * I / (col["rho"] * A * col["L3"] ** 4))
     steps = _steps(sweep, values, count)
     geometry = np.column_stack([np.asarray(col[k], float) for k in SLIDER_CRANK.geometry_fields])
+    what = f"sweep {sweep.name!r}: cases {lo}..{hi - 1} ({int(steps.max())} steps per revolution)"
+    budget.require_work(what, float(np.sum(sweep.cycles * steps * n)))
+    tables = len(np.unique(np.column_stack([geometry, steps]), axis=0))
+    width = eom.table_width(SLIDER_CRANK.code)
+    budget.require_memory(what, budget.table_bytes(int(steps.max()), width, tables))
     status, stop_step, summary = summaries(
         p, n, geometry, steps, sweep.model == "nonlinear", sweep.cycles
     )
@@ -261,7 +312,7 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
         # One monodromy (2n + 1 linear runs) per case: a Python loop, unlike the summary.
         data["largest_floquet_modulus"] = np.array(
             [
-                largest_modulus(sweep.mechanism_of({k: v[i] for k, v in values.items()}))
+                _modulus_or_nan(sweep.mechanism_of({k: v[i] for k, v in values.items()}))
                 for i in range(count)
             ]
         )
@@ -269,6 +320,74 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
     coords["case"] = np.arange(lo, hi, dtype=np.int64)
     ds = xr.Dataset({k: ("case", v) for k, v in data.items()}, coords=coords)
     return label(ds)
+
+
+def _modulus_or_nan(mech: Mechanism) -> float:
+    """The largest Floquet modulus, or NaN where the monodromy failed: no verdict."""
+    try:
+        return largest_modulus(mech)
+    except SolverError:
+        return math.nan
+
+
+def summary_warnings(ds: xr.Dataset) -> list[str]:
+    """The validity checks over a sweep's summary, counted: one message a rule some case
+    breaks (``flexmech.model.validity.counted_warnings``), from its columns at once.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A sweep summary (``run_summary``, or the collected parts) with the sweep's
+        attributes (``sweep_attributes``: the fixed mechanism fields).
+
+    Returns
+    -------
+    list of str
+        E.g. ``"3 of 2583 cases: crank speed near or above the first natural frequency
+        (omega2/omega1 > 0.5; up to 0.634)"``; empty if no case breaks a rule. A case
+        whose monodromy failed (``largest_floquet_modulus`` NaN) is counted too.
+    """
+    fixed = json.loads(ds.attrs["sweep"])["mechanism"] if "sweep" in ds.attrs else {}
+    base = Mechanism().replace(**fixed)
+
+    def _column(name):
+        return np.asarray(ds[name].values if name in ds.coords else getattr(base, name), float)
+
+    L3 = _column("L3")
+    out = counted_warnings(
+        _column("h") / L3 * np.ones(ds.sizes["case"]),
+        ds["speed_ratio"].values,
+        ds["peak_midpoint_deflection"].values / L3,
+    )
+    if "largest_floquet_modulus" in ds:
+        failed = int(np.count_nonzero(np.isnan(ds["largest_floquet_modulus"].values)))
+        if failed:
+            out.append(
+                f"{failed} of {ds.sizes['case']} cases: the monodromy failed "
+                "(largest_floquet_modulus NaN: no verdict)"
+            )
+    return out
+
+
+def record_warnings(ds: xr.Dataset) -> list[str]:
+    """Store a summary's counted warnings in its ``warnings`` attribute and issue them.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A sweep summary with the sweep's attributes, changed in place (the attribute is
+        set only if some case breaks a rule).
+
+    Returns
+    -------
+    list of str
+        The messages (``summary_warnings``), each issued as a ``FlexmechWarning``.
+    """
+    found = summary_warnings(ds)
+    if found:
+        ds.attrs["warnings"] = "; ".join(found)
+    issue(found)
+    return found
 
 
 def chunk_range(sweep: Sweep, index: int) -> tuple[int, int]:
@@ -368,18 +487,38 @@ def histories(sweep: Sweep) -> xr.Dataset | None:
 
 
 def write_collected(parts, path) -> Path:
-    """Collect the summary parts (files) lazily and stream them to ``path``.
+    """Collect the summary parts (files) lazily and stream them to ``path``, with the
+    sweep's counted validity warnings (``record_warnings``).
+
+    Each part is read and checked first (``read_dataset``: checksums, units, coordinates),
+    one at a time, so that a damaged part is named, not written; the summary is the same,
+    byte for byte, every time it is collected from the same parts.
 
     Parameters
     ----------
     parts : list of str or Path
         The chunk files.
     path : str or Path
-        The summary file, written atomically.
+        The summary file, written atomically; never one of ``parts``.
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    DatasetError
+        If a part is missing, damaged or not a flexmech dataset, or ``path`` may not be
+        written (``flexmech.io.storage.check_output``).
     """
+    path = check_output(path, inputs=parts)
+    for part in parts:
+        read_dataset(part)
     ds = chunks.collect(parts)
     try:
-        return write_dataset(ds, path)
+        record_warnings(ds)
+        return write_dataset(ds, path, inputs=parts)
     finally:
         ds.close()
 

@@ -22,6 +22,7 @@ from ..model.mechanism import Mechanism
 from ..solve.drivers import midpoint, run_case
 from ..solve.settings import Settings
 from ..verification import galerkin
+from .config import validation_grid
 
 N_LADDER = (5, 9, 17, 33, 65)
 
@@ -220,8 +221,7 @@ def galerkin_part(config: dict, index: int) -> xr.Dataset:
     index : int
         The crank speed.
     """
-    # No schema default for validation.grid: absent, it is the Chapter 3 grid.
-    base = {**config["grid"], **config["validation"].get("grid", {})}
+    base = validation_grid(config)
     return galerkin_comparison(
         Mechanism(**config["mechanism"]), {**base, "omega2": [base["omega2"][index]]}
     )
