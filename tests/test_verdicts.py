@@ -279,3 +279,11 @@ def test_the_rk4_step_warning_does_not_blame_generalized_alpha():
     dt = 1.5 / mech.omega1
     assert "generalized-alpha" in step_warnings(mech, dt)[0]
     assert "generalized-alpha" not in step_warnings(mech, dt, "rk4")[0]
+
+
+def test_a_run_shorter_than_one_sample_is_refused():
+    # cycles = 1e-300 passed the whole-number test (1e-298 samples rounds to 0) and wrote a
+    # dataset of no revolution at all.
+    with pytest.raises(ParameterError, match="at least one sample"):
+        Settings(cycles=1e-300)
+    assert Settings(cycles=1 / 360).cycles == pytest.approx(1 / 360)

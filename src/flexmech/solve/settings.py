@@ -123,6 +123,11 @@ class Settings:
                 f"{self.samples_per_cycle}: "
                 "cycles * samples_per_cycle must be a whole number of samples"
             )
+        if round(n_samples) < 1:
+            raise ParameterError(
+                f"cycles = {self.cycles!r} is not allowed with samples_per_cycle = "
+                f"{self.samples_per_cycle}: the run must hold at least one sample after the start"
+            )
 
     def as_dict(self) -> dict:
         """The fields as a dict, name to value (the keywords of the constructor).
