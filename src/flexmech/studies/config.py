@@ -11,6 +11,7 @@ import copy
 import math
 from pathlib import Path
 
+import jsonschema
 import yaml
 
 from ..errors import ParameterError
@@ -46,8 +47,6 @@ def _filling_validator():
     ``snakemake.utils.validate`` does it), each default a copy of its own; a whole number
     given as a float where the schema wants an integer (``cases_per_job: 9.0``, which the
     schema accepts) becomes that int, in place."""
-    import jsonschema
-
     base = jsonschema.Draft202012Validator
     properties = base.VALIDATORS["properties"]
     items = base.VALIDATORS["items"]
