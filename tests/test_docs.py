@@ -30,7 +30,6 @@ def site(tmp_path_factory) -> Path:
     """The built site: build/site/ if make docs made it, else a strict build of our own."""
     if (BUILT / "index.html").is_file():
         return BUILT
-    pytest.importorskip("mkdocs")
     subprocess.run([sys.executable, str(REPO / "docs" / "gen" / "build_assets.py")], check=True)
     out = tmp_path_factory.mktemp("site")
     proc = subprocess.run(

@@ -180,27 +180,6 @@ def check_output(path, inputs=()) -> Path:
     return path
 
 
-def check_writable(path) -> Path:
-    """``check_output(path)``: the output rules, with no inputs named.
-
-    Parameters
-    ----------
-    path : str or Path
-        The file to be written.
-
-    Returns
-    -------
-    Path
-        ``path``.
-
-    Raises
-    ------
-    DatasetError
-        If ``path`` may not be written (``check_output``).
-    """
-    return check_output(path)
-
-
 def _alive(pid: int) -> bool:
     if pid <= 0:
         return True  # not a process of ours to judge

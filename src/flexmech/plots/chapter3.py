@@ -11,11 +11,11 @@ import xarray as xr
 from ..io.variables import STATUS_FLAGS
 from ..model.mechanism import Mechanism
 from ..studies.figures import CHAPTER3, FigureSpec
-from .common import LABELS, save
+from .common import LABELS
 
 # The figures' table (their captions and the cases each draws) is shared with the config
 # check, which makes sure the grid holds those cases; it is re-exported here.
-__all__ = ["CHAPTER3", "FigureSpec", "make", "plot_histories", "plot_mechanism"]
+__all__ = ["CHAPTER3", "FigureSpec", "plot_histories", "plot_mechanism"]
 
 
 def _fmt(name, value):
@@ -200,32 +200,3 @@ def plot_mechanism(mech: Mechanism, theta2_deg: float = 60.0):
     fig.suptitle("Figure 3.1. Mechanism with significant properties", fontsize=10)
     fig.tight_layout()
     return fig
-
-
-def make(figure: str, ds: xr.Dataset | None, mech: Mechanism, n_masses: int, paths) -> None:
-    """Draw Chapter 3 figure ``figure`` (e.g. 'fig3_04') and save it to ``paths``.
-
-    Parameters
-    ----------
-    figure : str
-        A key of ``CHAPTER3`` (file stem), e.g. ``"fig3_04"``.
-    ds : xarray.Dataset or None
-        The Chapter 3 grid (``plot_histories``); unused, and may be None, for
-        ``"fig3_01"``.
-    mech : Mechanism
-        The mechanism of Figure 3.1 (``plot_mechanism``).
-    n_masses : int
-        The number of masses whose cases are drawn.
-    paths : iterable of str or Path
-        The files to write (``common.save``: .png, .pdf).
-
-    Raises
-    ------
-    ValueError
-        If ``figure`` is not a Chapter 3 figure, or ``ds`` lacks one of its cases.
-    """
-    if figure not in CHAPTER3:
-        raise ValueError(f"figure {figure!r} is not allowed: choose one of {', '.join(CHAPTER3)}")
-    spec = CHAPTER3[figure]
-    fig = plot_mechanism(mech) if figure == "fig3_01" else plot_histories(ds, spec, n_masses)
-    save(fig, paths)
