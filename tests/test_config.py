@@ -193,3 +193,22 @@ def test_the_reduced_config_validates():
     config = validate_config(reduced_config())
     assert config["sweeps"]["design"]["stability"] is False
     assert reduced_config() is not reduced_config()
+
+
+def test_the_workflow_pins_openblas_kernels_only_where_they_run(tmp_path, monkeypatch):
+    # The digests of tests/test_workflow.py were taken with the Haswell kernels; on an
+    # AVX-512 machine OpenBLAS's own choice changed the stability, steady-state and
+    # validation datasets in their last bits (seen 2026-12-16, 4 of 6 digests).
+    import platform
+
+    from flexmech.rules import blas_environment
+
+    with_avx2, without = tmp_path / "avx2", tmp_path / "sse"
+    with_avx2.write_text("flags\t\t: fpu sse2 fma avx2 avx512f\n")
+    without.write_text("flags\t\t: fpu sse2\n")
+    monkeypatch.setattr(platform, "machine", lambda: "x86_64")
+    assert blas_environment(with_avx2) == {"OPENBLAS_CORETYPE": "Haswell"}
+    assert blas_environment(without) == {}
+    assert blas_environment(tmp_path / "missing") == {}
+    monkeypatch.setattr(platform, "machine", lambda: "aarch64")
+    assert blas_environment(with_avx2) == {}

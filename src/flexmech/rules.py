@@ -8,6 +8,7 @@ one line, so that the user need not open the log.
 from __future__ import annotations
 
 import contextlib
+import platform
 import sys
 from pathlib import Path
 
@@ -15,6 +16,34 @@ import yaml
 
 from .errors import DatasetError, ParameterError, SolverError
 from .io.storage import write_text
+
+
+def blas_environment(cpuinfo="/proc/cpuinfo") -> dict[str, str]:
+    """The environment that makes OpenBLAS pick the same kernels on every x86-64 CPU.
+
+    OpenBLAS picks its kernels for the CPU it runs on, and LAPACK's results differ in the
+    last bits between them (eigenvalues and solves on AVX-512 and on AVX2 machines: the
+    stability, steady-state and validation datasets then differ in their last digit).
+    The workflow sets this for its jobs, so that its datasets are the same bits on every
+    x86-64 machine with AVX2; a variable the user set is kept.
+
+    Parameters
+    ----------
+    cpuinfo : str or Path
+        The kernel's CPU description, read for the ``avx2`` flag.
+
+    Returns
+    -------
+    dict of str to str
+        ``{"OPENBLAS_CORETYPE": "Haswell"}`` on x86-64 with AVX2, else empty.
+    """
+    if platform.machine() != "x86_64":
+        return {}
+    try:
+        flags = Path(cpuinfo).read_text(encoding="utf-8", errors="replace")
+    except OSError:
+        return {}
+    return {"OPENBLAS_CORETYPE": "Haswell"} if " avx2" in flags else {}
 
 
 class FailedCases(RuntimeError):

@@ -1,12 +1,14 @@
 # Helpers shared by the rules: config validation, the chunks of the grid, the figures.
 # The schema fills in every default (config/README.md lists them), so optional keys are
 # read by plain indexing below; only steady_state is looked for, its presence switches it on.
+import os
 import sys
 
 from snakemake.utils import validate
 
 from flexmech.errors import ParameterError
 from flexmech.plots.chapter3 import CHAPTER3
+from flexmech.rules import blas_environment
 from flexmech.studies.config import validate_config, validation_grid
 from flexmech.studies.grid import n_chunks
 from flexmech.studies.sweep import Sweep
@@ -18,6 +20,11 @@ try:
 except ParameterError as exc:
     sys.exit(f"flexmech: error: {exc}")
 validate(config, schema="../schemas/config.schema.yaml")
+
+# The jobs inherit this: their LAPACK results are then the same bits on every x86-64
+# machine (flexmech.rules.blas_environment); one the user set is kept.
+for key, value in blas_environment().items():
+    os.environ.setdefault(key, value)
 
 CHUNKS = [f"{k:04d}" for k in range(n_chunks(config))]
 FIGURES = config["figures"]
