@@ -2,8 +2,9 @@
 
 A digest covers every variable (name, dimensions, dtype, raw stored values, attributes,
 read undecoded) and the global attributes, except those that record provenance rather
-than results (the commit, the versions, the config as given): a dataset that hashes the
-same holds the same numbers, bit for bit, under the same names, units and labels.
+than results (the commit, the versions, the config as given) and the discovery metadata
+of ACDD-1.3 added since: a dataset that hashes the same holds the same numbers, bit for
+bit, under the same names, units and labels.
 """
 
 from __future__ import annotations
@@ -22,7 +23,27 @@ PROVENANCE = {
     "xarray_version",
     "flexmech_config",  # the config as given: since the redesign it records the filled defaults
     "sweep",  # the sweep as given, likewise
+    # ACDD-1.3 discovery metadata (flexmech.io.provenance.global_attributes), added after
+    # the redesign: it describes the data and where they come from, never a result.
+    "summary",
+    "keywords",
+    "license",
+    "creator_name",
+    "creator_type",
+    "project",
+    "processing_level",
+    "comment",
+    "date_created",  # the source commit's date
+    "product_version",
+    "id",  # a digest of the file's bytes (flexmech.io.storage.write_dataset)
 }
+
+#: Conventions named "CF-1.11" alone before ACDD-1.3 was added to it: hashed without it.
+ACDD_CONVENTION = "ACDD-1.3"
+
+#: Variable attributes left out likewise: ACDD's coverage_content_type
+#: (flexmech.io.variables.label), metadata added after the redesign.
+VARIABLE_METADATA = {"coverage_content_type"}
 
 
 def _plain(value):
@@ -46,9 +67,17 @@ def dataset_digest(path) -> str:
             h.update(values.tobytes())
             h.update(
                 json.dumps(
-                    {k: _plain(v) for k, v in sorted(var.attrs.items())}, default=str
+                    {
+                        k: _plain(v)
+                        for k, v in sorted(var.attrs.items())
+                        if k not in VARIABLE_METADATA
+                    },
+                    default=str,
                 ).encode()
             )
         attrs = {k: _plain(v) for k, v in sorted(ds.attrs.items()) if k not in PROVENANCE}
+        if "Conventions" in attrs:
+            names = [c.strip() for c in attrs["Conventions"].split(",")]
+            attrs["Conventions"] = ", ".join(c for c in names if c != ACDD_CONVENTION)
         h.update(json.dumps(attrs, default=str).encode())
     return h.hexdigest()[:16]

@@ -29,8 +29,10 @@ def test_labels_come_from_the_registry():
     assert ds["bending_stress"].attrs == {
         "units": "Pa",
         "long_name": VARIABLES["bending_stress"].long_name,
+        "coverage_content_type": "modelResult",  # ACDD-1.3, ISO 19115-1 code
     }
     assert ds["station"].attrs["units"] == "1"
+    assert ds["station"].attrs["coverage_content_type"] == "coordinate"
 
 
 def test_the_sweep_and_one_case_build_the_same_kernel_constants_bit_for_bit():

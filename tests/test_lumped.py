@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from flexmech import Mechanism
@@ -48,6 +48,16 @@ def moments_of(v, mech):
     return out[:, 0]
 
 
+def modal_state(mech, rng):
+    """A physical state: the first three beam modes with random amplitudes up to 1 % of L3,
+    plus a little of every mode (1e-4), so no station is left out."""
+    n, omega2 = mech.n_masses, mech.omega2
+    shapes = np.sin(np.outer(stations(n, mech.L3) / mech.L3, np.pi * np.arange(1, 4)))
+    v = 0.01 * mech.L3 * (shapes @ rng.uniform(-1, 1, 3) + 1e-4 * rng.normal(size=n))
+    vd = 0.01 * mech.L3 * omega2 * (shapes @ rng.uniform(-1, 1, 3) + 1e-4 * rng.normal(size=n))
+    return v, vd
+
+
 @settings(max_examples=80, deadline=None)
 @given(
     n=st.integers(1, 24),
@@ -63,15 +73,60 @@ def test_fast_kernel_equals_dense_reference(n, theta2, lam, mu, omega2, nonlinea
     term in the balance, the bending acceleration omega_max^2 |v| or the rigid-body
     L omega2^2 (observed: below 1e-13 over many hypothesis seeds)."""
     mech = Mechanism(n_masses=n, length_ratio=lam, mass_ratio=mu, omega2=omega2)
-    rng = np.random.default_rng(seed)
-    # Physical states: the first three beam modes with random amplitudes up to 1 % of L3,
-    # plus a little of every mode (1e-4), so no station is left out.
-    shapes = np.sin(np.outer(stations(n, mech.L3) / mech.L3, np.pi * np.arange(1, 4)))
-    v = 0.01 * mech.L3 * (shapes @ rng.uniform(-1, 1, 3) + 1e-4 * rng.normal(size=n))
-    vd = 0.01 * mech.L3 * omega2 * (shapes @ rng.uniform(-1, 1, 3) + 1e-4 * rng.normal(size=n))
+    v, vd = modal_state(mech, np.random.default_rng(seed))
     a_ref, f_ref = reference.accelerations(mech, theta2, v, vd, linear=not nonlinear)
     a, f = kernel(mech, theta2, v, vd, nonlinear)
     acc_scale = highest_frequency(mech) ** 2 * np.max(np.abs(v)) + (mech.L2 + mech.L3) * omega2**2
+    assert np.max(np.abs(a - a_ref)) <= 1e-12 * acc_scale
+    assert np.max(np.abs(f - np.array(f_ref))) <= 1e-12 * (mech.M3 + mech.M4) * acc_scale
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    n=st.integers(1, 24),
+    theta2=st.floats(0.0, 2 * math.pi),
+    lam=st.floats(0.05, 0.9),
+    omega2=st.floats(1.0, 200.0),
+    zeta1=st.floats(0.0, 0.5),
+    zeta_ratio=st.floats(0.0, 4.0),
+    nonlinear=st.booleans(),
+    seed=st.integers(0, 2**32 - 1),
+)
+@example(n=1, theta2=0.7, lam=0.5, omega2=50.0, zeta1=0.1, zeta_ratio=2.0, nonlinear=True, seed=1)
+@example(n=2, theta2=2.1, lam=0.3, omega2=80.0, zeta1=0.02, zeta_ratio=1.0, nonlinear=True, seed=2)
+@example(n=3, theta2=4.0, lam=0.6, omega2=20.0, zeta1=0.3, zeta_ratio=0.5, nonlinear=False, seed=3)
+@example(n=64, theta2=1.3, lam=0.5, omega2=50.0, zeta1=0.05, zeta_ratio=3.0, nonlinear=True, seed=4)
+def test_damped_fast_kernel_equals_dense_reference(
+    n, theta2, lam, omega2, zeta1, zeta_ratio, nonlinear, seed
+):
+    """With Rayleigh damping the kernel (v'' -= (alpha + beta S) v' applied after the
+    undamped solve, with two passes of T) and the reference (the damping force
+    -m (alpha + beta S) v' put into every balance 2.73-2.78, with S = -EI (m G)^-1 K built
+    densely from its own matrices) agree to rounding, accelerations and joint forces.
+
+    alpha and beta are random through the damping ratios they give the pinned beam's
+    modes 1 and 2 (zeta1 and zeta_ratio zeta1, Chopra sec. 11.4: alpha = 2 w1 w2
+    (z1 w2 - z2 w1)/(w2^2 - w1^2), beta = 2 (z2 w2 - z1 w1)/(w2^2 - w1^2), clipped at 0),
+    which keeps both terms at physical sizes for every n. Tolerance as in the undamped
+    test, 1e-12 of the largest term in the balance, now including the damping terms
+    alpha |v'| and beta omega_max^2 |v'| (observed: below 1e-15 over 60 random cases).
+    """
+    mech = Mechanism(n_masses=n, length_ratio=lam, omega2=omega2)
+    w1, w2 = mech.omega1, 4 * mech.omega1
+    z1, z2 = zeta1, zeta1 * zeta_ratio
+    alpha = max(0.0, 2 * w1 * w2 * (z1 * w2 - z2 * w1) / (w2**2 - w1**2))
+    beta = max(0.0, 2 * (z2 * w2 - z1 * w1) / (w2**2 - w1**2))
+    mech = mech.replace(rayleigh_alpha=alpha, rayleigh_beta=beta)
+    v, vd = modal_state(mech, np.random.default_rng(seed))
+    a_ref, f_ref = reference.accelerations(mech, theta2, v, vd, linear=not nonlinear)
+    a, f = kernel(mech, theta2, v, vd, nonlinear)
+    w_max = highest_frequency(mech)
+    vd_max = np.max(np.abs(vd))
+    acc_scale = (
+        w_max**2 * np.max(np.abs(v))
+        + (mech.L2 + mech.L3) * omega2**2
+        + (alpha + beta * w_max**2) * vd_max
+    )
     assert np.max(np.abs(a - a_ref)) <= 1e-12 * acc_scale
     assert np.max(np.abs(f - np.array(f_ref))) <= 1e-12 * (mech.M3 + mech.M4) * acc_scale
 

@@ -162,4 +162,4 @@ def test_files_are_written_whole_and_read_with_clear_errors(tmp_path):
     xr.Dataset({"a": ("t", [1.0])}).to_netcdf(tmp_path / "foreign.nc")
     with pytest.raises(DatasetError, match="foreign.nc: not a flexmech dataset"):
         read_dataset(tmp_path / "foreign.nc")
-    assert read_dataset(path).attrs["Conventions"] == "CF-1.11"
+    assert read_dataset(path).attrs["Conventions"] == "CF-1.11, ACDD-1.3"

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
 from flexmech import Mechanism
 from flexmech.cli import main
@@ -21,23 +22,87 @@ def largest(phi):
 
 # Transition curves of x'' + (delta + eps cos t) x = 0 for small eps (Nayfeh & Mook 1979,
 # Nonlinear Oscillations, sec. 5.2; Kovacic, Rand & Sah 2018, Appl. Mech. Rev. 70, 020802):
-# first tongue delta = 1/4 -+ eps/2 + O(eps^2), second 1 - eps^2/12 < delta < 1 + 5 eps^2/12.
-@pytest.mark.parametrize(
-    "delta, eps, unstable",
-    [
-        (0.25, 0.1, True),
-        (0.25 - 0.03, 0.1, True),
-        (0.25 + 0.03, 0.1, True),
-        (0.25 - 0.08, 0.1, False),
-        (0.25 + 0.08, 0.1, False),
-        (1.02, 0.4, True),
-        (1.0 - 0.4**2 / 12 - 0.03, 0.4, False),
-        (1.0 + 5 * 0.4**2 / 12 + 0.03, 0.4, False),
-        (2.0, 0.0, False),
-    ],
-)
-def test_mathieu_stability_chart(delta, eps, unstable):
-    assert (largest(st.mathieu_monodromy(delta, eps)) > 1 + TOL) == unstable
+# first tongue delta = 1/4 -+ eps/2 - eps^2/8 + O(eps^3), second
+# 1 - eps^2/12 < delta < 1 + 5 eps^2/12 + O(eps^4). At eps = 0.1 the first is
+# (0.1988, 0.2988); at eps = 0.4 the second is (0.9867, 1.0665) (the eps^4 terms,
+# 5 eps^4/3456 and -763 eps^4/110592, move them by 4e-5 and 2e-4; the first tongue's
+# eps^3 term is 3e-5). Every point below is at least 0.0037 inside or outside.
+MATHIEU_POINTS = [
+    (0.25, 0.1, True),
+    (0.21, 0.1, True),
+    (0.295, 0.1, True),
+    (0.19, 0.1, False),
+    (0.305, 0.1, False),
+    (0.17, 0.1, False),
+    (0.33, 0.1, False),
+    (1.0, 0.4, True),
+    (0.995, 0.4, True),
+    (1.06, 0.4, True),
+    (0.975, 0.4, False),
+    (1.075, 0.4, False),
+    (2.0, 0.0, False),
+]
+#: Steps of the charts' monodromy on the Mathieu equation: omega h = 0.016 for the mode
+#: near delta = 1, as the first mode of the example's chart (omega1 h = 0.016, n = 9).
+MATHIEU_STEPS = 400
+
+
+def mathieu_reference(delta, eps, steps):
+    """|mu|max of the Mathieu monodromy by DOP853 at rtol 1e-11, and the leading term of
+    the trapezoidal rule's error in it at ``steps`` steps.
+
+    The trapezoidal rule's local error on y' = A(t) y is y_num(t + h) - y(t + h) =
+    (h^3/12) y'''(t) + O(h^4), y''' = M y with M = A'' + 2 A' A + A A' + A^3, so over the
+    period Phi_h - Phi = E + O(h^4), E = (h^2/12) Phi int_0^T Y(s)^-1 M(s) Y(s) ds (Y the
+    fundamental matrix), and the multiplier moves by w E v / (w v) (w, v its left and
+    right eigenvectors: first-order perturbation). Both integrals in one solve_ivp.
+    """
+
+    def A(t):
+        return np.array([[0.0, 1.0], [-(delta + eps * math.cos(t)), 0.0]])
+
+    def M(t):
+        a, a1 = A(t), np.array([[0.0, 0.0], [eps * math.sin(t), 0.0]])
+        a2 = np.array([[0.0, 0.0], [eps * math.cos(t), 0.0]])
+        return a2 + 2 * a1 @ a + a @ a1 + a @ a @ a
+
+    def f(t, y):
+        Y = y[:4].reshape(2, 2)
+        return np.concatenate([(A(t) @ Y).ravel(), (np.linalg.solve(Y, M(t) @ Y)).ravel()])
+
+    start = np.concatenate([np.eye(2).ravel(), np.zeros(4)])
+    sol = solve_ivp(f, (0, 2 * math.pi), start, method="DOP853", rtol=1e-11, atol=1e-13)
+    phi, integral = sol.y[:4, -1].reshape(2, 2), sol.y[4:, -1].reshape(2, 2)
+    E = (2 * math.pi / steps) ** 2 / 12 * phi @ integral
+    mu, right = np.linalg.eig(phi)
+    left = np.linalg.inv(right)  # its rows are the left eigenvectors, w v = 1
+    k = int(np.argmax(np.abs(mu)))
+    return abs(mu[k]), abs(mu[k] + left[k] @ E @ right[:, k]) - abs(mu[k])
+
+
+@pytest.mark.parametrize("delta, eps, unstable", MATHIEU_POINTS)
+def test_the_charts_monodromy_has_the_mathieu_tongues(delta, eps, unstable):
+    """The monodromy the stability charts use (generalized-alpha kernel at rho_inf = 1,
+    2n + 1 runs and their differences: ``floquet.mathieu_trapezoidal_monodromy``) on the
+    Mathieu equation, against the tongues and an independent DOP853 integration.
+
+    Unstable points: the modulus differs from DOP853's by the trapezoidal rule's own
+    leading error term (``mathieu_reference``), to 5 % of that term: what it leaves out,
+    the O(h^4) error and the second-order perturbation of the multiplier, was at most
+    0.6 % of it at these points (0.3 % away from the boundaries). Stable points: the
+    multipliers stay on the unit circle, to the 1e-9 of DOP853 and rounding: the
+    trapezoidal step's determinant is (1 + h^2 p_k/4)/(1 + h^2 p_(k+1)/4) for
+    p = delta + eps cos t, which telescopes to det Phi_h = 1 over a period, and a complex
+    pair with product 1 lies on the circle.
+    """
+    exact, leading = mathieu_reference(delta, eps, MATHIEU_STEPS)
+    assert (exact > 1 + TOL) == unstable
+    got = largest(st.mathieu_trapezoidal_monodromy(delta, eps, MATHIEU_STEPS))
+    assert (got > 1 + TOL) == unstable
+    if unstable:
+        assert abs((got - exact) - leading) <= 0.05 * abs(leading)
+    else:
+        assert abs(got - 1) <= 1e-9 and abs(exact - 1) <= 1e-9
 
 
 def test_mathieu_without_forcing_rotates_by_the_natural_frequency():

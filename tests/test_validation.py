@@ -21,7 +21,19 @@ def test_galerkin_at_rest_has_the_pinned_beam_frequencies():
 
 
 def test_galerkin_agrees_with_the_lumped_limit():
-    mech = Mechanism(omega2=60.0, length_ratio=0.4, mass_ratio=0.5)
+    """The validation report's Galerkin comparison at the case of its largest difference on
+    the Chapter 3 grid (omega2 = 40 rad/s, M4/M3 = 0.1, L2/L3 = 0.5): max |Galerkin (6
+    modes) - lumped Richardson limit of n = 31, 63| / peak, the 4.2e-4 of
+    docs/validation.md (measured 4.178e-4).
+
+    Margin 1 %: the number moves by 1.2e-8 of the peak when the lumped runs' RK4 step is
+    halved and by 4e-12 when the Galerkin tolerance goes from 1e-7 to 1e-10, so 1 % (4e-6
+    of the peak) is 300 times what the solvers' settings do to it, and any change of either
+    model by more than that fails the test. (What it is made of: the Richardson limit's
+    own remaining error, 4.0e-4, i.e. its change to the (63, 127) pair; against that
+    pair's limit the difference is 8.9e-5, 5.7e-5 with 12 modes.)
+    """
+    mech = Mechanism(omega2=40.0, length_ratio=0.5, mass_ratio=0.1)
     theta = np.arange(0, 721, 1.0)
     g = galerkin.midpoint_history(
         mech, theta, validation.GALERKIN_MODES, rtol=validation.GALERKIN_RTOL
@@ -30,15 +42,10 @@ def test_galerkin_agrees_with_the_lumped_limit():
         n: midpoint(run_case(mech.replace(n_masses=n), Settings(model="linear")).V)
         for n in (15, 31, 63)
     }
-    r1 = validation.richardson(h[15], h[31], 30.5 / 14.5, 2.0)
-    r2 = validation.richardson(h[31], h[63], 62.5 / 30.5, 2.0)
-    peak = np.abs(r2).max()
-    # Expected difference: the Richardson limit's own uncertainty (its change from the
-    # (15, 31) to the (31, 63) pair) plus the 6-mode truncation (4e-5 of the peak against
-    # 12 modes on the example, measured in galerkin's module text).
-    bound = np.abs(r2 - r1).max() / peak + 1e-4
-    assert np.abs(g - r2).max() / peak <= bound
-    assert np.abs(g - h[15]).max() / peak > np.abs(g - r2).max() / peak  # it converges toward it
+    limit = validation.richardson(h[31], h[63], 62.5 / 30.5, 2.0)
+    peak = np.abs(limit).max()
+    assert np.abs(g - limit).max() / peak == pytest.approx(4.178e-4, rel=0.01)
+    assert np.abs(g - h[15]).max() / peak > np.abs(g - limit).max() / peak  # it converges toward it
 
 
 def test_richardson_and_order_on_a_known_sequence():

@@ -30,7 +30,8 @@ import xarray as xr
 import yaml
 
 REPO = Path(__file__).resolve().parents[1]
-VERSION = runpy.run_path(str(REPO / "src" / "flexmech" / "_version.py"))["__version__"]
+_VERSION = runpy.run_path(str(REPO / "src" / "flexmech" / "_version.py"))
+VERSION, VERSION_DATE = _VERSION["__version__"], _VERSION["__version_date__"]
 # What must never be packaged: bytecode and numba's kernel caches (index, compiled code).
 CACHE_SUFFIXES = (".pyc", ".pyo", ".nbi", ".nbc")
 
@@ -209,6 +210,9 @@ def test_installed_wheel_runs_simulate_sweep_and_info(dists, tmp_path):
     run([flexmech, "sweep", *design], work, env)
     info = run([flexmech, "info", "case.nc"], work, env).stdout
     assert f"made by flexmech {VERSION} " in info
+    # Outside a git checkout: no commit, and date_created is the date of the version.
+    assert f"made by flexmech {VERSION} (unknown)" in info
+    assert f"date_created: {VERSION_DATE} " in info
 
     for name in ("case.nc", "sweep.nc", "design.nc"):
         assert (work / name).is_file(), name

@@ -1,6 +1,7 @@
 """The Snakemake workflow for real: a reduced grid into temporary folders, run twice."""
 
 import filecmp
+import hashlib
 import shutil
 import subprocess
 import sys
@@ -82,7 +83,7 @@ def test_dataset_has_the_grid_dimensions_and_the_contract(runs):
     # x_i = (2i - 1) L3/(2n): for n = 5, x_3 = L3/2 and there is no sixth station.
     assert float(ds["x"].sel(n_masses=5, station=3)) == pytest.approx(0.3048 / 2)
     assert np.isnan(float(ds["x"].sel(n_masses=5, station=6)))
-    assert ds.attrs["Conventions"] == "CF-1.11"
+    assert ds.attrs["Conventions"] == "CF-1.11, ACDD-1.3"
     assert yaml.safe_load(ds.attrs["flexmech_config"])["grid"] == config["grid"]
     for key in (
         "flexmech_version",
@@ -132,6 +133,56 @@ def test_datasets_pass_the_cf_checker(runs):
         )
         assert proc.returncode == 0, proc.stdout[-3000:]
         assert "All tests passed!" in proc.stdout
+
+
+def test_every_dataset_has_what_acdd_asks(runs):
+    from .test_archive import check_acdd
+
+    _, results, _ = runs
+    paths = sorted(results.rglob("*.nc"))
+    # The grid and its 5 parts (24 cases, 5 a job), the sweep's summary, histories and 4
+    # parts (16 cases, 5 a job), 2 stability charts, the validation report and its 2 parts
+    # (convergence, Galerkin at one speed), the steady state: 18.
+    assert len(paths) == 6 + 6 + 2 + 3 + 1, paths
+    scores = {p.relative_to(results).as_posix(): check_acdd(p) for p in paths}
+    # Before the ACDD attributes chapter3.nc scored 35 of 107; now all but the standard
+    # names and what cannot apply (tests/test_archive.py, check_acdd).
+    assert scores["datasets/chapter3.nc"] == (47, 90)
+
+
+def test_the_manifest_lists_every_file_written_and_sha256sum_accepts_it(runs):
+    _, results, _ = runs
+    text = (results / "MANIFEST.sha256").read_text()
+    listed = dict(reversed(line.split("  ", 1)) for line in text.splitlines())
+    written = {
+        p.relative_to(results).as_posix()
+        for p in results.rglob("*")
+        if p.is_file() and p.parts[len(results.parts)] != "logs"
+    } - {"MANIFEST.sha256", "report.html"}
+    assert set(listed) == written
+    assert {"datasets/chapter3.nc", "figures/fig3_01.pdf", "config.yaml"} <= written
+    for name, digest in listed.items():
+        assert hashlib.sha256((results / name).read_bytes()).hexdigest() == digest, name
+    proc = subprocess.run(
+        ["sha256sum", "--check", "--strict", "MANIFEST.sha256"],
+        cwd=results,
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert proc.stdout.count(": OK\n") == len(written)
+
+
+def test_info_prints_the_config_of_the_run(runs, capsys):
+    from flexmech.cli import main
+
+    _, results, _ = runs
+    capsys.readouterr()
+    assert main(["info", str(results / "datasets" / "chapter3.nc")]) == 0
+    out = capsys.readouterr().out
+    block = out[out.index("  config (flexmech_config):\n") :].split("\n", 1)[1]
+    # The config the dataset records is the one the run wrote to results/config.yaml.
+    assert yaml.safe_load(block) == yaml.safe_load((results / "config.yaml").read_text())
 
 
 def test_sweep_summary_histories_and_design_map(runs):
@@ -204,6 +255,8 @@ def test_two_runs_from_clean_are_identical(runs):
     sa = xr.open_dataset(first / "sweeps" / "design" / "summary.nc")
     sb = xr.open_dataset(second / "sweeps" / "design" / "summary.nc")
     assert sa.identical(sb)
+    # Every file the workflow writes, byte for byte (their SHA-256, results/MANIFEST.sha256).
+    assert (first / "MANIFEST.sha256").read_bytes() == (second / "MANIFEST.sha256").read_bytes()
 
 
 def test_report_is_built(runs):

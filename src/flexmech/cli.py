@@ -3,14 +3,19 @@
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import sys
+import textwrap
 import warnings
 from pathlib import Path
+
+import yaml
 
 from ._version import __version__
 from .errors import DatasetError, ParameterError, SolverError
 from .io.case import simulate
+from .io.provenance import LIBRARIES
 from .io.storage import check_output, read_dataset, write_dataset
 from .model.checks import NUMBER_FORM, WHOLE_FORM, positive_int, real
 from .model.mechanism import FIELD_DESCRIPTIONS, Mechanism
@@ -117,8 +122,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     Subcommands: ``simulate`` (one case), ``grid`` (a config's grid, in this process),
     ``sweep`` (a design-space sweep on dask), ``stability`` (Floquet multipliers of one
-    case) and ``info`` (summarise a dataset). Numbers are passed on as typed, to be
-    checked by ``Mechanism`` and ``Settings``.
+    case) and ``info`` (summarise a dataset and its provenance). Numbers are passed on as
+    typed, to be checked by ``Mechanism`` and ``Settings``.
 
     Returns
     -------
@@ -235,8 +240,10 @@ def build_parser() -> argparse.ArgumentParser:
     info = sub.add_parser(
         "info",
         epilog=NUMBERS_HELP,
-        help="summarise a flexmech dataset",
-        description="Summarise a flexmech NetCDF dataset.",
+        help="summarise a flexmech dataset and what made it",
+        description="Summarise a flexmech NetCDF dataset, and print its provenance: the "
+        "flexmech version and git commit, date_created, the numpy, numba and xarray "
+        "versions, and the config (or a case's settings) that made it.",
     )
     info.add_argument("dataset", metavar="FILE", help="a NetCDF file written by flexmech")
     return parser
@@ -429,15 +436,44 @@ def _check_summarised(ds, path) -> None:
                 )
 
 
+#: The settings a case dataset records in place of a config, in the order printed.
+_CASE_SETTINGS = ("integrator", "model", "cycles", "samples_per_cycle", "rho_inf")
+
+
+def _print_provenance(attrs) -> None:
+    """What made a dataset: the flexmech version, its commit and date, the libraries."""
+    print(
+        f"  made by flexmech {attrs['flexmech_version']} "
+        f"({attrs.get('flexmech_git_commit', 'unknown')})"
+    )
+    print(f"  date_created: {attrs.get('date_created', 'unknown')} (of the source, not the run)")
+    print(
+        "  with "
+        + ", ".join(f"{lib} {attrs.get(f'{lib}_version', 'unknown')}" for lib in LIBRARIES)
+    )
+
+
+def _print_config(attrs) -> None:
+    """The config that made a dataset (a workflow's or a sweep's), or a case's settings."""
+    for key, what in (("flexmech_config", "config"), ("sweep", "sweep")):
+        if key in attrs:
+            try:  # as YAML, the form of the workflow's results/config.yaml
+                text = yaml.safe_dump(json.loads(attrs[key]), sort_keys=True)
+            except (TypeError, ValueError):
+                text = f"{attrs[key]}\n"
+            print(f"  {what} ({key}):")
+            print(textwrap.indent(text, "    "), end="")
+            return
+    settings = [f"{k} = {attrs[k]}" for k in _CASE_SETTINGS if k in attrs]
+    print(f"  config: none recorded; settings: {', '.join(settings) or 'none recorded'}")
+
+
 def _info(args) -> int:
     ds = read_dataset(args.dataset)
     _check_summarised(ds, args.dataset)
     print(f"{args.dataset}: {ds.attrs.get('title', '')}")
     print(f"  dimensions: {', '.join(f'{k}={v}' for k, v in ds.sizes.items())}")
-    print(
-        f"  made by flexmech {ds.attrs['flexmech_version']} "
-        f"({ds.attrs.get('flexmech_git_commit', 'unknown')})"
-    )
+    _print_provenance(ds.attrs)
     if "midpoint_deflection" in ds:
         print(f"  peak |midpoint deflection|: {float(abs(ds['midpoint_deflection']).max()):.6g} m")
     if "peak_midpoint_deflection" in ds:
@@ -450,6 +486,7 @@ def _info(args) -> int:
         print(f"  failed cases: {int((ds['status'] != 0).sum())}")
     if "warnings" in ds.attrs:
         print(f"  warnings: {ds.attrs['warnings']}")
+    _print_config(ds.attrs)
     return 0
 
 

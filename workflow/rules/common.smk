@@ -90,3 +90,31 @@ def figure_files():
 def figure_caption(wildcards):
     spec = CHAPTER3[wildcards.fig]
     return f"Figure {spec.number}. {spec.caption}"
+
+
+def manifest_files():
+    # Every dataset, table and figure the workflow writes under results/ (not the logs):
+    # the parts of the parallel jobs too, which the final files were made from.
+    files = [
+        "results/datasets/chapter3.nc",
+        "results/datasets/chapter3_failed_cases.csv",
+        "results/config.yaml",
+        *expand("results/cases/chunk_{chunk}.nc", chunk=CHUNKS),
+        *figure_files(),
+        *sweep_files(),
+        *stability_files(),
+    ]
+    for name, sw in SWEEPS.items():
+        files += [f"results/sweeps/{name}/parts/chunk_{k:04d}.nc" for k in range(sw.n_chunks)]
+    if config["validation"]["enabled"]:
+        files += [
+            "results/datasets/validation.nc",
+            "results/validation/summary.csv",
+            "results/figures/validation.png",
+            "results/figures/validation.pdf",
+            "results/validation/convergence.nc",
+            *validation_parts(),
+        ]
+    if "steady_state" in config:
+        files += ["results/datasets/steady_state.nc", "results/figures/steady_state.png", "results/figures/steady_state.pdf"]
+    return files

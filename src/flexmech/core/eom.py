@@ -16,7 +16,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .layout import SLIDER_CRANK
+from . import mathieu
+from .layout import MATHIEU, SLIDER_CRANK
 from .slider_crank import coupler
 
 
@@ -84,6 +85,8 @@ def rigid_table(linkage, theta0, dtheta, geometry, table):
     """
     if linkage == SLIDER_CRANK:
         coupler.rigid_table(theta0, dtheta, geometry[0], table)
+    elif linkage == MATHIEU:
+        mathieu.rigid_table(theta0, dtheta, geometry[0], geometry[1], table)
 
 
 @njit(cache=True)
@@ -126,6 +129,8 @@ def response(
         coupler.coupler_response(
             rigid_tables, table_of_case, row, v, vd, p, nonlinear, vdd, work, acc, forces
         )
+    elif linkage == MATHIEU:
+        mathieu.response(rigid_tables, table_of_case, row, v, p, vdd)
 
 
 @njit(cache=True)

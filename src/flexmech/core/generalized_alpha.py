@@ -12,9 +12,9 @@ import math
 import numpy as np
 from numba import njit
 
-from . import eom
+from . import eom, mathieu
 from .banded import band_solve
-from .layout import NEWTON_FAILED, NONFINITE, OK, P_BOUND, P_L2, P_OMEGA2, SLIDER_CRANK
+from .layout import MATHIEU, NEWTON_FAILED, NONFINITE, OK, P_BOUND, P_L2, P_OMEGA2, SLIDER_CRANK
 from .slider_crank import coupler
 from .status import check_state
 
@@ -105,6 +105,8 @@ def generalized_alpha(
     eom.rigid_table(linkage, 0.0, 0.0, geometry, rigid[0])
     if linkage == SLIDER_CRANK:  # linkage dispatch: see eom.response
         coupler.coupler_response(rigid, tab, 0, v, vd, p, nonlinear, acc, work, accs, forces)
+    elif linkage == MATHIEU:
+        mathieu.response(rigid, tab, 0, v, p, acc)
     a = acc.copy()
     vhat = np.empty(n)
     vdhat = np.empty(n)
@@ -136,6 +138,8 @@ def generalized_alpha(
                 coupler.coupler_response(
                     rigid, tab, 0, vt, vdt, p, nonlinear, f, work, accs, forces
                 )
+            elif linkage == MATHIEU:
+                mathieu.response(rigid, tab, 0, vt, p, f)
             scale = p[0, P_L2] * om2 * om2
             for i in range(n):
                 res[i] = x[i] - f[i, 0]

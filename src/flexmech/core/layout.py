@@ -28,3 +28,6 @@ OK, NONFINITE, NEWTON_FAILED, DIVERGED = 0, 1, 2, 3
 
 #: The linkages the kernels know, by code (``flexmech.core.eom`` dispatches on it).
 SLIDER_CRANK = 0
+#: Not a linkage: the Mathieu equation (``flexmech.core.mathieu``), stepped by
+#: ``generalized_alpha`` only, to check the stability charts' monodromy on a known chart.
+MATHIEU = 1

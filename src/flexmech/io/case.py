@@ -26,6 +26,15 @@ JOINT_FORCES = (
     "joint_force_B_transverse",
 )
 
+#: The ``title`` and ``summary`` global attributes (ACDD) of a case dataset.
+TITLE = "flexmech case: elastic slider-crank coupler, one case"
+SUMMARY = (
+    "One case of the in-line slider-crank with an elastic coupler of Çömen (2011), lumped-"
+    "mass model: over crank angle, the coupler's transverse deflection, bending moment and "
+    "bending stress at each lumped mass, its midpoint deflection, and the joint forces on it "
+    "at the crank pin A and the slider pin B, with the case's mechanism and integration step."
+)
+
 
 def case_dataset(
     mech: Mechanism, settings: Settings, run: Run, failure: SolverError | None = None
@@ -88,7 +97,7 @@ def case_dataset(
         "n_masses": np.int32(n),
     }
     ds = xr.Dataset(data, coords=coords)
-    ds.attrs.update(global_attributes("flexmech case: elastic slider-crank coupler, one case"))
+    ds.attrs.update(global_attributes(TITLE, SUMMARY))
     ds.attrs.update(
         integrator=settings.integrator,
         model=settings.model,

@@ -374,9 +374,28 @@ def _to_netcdf(ds: xr.Dataset, tmp: str, encoding: dict) -> None:
             nc.delncattr("coordinates")
 
 
+def _stamp_id(tmp: str) -> None:
+    """Give the file just written at ``tmp`` its ACDD ``id``: ``flexmech-`` and the first
+    32 hex digits of the SHA-256 of its bytes, as written without an id.
+
+    An id from the content is unique without a naming authority to issue one, and the
+    same for the same dataset, so that a rerun writes the same bytes.
+    """
+    with open(tmp, "rb") as f:
+        digest = hashlib.file_digest(f, "sha256").hexdigest()
+    with netCDF4.Dataset(tmp, "a") as nc:
+        nc.setncattr("id", f"flexmech-{digest[:32]}")
+
+
+def _write_netcdf(ds: xr.Dataset, tmp: str, encoding: dict) -> None:
+    _to_netcdf(ds, tmp, encoding)
+    _stamp_id(tmp)
+
+
 def write_dataset(ds: xr.Dataset, path, case_dims: tuple[str, ...] = (), inputs=()) -> Path:
     """Write ``ds`` as NetCDF-4 (``encoding_for``), atomically, byte for byte the same
-    for the same dataset (lazy, dask-backed datasets too).
+    for the same dataset (lazy, dask-backed datasets too), with its ACDD ``id``: a
+    digest of the file's content (``_stamp_id``), which replaces any ``id`` of ``ds``.
 
     Parameters
     ----------
@@ -403,8 +422,11 @@ def write_dataset(ds: xr.Dataset, path, case_dims: tuple[str, ...] = (), inputs=
         variable has units other than the registry's.
     """
     ds = _with_units(ds, path)
+    if "id" in ds.attrs:  # that of the dataset it was made from (a part, a file read)
+        ds = ds.copy(deep=False)
+        ds.attrs = {k: v for k, v in ds.attrs.items() if k != "id"}
     encoding = encoding_for(ds, case_dims)
-    return atomic_write(path, lambda tmp: _to_netcdf(ds, tmp, encoding), inputs)
+    return atomic_write(path, lambda tmp: _write_netcdf(ds, tmp, encoding), inputs)
 
 
 def write_text(path, text: str) -> Path:
@@ -428,6 +450,82 @@ def write_text(path, text: str) -> Path:
         If ``path`` may not be written (``check_output``) or writing failed.
     """
     return atomic_write(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
+
+
+def manifest(paths, root) -> str:
+    """The SHA-256 of each file, in the format of ``sha256sum`` (``sha256sum -c`` checks
+    it, run from ``root``).
+
+    Parameters
+    ----------
+    paths : iterable of str or Path
+        The files, each inside ``root``.
+    root : str or Path
+        The folder the names are relative to.
+
+    Returns
+    -------
+    str
+        One line a file, ``<64 hex digits>  <path relative to root>``, sorted by path
+        (so that the same files give the same text), each ending in a newline.
+
+    Raises
+    ------
+    DatasetError
+        If a file is missing, not a regular file, unreadable or outside ``root``, or its
+        name holds a newline or a backslash (``sha256sum`` would escape it).
+    """
+    root = Path(os.path.abspath(root))
+    lines = {}
+    for path in map(Path, paths):
+        try:
+            name = Path(os.path.abspath(path)).relative_to(root).as_posix()
+        except ValueError:
+            raise DatasetError(
+                f"cannot list {path} in a manifest of {root}: not inside it"
+            ) from None
+        if "\n" in name or "\\" in name:
+            raise DatasetError(
+                f"cannot list {path!r} in a manifest: sha256sum escapes a name with a newline "
+                "or a backslash"
+            )
+        try:
+            if not stat.S_ISREG(os.stat(path).st_mode):
+                raise DatasetError(f"cannot list {path} in a manifest: not a regular file")
+            with open(path, "rb") as f:
+                lines[name] = hashlib.file_digest(f, "sha256").hexdigest()
+        except OSError as exc:
+            raise DatasetError(f"cannot list {path} in a manifest: {exc.strerror}") from None
+    return "".join(f"{digest}  {name}\n" for name, digest in sorted(lines.items()))
+
+
+def write_manifest(path, files) -> Path:
+    """Write the manifest (``manifest``) of ``files``, relative to the folder of ``path``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The manifest, e.g. ``results/MANIFEST.sha256``, written atomically; never one of
+        ``files``.
+    files : iterable of str or Path
+        The files it lists, inside the folder of ``path``.
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    DatasetError
+        As ``manifest``, or if ``path`` may not be written (``check_output``).
+    """
+    files = list(files)
+    path = check_output(path, inputs=files)
+    text = manifest(files, path.parent)
+    return atomic_write(
+        path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"), inputs=files
+    )
 
 
 #: Coordinates that can only lie in a range: (lowest, highest, lowest allowed itself,

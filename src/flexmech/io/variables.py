@@ -209,8 +209,29 @@ VARIABLES: dict[str, Variable] = {
 }
 
 
+#: ACDD ``coverage_content_type`` (ISO 19115-1) of the data variables that are not model
+#: results: what a case was computed from (its mechanism and step), and its verdict. A
+#: variable that is a coordinate of the dataset is a ``coordinate``.
+COVERAGE_CONTENT = {
+    **dict.fromkeys(
+        (
+            "coupler_length",
+            "youngs_modulus",
+            "density",
+            "section_width",
+            "section_height",
+            "first_natural_frequency",
+            "steps_per_cycle",
+            "time_step",
+        ),
+        "referenceInformation",
+    ),
+    **dict.fromkeys(("status", "failure_crank_angle", "shooting_iterations"), "qualityInformation"),
+}
+
+
 def label(ds: xr.Dataset, long_names: dict[str, str] | None = None) -> xr.Dataset:
-    """Attach units and long_name from ``VARIABLES`` to every variable and coordinate.
+    """Attach units, long_name and coverage_content_type to every variable and coordinate.
 
     Parameters
     ----------
@@ -223,8 +244,10 @@ def label(ds: xr.Dataset, long_names: dict[str, str] | None = None) -> xr.Datase
     Returns
     -------
     xarray.Dataset
-        ``ds``, with ``units`` (except on flags) and ``long_name`` on every variable and
-        coordinate, and CF ``flag_values``/``flag_meanings`` on ``status``.
+        ``ds``, with ``units`` (except on flags), ``long_name`` and the ACDD
+        ``coverage_content_type`` (``COVERAGE_CONTENT``; ``modelResult`` otherwise) on
+        every variable and coordinate, and CF ``flag_values``/``flag_meanings`` on
+        ``status``.
 
     Raises
     ------
@@ -243,6 +266,9 @@ def label(ds: xr.Dataset, long_names: dict[str, str] | None = None) -> xr.Datase
         if var.units is not None:
             ds[name].attrs["units"] = var.units
         ds[name].attrs["long_name"] = (long_names or {}).get(str(name), var.long_name)
+        ds[name].attrs["coverage_content_type"] = (
+            "coordinate" if name in ds.coords else COVERAGE_CONTENT.get(str(name), "modelResult")
+        )
     if "status" in ds.variables:
         ds["status"].attrs.update(
             flag_values=np.array(list(STATUS_FLAGS), dtype=np.int8),

@@ -9,9 +9,10 @@ unit circle.
 Phi comes from 2n + 1 runs of the same case, one from rest and one from each unit initial
 condition; by superposition column k of Phi is (y_k(T) - y_0(T)) / eps (both schemes are
 linear in y, so this is exactly their monodromy of the homogeneous system).
-``floquet_of`` computes the monodromy of any small linear periodic system y' = A(t) y
-the same way in numpy; it checks the method on the Mathieu equation, whose stability
-chart is known.
+``mathieu_trapezoidal_monodromy`` runs the same trapezoidal runs on the Mathieu equation,
+whose stability chart is known, through the same kernel: the check of the charts' method.
+``floquet_of`` computes the RK4 monodromy of any small linear periodic system
+y' = A(t) y in numpy (the check of the RK4 kernel's lockstep columns).
 """
 
 from __future__ import annotations
@@ -21,7 +22,9 @@ import math
 import numpy as np
 
 from ..core import layout
+from ..core.banded import band_cholesky
 from ..core.generalized_alpha import generalized_alpha
+from ..core.layout import MATHIEU
 from ..errors import ParameterError, SolverError
 from ..model.checks import positive_int
 from ..model.mechanism import Mechanism
@@ -226,55 +229,78 @@ def _trapezoidal_monodromy(mech: Mechanism, steps: int) -> np.ndarray:
     """The 2n + 1 columns by the trapezoidal rule, one run each; SolverError if one fails."""
     n = mech.n_masses
     work = _check_monodromy(mech, steps)
-    B = 2 * n + 1
     p = case_constants(mech)
     # The linear system has no meaning-of-deflection limit: let the forced run (column 0)
     # grow as it will, the differences are what count.
     p[:, layout.P_BOUND] = np.inf
     v0, vd0, ev, evd = _unit_starts(mech)
-    end_v, end_vd = np.zeros((n, B)), np.zeros((n, B))
-    coeffs = np.array(generalized_alpha_coefficients(1.0))
     dt = mech.cycle_time / steps
-    J = iteration_matrix(mech, dt, coeffs)
-    geometry = SLIDER_CRANK.geometry(mech.as_dict())
+    J = iteration_matrix(mech, dt, generalized_alpha_coefficients(1.0))
     progress = None
     if work > budget.PROGRESS_WORK:
-        progress = budget.Progress(f"monodromy, {B} runs of {n} masses at {steps} steps", B)
+        progress = budget.Progress(
+            f"monodromy, {2 * n + 1} runs of {n} masses at {steps} steps", 2 * n + 1
+        )
     try:
-        for c in range(B):
-            V, VD = np.zeros((2, n, 1)), np.zeros((2, n, 1))
-            state, step = generalized_alpha(
-                SLIDER_CRANK.code,
-                p,
-                geometry,
-                False,
-                v0[:, c : c + 1].copy(),
-                vd0[:, c : c + 1].copy(),
-                dt,
-                steps,
-                steps,
-                V,
-                VD,
-                coeffs,
-                J,
-                NEWTON_TOL,
-                MAX_NEWTON_ITERATIONS,
-            )
-            if state != layout.OK:
-                angle = 360.0 * step / steps
-                raise SolverError(
-                    f"the monodromy failed: {MESSAGES[state]} at crank angle {angle:.2f} degrees "
-                    f"in run {c + 1} of {B}",
-                    state,
-                    angle,
-                )
-            end_v[:, c], end_vd[:, c] = V[1, :, 0], VD[1, :, 0]
-            if progress is not None:
-                progress.update(c + 1)
+        end_v, end_vd = _trapezoidal_runs(
+            SLIDER_CRANK.code,
+            p,
+            SLIDER_CRANK.geometry(mech.as_dict()),
+            v0,
+            vd0,
+            dt,
+            steps,
+            J,
+            progress,
+        )
     finally:
         if progress is not None:
             progress.close()
     return _columns(end_v, end_vd, ev, evd)
+
+
+def _trapezoidal_runs(linkage, p, geometry, v0, vd0, dt, steps, J, progress=None):
+    """End states of one revolution of the trapezoidal rule from each start (columns of
+    v0, vd0), by the generalized-alpha kernel at rho_inf = 1; SolverError if a run fails.
+
+    Any system of ``flexmech.core.eom`` the kernel steps: the coupler (``monodromy``) or
+    the Mathieu equation (``mathieu_trapezoidal_monodromy``), with its constants ``p``
+    (1, N_CONSTANTS), geometry, and the band Cholesky factor J of its Newton matrix.
+    """
+    n, B = v0.shape
+    end_v, end_vd = np.zeros((n, B)), np.zeros((n, B))
+    coeffs = np.array(generalized_alpha_coefficients(1.0))
+    for c in range(B):
+        V, VD = np.zeros((2, n, 1)), np.zeros((2, n, 1))
+        state, step = generalized_alpha(
+            linkage,
+            p,
+            geometry,
+            False,
+            v0[:, c : c + 1].copy(),
+            vd0[:, c : c + 1].copy(),
+            dt,
+            steps,
+            steps,
+            V,
+            VD,
+            coeffs,
+            J,
+            NEWTON_TOL,
+            MAX_NEWTON_ITERATIONS,
+        )
+        if state != layout.OK:
+            angle = 360.0 * step / steps
+            raise SolverError(
+                f"the monodromy failed: {MESSAGES[state]} at crank angle {angle:.2f} degrees "
+                f"in run {c + 1} of {B}",
+                state,
+                angle,
+            )
+        end_v[:, c], end_vd[:, c] = V[1, :, 0], VD[1, :, 0]
+        if progress is not None:
+            progress.update(c + 1)
+    return end_v, end_vd
 
 
 def multipliers(phi: np.ndarray) -> np.ndarray:
@@ -394,8 +420,9 @@ def floquet_of(A_of_t, period: float, steps: int, dim: int) -> np.ndarray:
 def mathieu_monodromy(delta: float, eps: float, steps: int = 2000) -> np.ndarray:
     """Monodromy of the Mathieu equation x'' + (delta + eps cos t) x = 0 over t in [0, 2 pi].
 
-    The check of the method: its stability chart is known (tongues delta = 1/4 +- eps/2
-    and 1 - eps^2/12 < delta < 1 + 5 eps^2/12, Nayfeh & Mook 1979).
+    By RK4 in numpy (``floquet_of``); its stability chart is known (tongues
+    delta = 1/4 +- eps/2 and 1 - eps^2/12 < delta < 1 + 5 eps^2/12, Nayfeh & Mook 1979).
+    The charts' own method on the same equation is ``mathieu_trapezoidal_monodromy``.
 
     Parameters
     ----------
@@ -412,3 +439,45 @@ def mathieu_monodromy(delta: float, eps: float, steps: int = 2000) -> np.ndarray
     return floquet_of(
         lambda t: np.array([[0.0, 1.0], [-(delta + eps * math.cos(t)), 0.0]]), 2 * math.pi, steps, 2
     )
+
+
+def mathieu_trapezoidal_monodromy(delta: float, eps: float, steps: int) -> np.ndarray:
+    """Monodromy of x'' + (delta + eps cos t) x = 0 over [0, 2 pi] by the charts' method.
+
+    The same runs as ``monodromy`` (default method) takes for the coupler: the
+    generalized-alpha kernel at rho_inf = 1 (the trapezoidal rule) with its Newton
+    iterations on a constant matrix, 2n + 1 = 3 runs (rest, unit x, unit x') and their
+    differences, here on the Mathieu equation (``flexmech.core.mathieu``, omega2 = 1 so
+    that theta2 = t). It checks the method of the stability charts on a known chart.
+
+    Parameters
+    ----------
+    delta, eps : float
+        The Mathieu parameters [1]; delta > -(steps/pi)^2, so that Newton's matrix
+        1 + h^2 delta/4 (h = 2 pi/steps) is positive.
+    steps : int
+        Steps over the period 2 pi.
+
+    Returns
+    -------
+    ndarray, shape (2, 2)
+        The monodromy of (x, x') [1].
+
+    Raises
+    ------
+    SolverError
+        If a run failed (Newton did not converge, or the state became non-finite).
+    """
+    p = np.zeros((1, layout.N_CONSTANTS))
+    p[0, layout.P_OMEGA2] = 1.0
+    p[0, layout.P_L2] = 1.0  # Newton's acceleration scale L2 omega2^2: 1, as |x''| of a unit x
+    p[0, layout.P_BOUND] = np.inf
+    dt = 2.0 * math.pi / steps
+    am, af, _, beta = generalized_alpha_coefficients(1.0)
+    # Newton's matrix x - f(vhat + beta' x): 1 + beta' delta, the Jacobian at eps = 0 (as
+    # ``drivers.iteration_matrix`` leaves out the crank-angle terms of the coupler).
+    J = band_cholesky(np.array([[1.0 + dt * dt * beta * (1.0 - af) / (1.0 - am) * delta]]))
+    v0 = np.array([[0.0, 1.0, 0.0]])
+    vd0 = np.array([[0.0, 0.0, 1.0]])
+    end_v, end_vd = _trapezoidal_runs(MATHIEU, p, np.array([delta, eps]), v0, vd0, dt, steps, J)
+    return _columns(end_v, end_vd, 1.0, 1.0)

@@ -79,8 +79,8 @@ def collect(parts) -> xr.Dataset:
     Returns
     -------
     xarray.Dataset
-        The global attributes are those of the first part (close the dataset when done
-        if it was opened from files).
+        The global attributes are those of the first part but its ACDD ``id``, which names
+        that part's file (close the dataset when done if it was opened from files).
     """
     options = dict(
         data_vars="minimal",
@@ -90,15 +90,18 @@ def collect(parts) -> xr.Dataset:
         join="outer",
     )
     if all(isinstance(p, xr.Dataset) for p in parts):
-        return xr.concat(parts, dim="case", **options)
-    return xr.open_mfdataset(
-        sorted(map(str, parts)),
-        combine="nested",
-        concat_dim="case",
-        engine="netcdf4",
-        parallel=False,
-        **options,
-    )
+        ds = xr.concat(parts, dim="case", **options)
+    else:
+        ds = xr.open_mfdataset(
+            sorted(map(str, parts)),
+            combine="nested",
+            concat_dim="case",
+            engine="netcdf4",
+            parallel=False,
+            **options,
+        )
+    ds.attrs.pop("id", None)
+    return ds
 
 
 def part_warnings(parts) -> list[str]:

@@ -26,6 +26,12 @@ from ..solve.settings import Settings
 from . import chunks
 
 TITLE = "flexmech: elastic slider-crank coupler over the Chapter 3 grid of Çömen (2011)"
+SUMMARY = (
+    "The cases of Chapter 3 of Çömen (2011) on (omega2, mass_ratio, length_ratio, n_masses): "
+    "the elastic coupler's transverse deflection, bending moment and bending stress at each "
+    "lumped mass, its midpoint deflection and the joint forces at A and B over two crank "
+    "revolutions from rest; the data of Figures 3.2-3.15."
+)
 
 
 @dataclass(frozen=True)
@@ -271,9 +277,10 @@ def assemble(collected: xr.Dataset, config: dict, doubts: list[str]) -> xr.Datas
     ds["n_masses"] = ds["n_masses"].astype(np.int32)
     ds["station"] = ds["station"].astype(np.int32)
     ds.attrs = {
-        **global_attributes(TITLE),
+        **global_attributes(TITLE, SUMMARY),
         **{k: v for k, v in first_attrs.items() if k not in ("chunk", "warnings")},
         "title": TITLE,
+        "summary": SUMMARY,
         "flexmech_config": config_attribute(config),
         **({"warnings": "; ".join(doubts)} if doubts else {}),
     }

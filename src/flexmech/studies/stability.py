@@ -67,7 +67,12 @@ def stability_dataset(mech: Mechanism, steps_per_cycle: int | None = None) -> xr
     )
     label(ds)
     ds.attrs.update(
-        global_attributes("flexmech stability: Floquet multipliers of the linearised coupler")
+        global_attributes(
+            "flexmech stability: Floquet multipliers of the linearised coupler",
+            "The Floquet multipliers over one crank revolution of the equations of the "
+            "elastic coupler linearised about v = 0, for one mechanism and crank speed: the "
+            "undamped coupler is dynamically stable when the largest modulus is at most 1.",
+        )
     )
     ds.attrs.update(
         stable=np.int8(largest <= 1.0 + STABILITY_TOL),
@@ -153,7 +158,13 @@ def chart(name: str, spec: dict, mechanism: dict) -> xr.Dataset:
     )
     label(ds)
     ds.attrs.update(
-        global_attributes(f"flexmech stability chart {name!r}: largest Floquet modulus")
+        global_attributes(
+            f"flexmech stability chart {name!r}: largest Floquet modulus",
+            "The largest Floquet multiplier modulus over one crank revolution of the "
+            "equations of the elastic coupler linearised about v = 0, on a chart of "
+            f"omega2/omega1 against length_ratio and {second_name}: where it exceeds 1 the "
+            "undamped coupler is parametrically unstable.",
+        )
     )
     # Where the coupler's own inertia force M3 L2 omega2^2 reaches the Euler load, for the
     # largest L2/L3: beyond it the axial compression alone can buckle the coupler.

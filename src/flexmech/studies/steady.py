@@ -40,6 +40,9 @@ def steady_state_dataset(mech: Mechanism, settings: Settings | None = None) -> x
     ds = case_dataset(mech, settings, run_case(mech, settings, v0, vd0))
     ds.attrs.update(
         title="flexmech steady state: one revolution of the periodic response (shooting)",
+        summary="One crank revolution of the periodic steady state of a case of the elastic "
+        "slider-crank coupler, found by Newton shooting on the one-revolution map: the "
+        "histories of a case dataset, from the periodic state at theta2 = 0.",
         shooting_iterations=np.int32(len(residuals)),
         shooting_residuals=np.array(residuals),
         initial_conditions="periodic: the state at theta2 = 0 found by Newton shooting on the "
@@ -102,7 +105,12 @@ def chapter3(config: dict) -> xr.Dataset:
         ds, long_names={"crank_angle": "crank angle theta2 over one revolution of the steady state"}
     )
     ds.attrs.update(
-        global_attributes("flexmech steady state of the damped Chapter 3 cases (shooting)")
+        global_attributes(
+            "flexmech steady state of the damped Chapter 3 cases (shooting)",
+            "The periodic steady state of the Chapter 3 cases with Rayleigh damping, found by "
+            "Newton shooting on the one-revolution map: the midpoint deflection over one "
+            "crank revolution, and its peak against crank speed for the example's mass ratio.",
+        )
     )
     ds.attrs.update(
         damping_ratio=float(spec["damping_ratio"]),

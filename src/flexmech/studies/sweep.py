@@ -434,7 +434,12 @@ def sweep_attributes(sweep: Sweep) -> dict:
     }
     return {
         **global_attributes(
-            f"flexmech sweep {sweep.name!r}: summary measures of the elastic slider-crank coupler"
+            f"flexmech sweep {sweep.name!r}: summary measures of the elastic slider-crank coupler",
+            f"The design-space sweep {sweep.name!r} of the elastic slider-crank coupler over "
+            f"{', '.join(sweep.axes)}, one case per point of their product: per case the peak "
+            "and RMS midpoint deflection, the peak bending stress and where it occurs, the "
+            "peak joint forces, omega2/omega1 and the status (the summary); the full "
+            "histories of the cases the sweep selects (the histories).",
         ),
         "sweep_name": sweep.name,
         "sweep": json.dumps(spec, sort_keys=True),

@@ -192,7 +192,7 @@ def galerkin_comparison(mech: Mechanism, grid: dict, ns=(31, 63)) -> xr.Dataset:
         l_hist[idx] = richardson(coarse, fine, ratio, 2.0)
     peak = np.abs(l_hist).max(-1)
     dims = (*keys, "crank_angle")
-    return xr.Dataset(
+    ds = xr.Dataset(
         {
             "galerkin_midpoint_deflection": (dims, g_hist),
             "lumped_limit_midpoint_deflection": (dims, l_hist),
@@ -203,9 +203,13 @@ def galerkin_comparison(mech: Mechanism, grid: dict, ns=(31, 63)) -> xr.Dataset:
         coords={k: np.asarray(grid[k], float) for k in keys}
         | {"crank_angle": theta, "galerkin_modes": np.int32(GALERKIN_MODES)},
         attrs=global_attributes(
-            "flexmech validation: Galerkin discretisation against the lumped model"
+            "flexmech validation: Galerkin discretisation against the lumped model",
+            "The midpoint deflection of the linear model by a second discretisation, "
+            "Galerkin on the pinned beam's sine modes, against the lumped model's Richardson "
+            "limit n -> infinity, and the largest difference relative to the peak.",
         ),
     )
+    return label(ds)  # a file of its own in the workflow (results/validation/)
 
 
 def galerkin_part(config: dict, index: int) -> xr.Dataset:
@@ -230,14 +234,25 @@ def galerkin_part(config: dict, index: int) -> xr.Dataset:
 def convergence(config: dict) -> xr.Dataset:
     """The convergence studies of the report (the thesis example mechanism of the config)."""
     mech = Mechanism(**config["mechanism"])
-    ds = xr.merge(
-        [
-            frequency_convergence(mech),
-            deflection_convergence(mech),
-            step_convergence(mech.replace(n_masses=9)),
-        ]
+    # Labelled here too, not only in ``finish``: this part is a file of its own.
+    ds = label(
+        xr.merge(
+            [
+                frequency_convergence(mech),
+                deflection_convergence(mech),
+                step_convergence(mech.replace(n_masses=9)),
+            ]
+        )
     )
-    ds.attrs.update(global_attributes("flexmech validation: convergence in n and in the time step"))
+    ds.attrs.update(
+        global_attributes(
+            "flexmech validation: convergence in n and in the time step",
+            "Convergence of the lumped model of the thesis example: its natural frequencies "
+            "at rest against the pinned Euler-Bernoulli beam, its peak midpoint deflection "
+            "against the number of masses n with the Richardson limit, and the error of RK4 "
+            "and generalized-alpha against the time step, with the observed orders.",
+        )
+    )
     return ds
 
 
@@ -246,7 +261,13 @@ def finish(parts: list[xr.Dataset]) -> xr.Dataset:
     ds = xr.merge([p.drop_attrs() for p in parts], compat="no_conflicts", join="outer")
     label(ds)
     ds.attrs.update(
-        global_attributes("flexmech validation: convergence and a second discretisation")
+        global_attributes(
+            "flexmech validation: convergence and a second discretisation",
+            "The validation report of flexmech: convergence of the lumped model in the "
+            "number of masses and in the time step (natural frequencies, peak midpoint "
+            "deflection, RK4 and generalized-alpha errors, observed orders), and a second "
+            "discretisation, Galerkin on sine modes, against the lumped model's limit.",
+        )
     )
     return ds
 

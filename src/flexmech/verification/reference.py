@@ -9,6 +9,12 @@ matrix is assembled column by column and solved densely (O(n^3)). The linearised
 replaces, wherever a force multiplies a deflection, that force by its rigid-body value
 (v, dv, ddv = 0): exactly "products of v with v, dv, ddv dropped".
 
+Rayleigh damping (``docs/model.md``, section 7) enters as what it is, a transverse force
+-m (alpha dv + beta S dv) on each mass, added to its D'Alembert force D_y in every
+balance (2.73-2.78). S, the stiffness per mass at rest, is built densely from this
+module's own matrices: at rest the moment is m G ddv with G the Green's matrix that
+2.73-2.78 assemble, and EI K v = M gives ddv = -S v with S = -EI (m G)^-1 K.
+
 Slow by design: it checks the fast kernel and is the baseline of the benchmarks.
 """
 
@@ -66,8 +72,12 @@ def _rigid_state(mech: Mechanism, theta2: float):
     return th3, om3, al3, aA @ ex, aA @ ey, dds4
 
 
-def _moment(mech: Mechanism, theta2, v, vd, vdd, linear=False):
-    """Bending moments M_i (2.78) and joint forces (F23x, F23y, F43x, F43y), local frame."""
+def _moment(mech: Mechanism, theta2, v, vd, vdd, linear=False, damping=None):
+    """Bending moments M_i (2.78) and joint forces (F23x, F23y, F43x, F43y), local frame.
+
+    ``damping``, if given, is the transverse damping force on each mass [N], added to its
+    D'Alembert force D_y (it multiplies no deflection, so the linear variant keeps it).
+    """
     n, L3 = mech.n_masses, mech.L3
     m = mech.M3 / n
     x = (2.0 * np.arange(1, n + 1) - 1.0) * L3 / (2 * n)
@@ -90,6 +100,8 @@ def _moment(mech: Mechanism, theta2, v, vd, vdd, linear=False):
         return F23x, F23y, F43x, F43y
 
     Dx, Dy = dalembert(v, vd, vdd)
+    if damping is not None:
+        Dy = Dy + damping
     zero = 0.0 * v
     # The forces that multiply a deflection: the full ones, or their rigid part.
     Dx_v, Dy_v = dalembert(zero, zero, zero) if linear else (Dx, Dy)
@@ -104,13 +116,86 @@ def _moment(mech: Mechanism, theta2, v, vd, vdd, linear=False):
     return M, (F23x, F23y, F43x, F43y)
 
 
+def _acceleration_matrix(mech: Mechanism, theta2: float, v, vd, linear: bool, damping=None):
+    """M(ddv) = A ddv + M0: the moment's matrix and offset, column by column.
+
+    M is affine in ddv. Its matrix comes from a central difference with a large step:
+    exact for an affine map, and the step makes the rounding of M0 negligible.
+    """
+    n = mech.n_masses
+    zero = np.zeros(n)
+    M0, _ = _moment(mech, theta2, v, vd, zero, linear, damping)
+    big = 1e10
+    A = np.empty((n, n))
+    for k in range(n):
+        e = zero.copy()
+        e[k] = big
+        A[:, k] = (
+            _moment(mech, theta2, v, vd, e, linear, damping)[0]
+            - _moment(mech, theta2, v, vd, -e, linear, damping)[0]
+        ) / (2 * big)
+    return A, M0
+
+
+def stiffness_per_mass(mech: Mechanism) -> np.ndarray:
+    """S of the coupler at rest, ddv = -S v [1/s^2], from this module's own matrices.
+
+    At rest (v = dv = 0, so no force multiplies a deflection) the moment 2.78 is
+    m G ddv, G the Green's matrix of the pinned beam that the balances 2.73-2.78
+    assemble; EI K v = m G ddv (2.61, 2.82) gives S = -EI (m G)^-1 K. Its eigenvalues are
+    the squared lumped natural frequencies; ``docs/model.md`` writes the same S as
+    (EI/m) T W^-1 T.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The coupler (its length, section, material and ``n_masses``).
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+        S [1/s^2] (symmetric up to rounding).
+    """
+    n = mech.n_masses
+    zero = np.zeros(n)
+    # The rest state's moment matrix: m G, whatever the crank angle (its rigid terms are
+    # the offset M0, not part of the matrix).
+    mG, _ = _acceleration_matrix(mech, 0.0, zero, zero, linear=False)
+    return -mech.EI * np.linalg.solve(mG, difference_matrix(n, mech.L3))
+
+
+def damping_forces(mech: Mechanism, vd) -> np.ndarray:
+    """Rayleigh damping force on each mass, -m (alpha dv + beta S dv) [N] (model.md, 7).
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case: ``rayleigh_alpha`` [1/s], ``rayleigh_beta`` [s].
+    vd : array_like, shape (n,)
+        Deflection rates [m/s].
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        The transverse force on each mass [N]; mode k of S decays with ratio
+        alpha/(2 omega_k) + beta omega_k/2.
+    """
+    vd = np.asarray(vd, dtype=float)
+    m = mech.M3 / mech.n_masses
+    f = -m * mech.rayleigh_alpha * vd
+    if mech.rayleigh_beta != 0.0:
+        f = f - m * mech.rayleigh_beta * (stiffness_per_mass(mech) @ vd)
+    return f
+
+
 def accelerations(mech: Mechanism, theta2: float, v, vd, linear: bool = False):
     """ddv of the lumped model, and the joint forces, from EI K v = M by a dense solve.
 
     Parameters
     ----------
     mech : Mechanism
-        The case (undamped: Rayleigh damping is not part of this implementation).
+        The case; its Rayleigh damping, if any, is a force on each mass
+        (``damping_forces``) in every balance.
     theta2 : float
         Crank angle [rad].
     v, vd : array_like, shape (n,)
@@ -123,24 +208,17 @@ def accelerations(mech: Mechanism, theta2: float, v, vd, linear: bool = False):
     vdd : ndarray, shape (n,)
         Accelerations [m/s^2].
     forces : tuple of float
-        (F23x, F23y, F43x, F43y) on the coupler in its frame [N].
+        (F23x, F23y, F43x, F43y) on the coupler in its frame [N]. The damping forces
+        are part of the balances, so they are those of the undamped motion's
+        D'Alembert forces: D_y + damping = -m (transverse acceleration without damping).
     """
     n = mech.n_masses
     v, vd = np.asarray(v, dtype=float), np.asarray(vd, dtype=float)
-    zero = np.zeros(n)
-    M0, _ = _moment(mech, theta2, v, vd, zero, linear)
-    # M is affine in ddv. Its matrix, column by column, from a central difference with a
-    # large step: exact for an affine map, and the step makes the rounding of M0 negligible.
-    big = 1e10
-    A = np.empty((n, n))
-    for k in range(n):
-        e = zero.copy()
-        e[k] = big
-        A[:, k] = (
-            _moment(mech, theta2, v, vd, e, linear)[0] - _moment(mech, theta2, v, vd, -e, linear)[0]
-        ) / (2 * big)
+    damped = mech.rayleigh_alpha != 0.0 or mech.rayleigh_beta != 0.0
+    damping = damping_forces(mech, vd) if damped else None
+    A, M0 = _acceleration_matrix(mech, theta2, v, vd, linear, damping)
     vdd = np.linalg.solve(A, mech.EI * (difference_matrix(n, mech.L3) @ v) - M0)
-    return vdd, _moment(mech, theta2, v, vd, vdd, linear)[1]
+    return vdd, _moment(mech, theta2, v, vd, vdd, linear, damping)[1]
 
 
 def joint_forces(mech: Mechanism, theta2: float, v, vd, vdd, linear: bool = False):
@@ -149,7 +227,7 @@ def joint_forces(mech: Mechanism, theta2: float, v, vd, vdd, linear: bool = Fals
     Parameters
     ----------
     mech : Mechanism
-        The case.
+        The case; its Rayleigh damping forces (``damping_forces``) enter the balances.
     theta2 : float
         Crank angle [rad].
     v, vd, vdd : array_like, shape (n,)
@@ -163,9 +241,12 @@ def joint_forces(mech: Mechanism, theta2: float, v, vd, vdd, linear: bool = Fals
         F23x, F23y (on the coupler by the crank at A), F43x, F43y (by the slider at B),
         coupler frame [N].
     """
-    return _moment(
-        mech, theta2, np.asarray(v, float), np.asarray(vd, float), np.asarray(vdd, float), linear
-    )[1]
+    vd = np.asarray(vd, float)
+    damped = mech.rayleigh_alpha != 0.0 or mech.rayleigh_beta != 0.0
+    damping = damping_forces(mech, vd) if damped else None
+    return _moment(mech, theta2, np.asarray(v, float), vd, np.asarray(vdd, float), linear, damping)[
+        1
+    ]
 
 
 def first_order_rhs(mech: Mechanism, nonlinear: bool = True):

@@ -1,0 +1,233 @@
+"""Finite-element reference of the slider-crank: the coupler as geometrically exact beams.
+
+Independent of the thesis model (``docs/model.md``) and of its kernels: the multibody code
+Exudyn (optional dependency, extra ``fe``) integrates the same mechanism with
+
+- the coupler as ``n_elements`` equal ANCF cable elements (``ObjectANCFCable2D``: cubic
+  Hermite interpolation of position and slope, axial strain |r'| - 1 and the exact
+  curvature, Euler-Bernoulli without rotary inertia), with the case's EI, rho A and EA;
+  nothing is linearised, so the foreshortening of the chord, ½ ∫ v'² dx, the axial
+  stretch and the true slider motion are all in;
+- the crank as a rigid body about O whose angular velocity is held at omega2 by a
+  velocity-level coordinate constraint (x and y of O held at 0), so theta2 = omega2 t;
+- pin A: a revolute joint between the crank at (L2, 0) and the coupler's first node (its
+  slope is free); pin B: a revolute joint between the last node and a point mass M4, whose
+  y is held at 0 (the slider on the X axis through O, frictionless); no gravity, no
+  bending damping (``docs/conventions.md``, Section 2), the axial modes lightly damped
+  (``AXIAL_DAMPING_RATIO``);
+- the start of ``flexmech.simulate``: theta2 = 0, the coupler straight along X and every
+  node moving as the rigid linkage does (v = dv/dt = 0 in the coupler frame, 2.84, 2.85);
+- Exudyn's generalized-alpha (Chung & Hulbert; index-3 constraints, Newton at every step)
+  with a fixed step, a whole number of steps per output sample.
+
+The midpoint deflection is measured as ``flexmech`` defines it: the distance of the
+coupler's material midpoint (node ``n_elements/2``) from the line through the current A
+and B, along j = k x (B - A)/|B - A|.
+"""
+
+from __future__ import annotations
+
+import math
+
+import exudyn as exu
+import numpy as np
+from exudyn import itemInterface as item
+
+from ..errors import ParameterError, SolverError
+from ..model.mechanism import Mechanism
+
+#: Spectral radius at infinite step of the generalized-alpha runs: little dissipation, but
+#: below 1, as Exudyn's index-3 formulation needs.
+RHO_INF = 0.95
+
+#: Newton's tolerances on the residual: relative, and absolute on its L2 norm [N]. The axial
+#: stiffness EA puts the norm's rounding floor near 5e-8 N (16 elements); the absolute one,
+#: 1e-6 N against inertia loads of ~10 N, moves the example's midpoint history by 3e-9 of
+#: its peak from a run at (1e-10, 1e-7).
+NEWTON_TOLERANCES = (1e-8, 1e-6)
+
+#: Damping ratio given to the coupler's first axial mode. The FE coupler is extensible and
+#: starts unstretched under the slider's pull, so it rings axially at ~5e4 rad/s; that
+#: ringing (3e-5 of the example's peak midpoint deflection) keeps its phase only at steps
+#: far finer than the bending needs, and it is absent from the thesis model (inextensible).
+#: Damped, the step study converges at order 2; the bending response moves by 3e-5 of its
+#: peak.
+AXIAL_DAMPING_RATIO = 0.05
+
+
+def _build(mech: Mechanism, n_elements: int, axial_damping_ratio: float):
+    """The assembled system and its sensors of A, the midpoint and B."""
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    L2, L3, w = mech.L2, mech.L3, mech.omega2
+    omega3 = -mech.length_ratio * w  # 2.19 at theta2 = 0
+    ground = mbs.AddNode(item.NodePointGround())
+    fixed = mbs.AddMarker(item.MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+
+    def hold(node, coordinate, offset=0.0, velocity=False):
+        """Constrain one coordinate of ``node`` (or its rate) to ``offset``."""
+        m = mbs.AddMarker(item.MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
+        mbs.AddObject(
+            item.CoordinateConstraint(
+                markerNumbers=[fixed, m], offset=offset, velocityLevel=velocity
+            )
+        )
+
+    # The crank's mass and inertia do nothing: its motion is wholly prescribed.
+    crank_node = mbs.AddNode(item.NodeRigidBody2D(initialVelocities=[0.0, 0.0, w]))
+    crank = mbs.AddObject(
+        item.ObjectRigidBody2D(nodeNumber=crank_node, mass=mech.M3, inertia=mech.M3 * L2**2)
+    )
+    hold(crank_node, 0)
+    hold(crank_node, 1)
+    hold(crank_node, 2, w, velocity=True)
+
+    le = L3 / n_elements
+    # Axial damping c with c omega_a/(2 EA) = ratio in the bar mode omega_a = (pi/L3) sqrt(E/rho).
+    axial_damping = (
+        2.0 * axial_damping_ratio * mech.E * mech.A * L3 / (np.pi * np.sqrt(mech.E / mech.rho))
+    )
+    nodes = [
+        mbs.AddNode(
+            item.NodePoint2DSlope1(
+                referenceCoordinates=[L2 + k * le, 0.0, 1.0, 0.0],
+                # Rigid-body velocity at theta2 = 0: A moves at L2 omega2 along Y, B is at
+                # rest (ds4/dt = 0), the slope turns at omega3.
+                initialVelocities=[0.0, L2 * w * (1.0 - k / n_elements), 0.0, omega3],
+            )
+        )
+        for k in range(n_elements + 1)
+    ]
+    for a, b in zip(nodes[:-1], nodes[1:]):
+        mbs.AddObject(
+            item.ObjectANCFCable2D(
+                length=le,
+                massPerLength=mech.rho * mech.A,
+                bendingStiffness=mech.EI,
+                axialStiffness=mech.E * mech.A,
+                axialDamping=axial_damping,
+                nodeNumbers=[a, b],
+            )
+        )
+    pin_a = mbs.AddMarker(item.MarkerBodyPosition(bodyNumber=crank, localPosition=[L2, 0.0, 0.0]))
+    mbs.AddObject(
+        item.ObjectJointRevolute2D(
+            markerNumbers=[pin_a, mbs.AddMarker(item.MarkerNodePosition(nodeNumber=nodes[0]))]
+        )
+    )
+    slider = mbs.AddNode(item.NodePoint2D(referenceCoordinates=[L2 + L3, 0.0]))
+    mbs.AddObject(item.ObjectMassPoint2D(nodeNumber=slider, mass=mech.M4))
+    mbs.AddObject(
+        item.ObjectJointRevolute2D(
+            markerNumbers=[
+                mbs.AddMarker(item.MarkerNodePosition(nodeNumber=nodes[-1])),
+                mbs.AddMarker(item.MarkerNodePosition(nodeNumber=slider)),
+            ]
+        )
+    )
+    hold(slider, 1)
+    sensors = [
+        mbs.AddSensor(
+            item.SensorNode(
+                nodeNumber=n,
+                storeInternal=True,
+                writeToFile=False,
+                outputVariableType=exu.OutputVariableType.Position,
+            )
+        )
+        for n in (nodes[0], nodes[n_elements // 2], nodes[-1])
+    ]
+    mbs.Assemble()
+    return sc, mbs, sensors
+
+
+def fe_midpoint(
+    mech: Mechanism,
+    cycles: float = 2.0,
+    samples_per_cycle: int = 360,
+    n_elements: int = 16,
+    steps_per_cycle: int = 8640,
+    rho_inf: float = RHO_INF,
+    axial_damping_ratio: float = AXIAL_DAMPING_RATIO,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Midpoint deflection history of the finite-element slider-crank from theta2 = 0.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case (SI units): L2, L3, omega2, E, rho, b, h, M4 are used; ``n_masses`` and
+        Rayleigh damping are not (the FE coupler is undamped).
+    cycles : float
+        Crank revolutions [1]; ``cycles * samples_per_cycle`` must be a whole number.
+    samples_per_cycle : int
+        Output samples per revolution [1], as ``flexmech.Settings``.
+    n_elements : int
+        ANCF cable elements on the coupler [1], even (a node sits at the midpoint).
+    steps_per_cycle : int
+        Generalized-alpha steps per revolution [1], a multiple of ``samples_per_cycle``.
+        The defaults (16, 8640) are within 1.5e-5 of the peak of the converged run on the
+        thesis example (about 1 s for two revolutions).
+    rho_inf : float
+        Spectral radius at infinite step [1], in (0, 1).
+    axial_damping_ratio : float
+        Damping ratio of the coupler's first axial mode [1], >= 0 (see
+        ``AXIAL_DAMPING_RATIO``); bending is undamped.
+
+    Returns
+    -------
+    theta2 : ndarray, shape (cycles * samples_per_cycle + 1,)
+        Crank angle of each sample [rad], 0 .. 2 pi cycles (the angles of ``simulate``).
+    v_mid : ndarray, shape (cycles * samples_per_cycle + 1,)
+        Deflection of the coupler's midpoint from the chord AB along +j [m].
+
+    Raises
+    ------
+    ParameterError
+        If ``n_elements`` is odd or < 2, the samples do not fall on steps, ``rho_inf``
+        is outside (0, 1) or ``axial_damping_ratio`` < 0.
+    SolverError
+        If Exudyn's Newton iterations failed (status 2, crank angle unknown: NaN).
+    """
+    n_samples = round(cycles * samples_per_cycle)
+    if n_elements < 2 or n_elements % 2:
+        raise ParameterError(f"n_elements = {n_elements} is not allowed: it must be even, >= 2")
+    if steps_per_cycle % samples_per_cycle or abs(n_samples - cycles * samples_per_cycle) > 1e-9:
+        raise ParameterError(
+            f"steps_per_cycle = {steps_per_cycle} and cycles = {cycles} are not allowed with "
+            f"samples_per_cycle = {samples_per_cycle}: the samples must fall on steps"
+        )
+    if not 0.0 < rho_inf < 1.0:
+        raise ParameterError(f"rho_inf = {rho_inf} is not allowed: it must lie in (0, 1)")
+    if not axial_damping_ratio >= 0.0:
+        raise ParameterError(
+            f"axial_damping_ratio = {axial_damping_ratio} is not allowed: it must be >= 0"
+        )
+    sc, mbs, sensors = _build(mech, n_elements, axial_damping_ratio)  # sc owns mbs: kept
+    stride = steps_per_cycle // samples_per_cycle
+    n_steps = n_samples * stride
+    h = mech.cycle_time / steps_per_cycle
+    s = exu.SimulationSettings()
+    ti = s.timeIntegration
+    ti.numberOfSteps = n_steps
+    ti.endTime = n_steps * h
+    ti.adaptiveStep = False  # a fixed step, or the convergence study means nothing
+    ti.verboseMode = 0
+    ti.generalizedAlpha.spectralRadius = rho_inf
+    ti.newton.relativeTolerance, ti.newton.absoluteTolerance = NEWTON_TOLERANCES
+    s.solution.file.write = False
+    s.solution.sensors.writePeriod = 0.5 * h  # every step: the samples are taken below
+    s.show.computationTime = False
+    s.linearSolver.solverType = exu.LinearSolverType.EigenSparse  # faster than dense here
+    try:
+        mbs.SolveDynamic(s)
+    except exu.SolverError as failure:
+        raise SolverError(f"the FE model failed: {failure}", 2, math.nan) from failure
+    a, p, b = (mbs.GetSensorStoredData(k)[::stride] for k in sensors)
+    theta2 = np.linspace(0.0, 2.0 * np.pi * cycles, n_samples + 1)
+    if a.shape[0] != theta2.size or np.abs(a[:, 0] - theta2 / mech.omega2).max() > 1e-3 * h:
+        raise SolverError("the FE model's stored steps are not the sample angles", 2, math.nan)
+    a, p, b = (x[:, 1:3] for x in (a, p, b))
+    chord = b - a
+    i = chord / np.linalg.norm(chord, axis=1)[:, None]
+    j = np.stack([-i[:, 1], i[:, 0]], axis=1)
+    return theta2, np.sum((p - a) * j, axis=1)
