@@ -44,6 +44,9 @@ theme:
     - content.code.copy
     - search.highlight
 
+extra_css:
+  - stylesheets/math.css  # the display equations' numbers (the MathML is made by the hook)
+
 extra:
   generator: false  # no "Made with Material" link: the site links nowhere outside itself
 
@@ -85,6 +88,10 @@ markdown_extensions:
   - pymdownx.highlight:
       use_pygments: true
   - pymdownx.inlinehilite
+  # $...$ and $$...$$ (with \tag{2.69}): TeX, turned into MathML by docs/gen/hooks.py at
+  # build time, so the site draws its equations without JavaScript or network.
+  - pymdownx.arithmatex:
+      generic: true
   - pymdownx.snippets:
       base_path: ["."]
       check_paths: true  # a missing included file fails the build

@@ -18,7 +18,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from flexmech import Mechanism, Settings  # noqa: E402
 from flexmech.core import eom  # noqa: E402
-from flexmech.core.layout import N_SUMMARY, SLIDER_CRANK  # noqa: E402
+from flexmech.core.layout import (  # noqa: E402
+    MODEL_FORESHORTENING,
+    MODEL_NONLINEAR,
+    N_SUMMARY,
+    SLIDER_CRANK,
+)
 from flexmech.core.rk4 import rk4  # noqa: E402
 from flexmech.solve.drivers import case_constants, midpoint, response, rigid_tables, run_case  # noqa: E402
 from flexmech.solve.settings import resolve_steps, rk4_step_limit  # noqa: E402
@@ -64,7 +69,7 @@ def per_mass_cost():
                 p,
                 tables,
                 tab,
-                True,
+                MODEL_NONLINEAR,
                 zero,
                 zero,
                 period,
@@ -86,7 +91,9 @@ def per_mass_cost():
 
         def many_rhs():
             for _ in range(reps):
-                eom.response(SLIDER_CRANK, table, tab, 0, v, v, p, True, vdd, work, acc, forces)
+                eom.response(
+                    SLIDER_CRANK, table, tab, 0, v, v, p, MODEL_NONLINEAR, vdd, work, acc, forces
+                )
 
         t_rhs = best_of(many_rhs, 3) / reps
         rows.append(
@@ -97,6 +104,41 @@ def per_mass_cost():
                 f"{t_rhs * 1e9:.0f}",
             )
         )
+    return rows
+
+
+def foreshortening_cost(repeat=7):
+    """RK4 ns per step (summary only) of the thesis and the foreshortening models, one case
+    and per case in a lockstep block of 64, the two measured in turn in the same run."""
+    rows = []
+    for n in (9, 31, 127):
+        mech = Mechanism(n_masses=n)
+        period = math.ceil(mech.cycle_time / (0.8 * rk4_step_limit(mech)))
+        tables = rigid_tables(mech, period)
+        row = [n]
+        for B, steps in ((1, 20000), (64, 1000)):
+            p = np.repeat(case_constants(mech), B, axis=0)
+            zero = np.zeros((n, B))
+            none = np.empty((0, n, B))
+            status, stop = np.empty(B, np.int64), np.empty(B, np.int64)
+            summary = np.empty((B, N_SUMMARY))
+            tab = np.zeros(B, np.int64)
+
+            def run(model):
+                args = (zero, zero, period, steps, 1, none, none, status, stop, summary)
+                rk4(SLIDER_CRANK, p, tables, tab, model, *args)
+
+            best = {MODEL_NONLINEAR: math.inf, MODEL_FORESHORTENING: math.inf}
+            for model in best:
+                run(model)
+            for _ in range(repeat):  # in turn, so that both see the same machine load
+                for model in best:
+                    t0 = time.perf_counter()
+                    run(model)
+                    best[model] = min(best[model], time.perf_counter() - t0)
+            thesis, fore = (best[m] / (steps * B) * 1e9 for m in best)
+            row += [f"{thesis:.0f}", f"{fore:.0f}", f"{fore / thesis:.2f}"]
+        rows.append(tuple(row))
     return rows
 
 
@@ -224,6 +266,20 @@ if __name__ == "__main__":
         "(~100 ns of call overhead)",
         ["n", "ns/step", "ns/step/mass", "ns/rhs (Python call)"],
         per_mass_cost(),
+    )
+    table(
+        "RK4 cost per step, summary only, thesis model (nonlinear) against the foreshortening "
+        "model (same run, measured in turn): one case, and per case in a lockstep block of 64",
+        [
+            "n",
+            "thesis ns/step",
+            "foreshortening ns/step",
+            "ratio",
+            "block: thesis ns/step/case",
+            "foreshortening",
+            "ratio",
+        ],
+        foreshortening_cost(),
     )
     scipy_comparison()
     implicit_vs_explicit()

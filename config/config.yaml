@@ -15,7 +15,8 @@ integration:
   steps_per_cycle: null   # null: RK4 at 80 % of its stability limit (2 sqrt 2 / omega_max)
   cycles: 2.0             # revolutions from rest at theta2 = 0, as in the thesis figures
   samples_per_cycle: 360  # one sample per degree of crank angle
-  model: nonlinear        # all terms of eq. 2.79 (corrected); or linear
+  model: nonlinear        # all terms of eq. 2.79 (corrected), as the thesis; or linear, or
+                          # foreshortening (the chord of the bent coupler shortens: closer to the beam)
   rho_inf: 0.9            # generalized-alpha only
 
 # Chapter 3 grid: omega2 x M4/M3 x L2/L3 x n (values as rounded decimals).

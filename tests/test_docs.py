@@ -135,3 +135,90 @@ def test_figures_are_on_their_pages(site):
         ("stability.html", "assets/figures/steady_state.png"),
     ]:
         assert f'src="{figure}"' in (site / page).read_text(encoding="utf-8"), (page, figure)
+
+
+# --- the mathematics: TeX in the pages, MathML on the site (docs/gen/hooks.py) -------------
+
+#: The formulas of docs/model.md when its equations were typeset (Sections 1-9 and the
+#: errata table): 18 display equations, 8 of them with the thesis number, and 268 inline.
+MODEL_DISPLAY, MODEL_INLINE, MODEL_TAGGED = 18, 268, 8
+
+
+def source_formulas(page: str) -> tuple[list[str], list[str]]:
+    """The display ($$...$$) and inline ($...$) formulas of docs/PAGE, code left out."""
+    text = (REPO / "docs" / page).read_text(encoding="utf-8")
+    text = re.sub(r"^ *(```|~~~).*?^ *\1", "", text, flags=re.DOTALL | re.MULTILINE)
+    text = re.sub(r"`[^`\n]*`", "", text)
+    display = re.findall(r"\$\$(.*?)\$\$", text, flags=re.DOTALL)
+    inline = re.findall(r"\$([^$\n]+?)\$", re.sub(r"\$\$.*?\$\$", "", text, flags=re.DOTALL))
+    return display, inline
+
+
+def outside_code(markup: str) -> str:
+    """A page's text, code, scripts and MathML dropped."""
+    markup = re.sub(r"<(code|pre|script|math)\b.*?</\1>", "", markup, flags=re.DOTALL)
+    return text_of(markup)
+
+
+def test_model_equations_are_mathml(site):
+    display, inline = source_formulas("model.md")
+    assert len(display) >= MODEL_DISPLAY and len(inline) >= MODEL_INLINE
+    assert sum("\\tag" in tex for tex in display) >= MODEL_TAGGED
+    page = (site / "model.html").read_text(encoding="utf-8")
+    # Each formula of the source is one arithmatex element of the page, made of MathML
+    # (an inline formula may be cut into several <math>, so that it can wrap).
+    blocks = re.findall(r'<div class="arithmatex[^"]*"><math [^>]*display="block"', page)
+    spans = re.findall(r'<span class="arithmatex"><math [^>]*display="inline"', page)
+    assert len(blocks) == len(display), "a display equation of model.md is not MathML"
+    assert len(spans) == len(inline), "an inline formula of model.md is not MathML"
+    assert page.count("<math") >= MODEL_DISPLAY + MODEL_INLINE
+    # The thesis numbers beside their equations: 2.69 is a_x = ..., 2.75 kept as corrected.
+    numbered = dict(
+        (number, body)
+        for body, number in re.findall(
+            r'<div class="arithmatex tagged"><math [^>]*display="block"[^>]*>(.*?)</math>'
+            r'<span class="eqno">\(([^)<]+)\)</span></div>',
+            page,
+            flags=re.DOTALL,
+        )
+    )
+    assert len(numbered) >= MODEL_TAGGED
+    assert numbered["2.69"].startswith("<mrow><msub><mi>a</mi><mi>x</mi></msub><mo>&#x0003D;")
+    assert {"2.70", "2.73", "2.74", "2.75 corrected", "2.76", "2.78", "2.83 corrected"} <= set(
+        numbered
+    )
+
+
+def test_no_tex_is_left_on_the_site(site):
+    # What arithmatex leaves when the hook did not convert it, or TeX it did not see.
+    for html_file in sorted(site.rglob("*.html")):
+        text = outside_code(html_file.read_text(encoding="utf-8"))
+        for raw in ("\\(", "\\)", "\\[", "\\]", "$$", "\\tag"):
+            assert raw not in text, f"{html_file.relative_to(site)}: raw {raw!r} in its text"
+    for page in ("model.html", "conventions.html"):
+        assert "$" not in outside_code((site / page).read_text(encoding="utf-8")), page
+
+
+def test_conventions_equations_are_mathml(site):
+    display, inline = source_formulas("conventions.md")
+    assert len(display) >= 1 and len(inline) >= 150
+    page = (site / "conventions.html").read_text(encoding="utf-8")
+    assert page.count('<span class="arithmatex"><math ') == len(inline)
+    assert '<span class="eqno">(2.79 corrected)</span>' in page
+
+
+def test_tex_that_does_not_convert_fails_the_build():
+    import importlib.util
+
+    from mkdocs.exceptions import PluginError
+
+    spec = importlib.util.spec_from_file_location("site_hooks", REPO / "docs" / "gen" / "hooks.py")
+    hooks = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(hooks)
+    assert "<mi>&#x003B8;</mi>" in hooks.mathml(r"\theta_3", display=False)
+    # An unknown command, an environment latex2mathml does not align, unbalanced TeX.
+    for tex in (r"\foo x", r"\begin{aligned} a &= b \end{aligned}", r"\frac{a", r"\lvert x"):
+        with pytest.raises(PluginError):
+            hooks.mathml(tex, display=True)
+    # A long inline formula is cut after its relations and binary operators only.
+    assert hooks.line_breaks(r"a = -b + (c - d)^{-1}") == ["a =", " -b +", " (c -", " d)^{-1}"]

@@ -94,3 +94,45 @@ def test_the_foreshortening_model_is_within_0p2_percent_of_the_fe_beam():
     rms = np.sqrt(np.mean((limit[last] - v_fe[last]) ** 2)) / peak
     assert rms <= 2e-3
     assert rms == pytest.approx(1.86e-3, abs=0.1e-3)
+
+
+def test_the_fe_figure_shows_its_dataset():
+    # Read back from the figure what it draws (plots.fidelity), against the dataset.
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import xarray as xr
+
+    from flexmech.plots.fidelity import plot_fidelity
+
+    rng = np.random.default_rng(0)
+    theta = np.arange(0, 721, 1.0)
+    keys = ("omega2", "mass_ratio", "length_ratio")
+    coords = {"omega2": [50.0], "mass_ratio": [0.25, 0.5], "length_ratio": [0.5]}
+    shape = (1, 2, 1)
+    hist = {
+        name: 1e-3 * rng.normal(size=(*shape, theta.size))
+        for name in ("fe", "thesis", "foreshortening")
+    }
+    ds = xr.Dataset(
+        {f"{k}_midpoint_deflection": ((*keys, "crank_angle"), v) for k, v in hist.items()}
+        | {f"{m}_fe_rms": (keys, rng.uniform(size=shape)) for m in ("thesis", "foreshortening")},
+        coords=coords | {"crank_angle": theta},
+    )
+    fig = plot_fidelity(ds)
+    top, middle, bottom = fig.axes
+    at = (0, 0, 0)  # the thesis example
+    fe, peak = hist["fe"][at], np.abs(hist["fe"][at][360:]).max()
+    lines = top.get_lines()
+    assert np.allclose(lines[0].get_xdata(), theta)
+    assert np.allclose(lines[0].get_ydata(), 1e3 * fe)
+    assert top.get_ylabel() == "midpoint deflection v(L3/2) [mm]"
+    for k, name in enumerate(("thesis", "foreshortening")):
+        assert np.allclose(lines[k + 1].get_ydata(), 1e3 * hist[name][at])
+        diff = middle.get_lines()[k].get_ydata()
+        assert np.allclose(diff, 100 * (hist[name][at] - fe) / peak)
+        bars = bottom.containers[k]
+        assert np.allclose(
+            [b.get_height() for b in bars], 100 * ds[f"{name}_fe_rms"].values.ravel()
+        )
+    assert middle.get_ylabel() == "model - FE [% of the FE peak]"

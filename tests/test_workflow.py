@@ -142,8 +142,9 @@ def test_every_dataset_has_what_acdd_asks(runs):
     paths = sorted(results.rglob("*.nc"))
     # The grid and its 5 parts (24 cases, 5 a job), the sweep's summary, histories and 4
     # parts (16 cases, 5 a job), 2 stability charts, the validation report and its 2 parts
-    # (convergence, Galerkin at one speed), the steady state: 18.
-    assert len(paths) == 6 + 6 + 2 + 3 + 1, paths
+    # (convergence, Galerkin at one speed), the FE comparison and its part (one speed), the
+    # steady state: 20.
+    assert len(paths) == 6 + 6 + 2 + 3 + 2 + 1, paths
     scores = {p.relative_to(results).as_posix(): check_acdd(p) for p in paths}
     # Before the ACDD attributes chapter3.nc scored 35 of 107; now all but the standard
     # names and what cannot apply (tests/test_archive.py, check_acdd).
@@ -216,6 +217,22 @@ def test_validation_report(runs):
     assert float(ds["galerkin_lumped_difference"].max()) < 1e-3
     assert (results / "validation" / "summary.csv").read_text().startswith("check,value,expected")
     assert (results / "figures" / "validation.png").stat().st_size > 1000
+
+
+def test_fe_comparison(runs):
+    # The reduced validation grid is the thesis example alone. Its numbers, measured
+    # independently of the workflow (tests/test_fe.py, tests/test_fidelity.py): the thesis
+    # model's limit 2.94 % RMS of the FE peak over the second revolution, the foreshortening
+    # model's within the 0.2 % of issue 11.
+    _, results, _ = runs
+    ds = xr.open_dataset(results / "datasets" / "fe_comparison.nc")
+    at = dict(omega2=50.0, mass_ratio=0.25, length_ratio=0.5)
+    assert float(ds["thesis_fe_rms"].sel(at)) == pytest.approx(2.94e-2, abs=1e-3)
+    assert float(ds["foreshortening_fe_rms"].sel(at)) <= 2e-3
+    rows = (results / "validation" / "fe_comparison.csv").read_text().splitlines()
+    assert rows[0].startswith("omega2,mass_ratio,length_ratio,thesis_fe_rms_percent")
+    assert len(rows) == 2 and rows[1].startswith("50,0.25,0.5,2.9")
+    assert (results / "figures" / "fe_comparison.png").stat().st_size > 1000
 
 
 def test_steady_state_outputs(runs):

@@ -7,7 +7,13 @@
 - ``examples.md``: each ``examples/*.py`` with its summary, its figures, what it printed
   and its source;
 - the PNG files of ``build/docs-assets/`` (made by ``docs/gen/build_assets.py``) become
-  ``assets/...`` of the site, so that a page links ``assets/figures/validation.png``.
+  ``assets/...`` of the site, so that a page links ``assets/figures/validation.png``;
+- the mathematics: ``pymdownx.arithmatex`` (generic) leaves each ``$...$`` as
+  ``<span class="arithmatex">\\(...\\)</span>`` and each ``$$...$$`` as
+  ``<div class="arithmatex">\\[...\\]</div>``; ``on_page_content`` turns them into MathML
+  with ``latex2mathml``, which the browser draws itself: no script, no network. A display
+  equation's ``\\tag{2.69}`` becomes its number, set at the right
+  (``docs/stylesheets/math.css``). TeX that does not convert fails the build.
 
 A missing figure is a broken link, and an example not yet run a warning: either fails
 ``mkdocs build --strict``.
@@ -17,11 +23,14 @@ from __future__ import annotations
 
 import argparse
 import ast
+import html
 import logging
 import os
 import re
 from pathlib import Path
+from xml.etree import ElementTree
 
+from mkdocs.exceptions import PluginError
 from mkdocs.structure.files import File, Files
 
 log = logging.getLogger("mkdocs.hooks.flexmech")
@@ -232,6 +241,191 @@ def examples_page() -> str:
     return "\n".join(lines)
 
 
+# --- the mathematics ----------------------------------------------------------------------
+
+#: What pymdownx.arithmatex (generic: true) writes: inline \(...\), display \[...\].
+ARITHMATEX = re.compile(
+    r'<span class="arithmatex">\\\((?P<inline>.*?)\\\)</span>'
+    r'|<div class="arithmatex">\\\[(?P<display>.*?)\\\]</div>',
+    re.DOTALL,
+)
+#: A thesis number, \tag{2.69}: taken out of the TeX and set beside the equation.
+TAG = re.compile(r"\\tag\{([^{}]*)\}")
+#: What latex2mathml leaves of TeX it does not know: a command as text (<mi>\foo</mi>), or
+#: the & of an environment it does not align (aligned) as a bare character.
+UNCONVERTED = re.compile(r"\\|&(?!#x[0-9A-Fa-f]+;|amp;|lt;|gt;|quot;)")
+
+#: \lvert, \rvert: latex2mathml makes both a bare | (spaced as an infix operator); as
+#: \left| and \right| they are fences. (A \lvert without its \rvert then fails, as it should.)
+FENCES = (
+    (re.compile(r"\\lvert(?![A-Za-z])"), r"\\left|"),
+    (re.compile(r"\\rvert(?![A-Za-z])"), r"\\right|"),
+)
+
+#: Touches to latex2mathml's MathML, so that the browser spaces it as TeX would (the order
+#: matters: operator names become identifiers before the function spacing is added).
+POLISH = (
+    # \operatorname{asin}, \max: identifiers, like \sin (an <mo> of unknown name is spaced
+    # as a relation).
+    (re.compile(r"<mo>([A-Za-z]{2,})</mo>"), r"<mi>\1</mi>"),
+    # A function name before its argument takes a thin space (not before a parenthesis or an
+    # operator, nor as the base of a script).
+    (
+        re.compile(
+            r"(?<!<msub>)(?<!<msup>)(?<!<msubsup>)(?<!<munder>)(?<!<mover>)"
+            r"(<mi>[A-Za-z]{2,}</mi>)(?=<m(?!o[ >/]|space))"
+        ),
+        r'\1<mspace width="0.1667em" />',
+    ),
+    # A minus or plus after an operator or an opening fence is a sign: prefix, not spaced.
+    (
+        re.compile(
+            r"(<mo(?: [^>]*)?>(?!\)|\]|&#x00029;|&#x0007D;|&#x0007C;)[^<]*</mo>)"
+            r"<mo>(&#x02212;|&#x0002B;)</mo>"
+        ),
+        r'\1<mo form="prefix">\2</mo>',
+    ),
+    # \pm, \mp: binary operators (latex2mathml makes \pm an identifier).
+    (re.compile(r"<mi>(&#x000B1;|&#x02213;)</mi>"), r"<mo>\1</mo>"),
+    # An operator that ends a formula (a piece of an inline formula cut after it) keeps the
+    # spacing of a binary operator or relation: MathML would take it as postfix.
+    (
+        re.compile(
+            r"<mo>(&#x0003D;|&#x0002B;|&#x02212;|&#x0003C;|&#x0003E;|&#x02264;|&#x02265;|"
+            r"&#x02192;|&#x02248;|&#x02190;|&#x02208;|&#x0221D;|&#x000B1;|&#x02213;)</mo>"
+            r"(?=</mrow></math>$)"
+        ),
+        r'<mo form="infix">\1</mo>',
+    ),
+    # \dots: an ellipsis, not an operator (spaced as one, "= … ," reads oddly).
+    (re.compile(r"<mo>&#x02026;</mo>"), r"<mi>&#x02026;</mi>"),
+    # Primes beside their symbol, not raised again as a superscript (a prime is a raised
+    # glyph already; without a math font the browser would set it twice as high).
+    (
+        re.compile(r"<msup>(<m[ion][^>]*>[^<]*</m[ion]>)<mi>(&#x0203[234];|&#x02057;)</mi></msup>"),
+        r"\1<mi>\2</mi>",
+    ),
+    (
+        re.compile(
+            r"<msubsup>(<m[ion][^>]*>[^<]*</m[ion]>)(<m[ion][^>]*>[^<]*</m[ion]>)"
+            r"<mi>(&#x0203[234];|&#x02057;)</mi></msubsup>"
+        ),
+        r"<msub>\1\2</msub><mi>\3</mi>",
+    ),
+    # Capital Greek upright, as TeX sets it (the browser slants a one-letter identifier).
+    (re.compile(r"<mi>(&#x00(?:39[1-9A-F]|3A[0-9]);)</mi>"), r'<mi mathvariant="normal">\1</mi>'),
+)
+
+
+#: The tokens of TeX: a command, an escaped character, or one character.
+TEX_TOKEN = re.compile(r"\\[A-Za-z]+|\\.|.", re.DOTALL)
+#: MathML elements and the number of parts each must have (latex2mathml makes a fraction
+#: of one part from \frac{a, rather than fail).
+ARITY = {
+    "mfrac": 2,
+    "mroot": 2,
+    "msub": 2,
+    "msup": 2,
+    "msubsup": 3,
+    "munder": 2,
+    "mover": 2,
+    "munderover": 3,
+}
+
+
+def check(tex: str, out: str) -> None:
+    """PluginError unless ``out`` is the whole of ``tex``, well formed."""
+    depth = 0
+    for token in TEX_TOKEN.findall(tex):
+        depth += {"{": 1, "}": -1}.get(token, 0)
+        if depth < 0:
+            break
+    if depth:
+        raise PluginError(f"unbalanced braces in {tex!r}")
+    left = UNCONVERTED.search(out)
+    if left:
+        raise PluginError(f"latex2mathml left {out[left.start() :][:40]!r} of {tex!r}")
+    try:
+        root = ElementTree.fromstring(out)
+    except ElementTree.ParseError as error:
+        raise PluginError(f"latex2mathml made no well-formed MathML of {tex!r}") from error
+    for element in root.iter():
+        name = element.tag.rpartition("}")[2]
+        if len(element) != ARITY.get(name, len(element)):
+            raise PluginError(f"latex2mathml made a {name} of {len(element)} parts of {tex!r}")
+
+
+def mathml(tex: str, display: bool) -> str:
+    """The MathML of one TeX formula; PluginError where latex2mathml cannot convert it."""
+    from latex2mathml.converter import convert
+
+    fenced = tex
+    for pattern, replacement in FENCES:
+        fenced = pattern.sub(replacement, fenced)
+    try:
+        out = convert(fenced, display="block" if display else "inline")
+    except Exception as error:  # latex2mathml raises plain exceptions of several kinds
+        raise PluginError(f"latex2mathml cannot convert {tex!r}: {error!r}") from error
+    check(tex, out)
+    for pattern, replacement in POLISH:
+        out = pattern.sub(replacement, out)
+    return out
+
+
+#: After these, at the top level, TeX may break an inline formula across lines.
+RELATIONS = {"=", "<", ">", r"\le", r"\ge", r"\to", r"\approx", r"\leftarrow", r"\in", r"\propto"}
+BINARY = {"+", "-", r"\pm", r"\mp"}
+#: After these a + or - is a sign, not a binary operator.
+NO_OPERAND = RELATIONS | BINARY | {"(", "[", ",", ";", "{", "^", "_", "&", "\\\\"}
+
+
+def line_breaks(tex: str) -> list[str]:
+    r"""An inline formula cut where TeX may break it across lines.
+
+    That is after a relation, or after a binary + or -, outside braces, ``\left...\right``
+    and environments. MathML Core draws a ``<math>`` on one line, so a long formula (in a
+    table cell above all) would not wrap: each piece becomes a ``<math>`` of its own.
+    """
+    fenced = tex
+    for pattern, replacement in FENCES:
+        fenced = pattern.sub(replacement, fenced)
+    pieces, start, depth, operand = [], 0, 0, False
+    for token in TEX_TOKEN.finditer(fenced):
+        word = token.group()
+        if word.isspace():
+            continue
+        if word in ("{", r"\left", r"\begin"):
+            depth += 1
+        elif word in ("}", r"\right", r"\end"):
+            depth -= 1
+        if depth == 0 and (word in RELATIONS or (word in BINARY and operand)):
+            if fenced[token.end() :].strip():
+                pieces.append(fenced[start : token.end()])
+                start = token.end()
+        operand = word not in NO_OPERAND
+    return [*pieces, fenced[start:]]
+
+
+def typeset(match: re.Match) -> str:
+    """One arithmatex span or div as MathML (a display equation's number beside it)."""
+    if match["inline"] is not None:
+        tex = html.unescape(match["inline"]).strip()
+        try:
+            maths = [mathml(piece.strip(), display=False) for piece in line_breaks(tex)]
+        except PluginError as error:
+            raise PluginError(f"{error} (in ${tex}$)") from error
+        return f'<span class="arithmatex">{"<wbr>".join(maths)}</span>'
+    tex = html.unescape(match["display"]).strip()
+    tags = TAG.findall(tex)
+    if len(tags) > 1:
+        raise PluginError(f"a display equation has more than one \\tag: {tex!r}")
+    body = mathml(TAG.sub("", tex).strip(), display=True)
+    if not tags:
+        return f'<div class="arithmatex">{body}</div>'
+    number = html.escape(tags[0].strip())
+    return f'<div class="arithmatex tagged">{body}<span class="eqno">({number})</span></div>'
+
+
 # --- the hooks -----------------------------------------------------------------------------
 
 
@@ -261,3 +455,11 @@ def on_files(files: Files, config) -> Files:
             uri = "assets/" + png.relative_to(ASSETS).as_posix()
             files.append(File.generated(config, uri, abs_src_path=str(png)))
     return files
+
+
+def on_page_content(content: str, page, config, files) -> str:
+    """The page's mathematics as MathML (see ``typeset``)."""
+    try:
+        return ARITHMATEX.sub(typeset, content)
+    except PluginError as error:
+        raise PluginError(f"{page.file.src_uri}: {error}") from error

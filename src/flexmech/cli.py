@@ -107,7 +107,8 @@ def _add_integration_options(parser: argparse.ArgumentParser) -> None:
         "--model",
         choices=MODELS,
         default="nonlinear",
-        help="all terms of eq. 2.79, or linearised in v (default nonlinear)",
+        help="all terms of eq. 2.79, linearised in v, or with the chord's foreshortening "
+        "(default nonlinear)",
     )
     run.add_argument(
         "--rho-inf",

@@ -76,10 +76,11 @@ properties:
         minimum: 1
         description: stored samples per crank revolution [1] (360 is one per degree)
       model:
-        enum: [nonlinear, linear]
+        enum: [nonlinear, linear, foreshortening]
         description: >-
-          equations of motion: nonlinear (all terms of eq. 2.79) or linear (the products
-          with the deflection dropped)
+          equations of motion: nonlinear (all terms of eq. 2.79), linear (the products
+          with the deflection dropped) or foreshortening (the bent coupler keeps its
+          length, its chord shortens: docs/model.md section 10)
       rho_inf:
         type: number
         minimum: 0
@@ -187,9 +188,9 @@ properties:
                 RK4 steps per crank revolution [1]; null: 50 % of the RK4 stability limit of
                 each case
             model:
-              enum: [nonlinear, linear]
+              enum: [nonlinear, linear, foreshortening]
               default: nonlinear
-              description: equations of motion, nonlinear or linear
+              description: equations of motion, nonlinear, linear or foreshortening
         histories:
           type: object
           additionalProperties: false
@@ -299,6 +300,35 @@ properties:
             uniqueItems: true
             items: {type: number}
             description: length ratios L2/L3 [1]
+      fe:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >-
+          the lumped models against a finite-element beam (Exudyn, the optional extra fe)
+          on the cases of the Galerkin comparison
+        properties:
+          enabled:
+            type: boolean
+            default: true
+            description: >-
+              compare the thesis and foreshortening models with finite elements; needs the
+              Python package exudyn (pip install 'flexmech[fe]'); false switches it off
+          n_elements:
+            type: integer
+            minimum: 2
+            multipleOf: 2
+            default: 16
+            description: >-
+              ANCF cable elements of the FE coupler [1], even (a node at the midpoint); 16
+              are within 1.5e-5 of the peak of 32 on the thesis example
+          steps_per_cycle:
+            type: integer
+            minimum: 360
+            multipleOf: 360
+            default: 8640
+            description: >-
+              FE time steps per revolution [1], a multiple of 360 (one sample a degree)
   steady_state:
     type: object
     additionalProperties: false

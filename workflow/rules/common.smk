@@ -75,8 +75,30 @@ def validation_parts():
     return [f"results/validation/galerkin_{i}.nc" for i in range(len(speeds))]
 
 
+def fe_enabled():
+    return config["validation"]["enabled"] and config["validation"]["fe"]["enabled"]
+
+
+def fe_parts():
+    speeds = validation_grid(config)["omega2"]
+    return [f"results/validation/fe_{i}.nc" for i in range(len(speeds))]
+
+
+def fe_files():
+    if not fe_enabled():
+        return []
+    return [
+        "results/datasets/fe_comparison.nc",
+        "results/validation/fe_comparison.csv",
+        "results/figures/fe_comparison.png",
+        "results/figures/fe_comparison.pdf",
+    ]
+
+
 def validation_files():
-    return ["results/datasets/validation.nc"] if config["validation"]["enabled"] else []
+    if not config["validation"]["enabled"]:
+        return []
+    return ["results/datasets/validation.nc", *fe_files()]
 
 
 def steady_state_files():
@@ -115,6 +137,8 @@ def manifest_files():
             "results/validation/convergence.nc",
             *validation_parts(),
         ]
+    if fe_enabled():
+        files += [*fe_files(), *fe_parts()]
     if "steady_state" in config:
         files += ["results/datasets/steady_state.nc", "results/figures/steady_state.png", "results/figures/steady_state.pdf"]
     return files

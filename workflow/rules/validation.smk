@@ -1,4 +1,5 @@
-# The validation report: convergence in n and in the time step, and a Galerkin model.
+# The validation report: convergence in n and in the time step, a Galerkin model, and the
+# lumped models against a finite-element beam.
 
 
 rule validation_convergence:
@@ -45,6 +46,38 @@ rule validation:
         "../envs/flexmech.yaml"
     script:
         "../scripts/validation.py"
+
+
+rule validation_fe:
+    # One job per crank speed of the grid: the FE beam takes ~1-3 s a case.
+    input:
+        rules.warm_numba_cache.output,
+    output:
+        "results/validation/fe_{index}.nc",
+    wildcard_constraints:
+        index=r"\d+",
+    log:
+        "results/logs/validation_fe_{index}.log",
+    conda:
+        "../envs/flexmech.yaml"
+    script:
+        "../scripts/validation_fe.py"
+
+
+rule fe_comparison:
+    input:
+        fe_parts(),
+    output:
+        dataset="results/datasets/fe_comparison.nc",
+        table=report("results/validation/fe_comparison.csv", caption="../report/fe_comparison_table.rst", category="Validation"),
+        png=report("results/figures/fe_comparison.png", caption="../report/fe_comparison.rst", category="Validation"),
+        pdf="results/figures/fe_comparison.pdf",
+    log:
+        "results/logs/fe_comparison.log",
+    conda:
+        "../envs/flexmech.yaml"
+    script:
+        "../scripts/fe_comparison.py"
 
 
 rule steady_state:

@@ -10,4 +10,4 @@ from .cache import kernel_cache_dir
 
 with kernel_cache_dir():  # the kernels bind their numba cache folder as they are defined
     from . import banded, beam, eom, generalized_alpha, rk4, status  # noqa: F401
-    from .slider_crank import coupler, kinematics  # noqa: F401
+    from .slider_crank import coupler, foreshortening, kinematics  # noqa: F401

@@ -8,7 +8,10 @@ only the response in the integrators' inner loops branches at the call site itse
 nothing else of ``core`` changes. The branch is taken on an integer that is the same for
 a whole run, so it costs nothing measurable.
 
-Every linkage follows the same array protocol, described in ``response``.
+Every linkage follows the same array protocol, described in ``response``. A linkage
+may have several models of its elastic link, by code (slider-crank: ``MODEL_*`` of
+``flexmech.core.layout``); where they have kernels of their own, the same call sites
+branch on the model too.
 """
 
 from __future__ import annotations
@@ -17,8 +20,8 @@ import numpy as np
 from numba import njit
 
 from . import mathieu
-from .layout import MATHIEU, SLIDER_CRANK
-from .slider_crank import coupler
+from .layout import MATHIEU, MODEL_FORESHORTENING, SLIDER_CRANK
+from .slider_crank import coupler, foreshortening
 
 
 @njit(cache=True)
@@ -35,17 +38,20 @@ def scratch(linkage, n, B):
     Returns
     -------
     work : ndarray, shape (rows, n, B)
-        Per-station scratch (slider-crank: rows ``coupler.N_WORK``), uninitialised.
+        Per-station scratch (slider-crank: the larger of ``coupler.N_WORK`` and
+        ``foreshortening.N_WORK`` rows), uninitialised.
     acc : ndarray, shape (rows, B)
-        Per-case scratch (slider-crank: rows ``coupler.N_ACC``), uninitialised.
+        Per-case scratch (slider-crank: the larger of ``coupler.N_ACC`` and
+        ``foreshortening.N_ACC`` rows), uninitialised.
     forces : ndarray, shape (B, components)
         Joint forces of the last ``response`` call [N] (slider-crank: ``coupler.N_FORCES``
         = 4 components), uninitialised.
     """
-    # One linkage so far: its shapes. A second adds a branch returning its own.
+    # One linkage so far: its shapes, enough for each of its models' kernels. A second
+    # linkage adds a branch returning its own.
     return (
-        np.empty((coupler.N_WORK, n, B)),
-        np.empty((coupler.N_ACC, B)),
+        np.empty((max(coupler.N_WORK, foreshortening.N_WORK), n, B)),
+        np.empty((max(coupler.N_ACC, foreshortening.N_ACC), B)),
         np.empty((B, coupler.N_FORCES)),
     )
 
@@ -90,9 +96,7 @@ def rigid_table(linkage, theta0, dtheta, geometry, table):
 
 
 @njit(cache=True)
-def response(
-    linkage, rigid_tables, table_of_case, row, v, vd, p, nonlinear, vdd, work, acc, forces
-):
+def response(linkage, rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces):
     """Accelerations of the elastic coordinates, and the joint forces, for a block.
 
     The integrators branch on the linkage at their own call sites instead of calling
@@ -116,8 +120,9 @@ def response(
         Elastic coordinates [m] and their rates [m/s], cases innermost.
     p : ndarray, shape (B, N_CONSTANTS)
         Constants of each case (``flexmech.core.layout``, ``P_*``; SI units).
-    nonlinear : bool
-        All terms, or the variant linearised in v.
+    model : int
+        The model of the elastic link (slider-crank: ``MODEL_LINEAR``,
+        ``MODEL_NONLINEAR`` or ``MODEL_FORESHORTENING`` of ``flexmech.core.layout``).
     vdd : ndarray, shape (n, B)
         Output: accelerations [m/s^2].
     work, acc, forces : ndarray
@@ -126,9 +131,14 @@ def response(
         joint forces on the elastic link in its own frame [N].
     """
     if linkage == SLIDER_CRANK:
-        coupler.coupler_response(
-            rigid_tables, table_of_case, row, v, vd, p, nonlinear, vdd, work, acc, forces
-        )
+        if model == MODEL_FORESHORTENING:
+            foreshortening.response(
+                rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces
+            )
+        else:
+            coupler.coupler_response(
+                rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces
+            )
     elif linkage == MATHIEU:
         mathieu.response(rigid_tables, table_of_case, row, v, p, vdd)
 
@@ -200,7 +210,7 @@ def finish_summary(linkage, summary, c, rms_samples):
 
 
 @njit(cache=True)
-def histories(linkage, theta, geometry, V, VD, p, nonlinear, forces, moments):
+def histories(linkage, theta, geometry, V, VD, p, model, forces, bending):
     """Joint forces and bending moments along stored histories of a block of one geometry.
 
     Parameters
@@ -215,12 +225,21 @@ def histories(linkage, theta, geometry, V, VD, p, nonlinear, forces, moments):
         Stored elastic coordinates [m] and rates [m/s] at the samples.
     p : ndarray, shape (B, N_CONSTANTS)
         Constants of each case.
-    nonlinear : bool
-        The model the histories were integrated with.
+    model : int
+        The model the histories were integrated with (``response``).
     forces : ndarray, shape (k, components, B)
         Output: joint forces at each sample [N].
-    moments : ndarray, shape (k, n, B)
+    bending : ndarray, shape (k, n, B)
         Output: bending moments at each sample [N m].
     """
-    if linkage == SLIDER_CRANK:
-        coupler.response_histories(theta, geometry[0], V, VD, p, nonlinear, forces, moments)
+    n = V.shape[1]
+    B = V.shape[2]
+    table = np.empty((1, 1, table_width(linkage)))
+    table_of_case = np.zeros(B, dtype=np.int64)
+    vdd = np.empty((n, B))
+    work, acc, f = scratch(linkage, n, B)
+    for k in range(theta.shape[0]):
+        rigid_table(linkage, theta[k], 0.0, geometry, table[0])
+        response(linkage, table, table_of_case, 0, V[k], VD[k], p, model, vdd, work, acc, f)
+        forces[k] = f.T
+        moments(linkage, work, p, acc, bending[k])

@@ -14,8 +14,18 @@ from numba import njit
 
 from . import eom, mathieu
 from .banded import band_solve
-from .layout import MATHIEU, NEWTON_FAILED, NONFINITE, OK, P_BOUND, P_L2, P_OMEGA2, SLIDER_CRANK
-from .slider_crank import coupler
+from .layout import (
+    MATHIEU,
+    MODEL_FORESHORTENING,
+    NEWTON_FAILED,
+    NONFINITE,
+    OK,
+    P_BOUND,
+    P_L2,
+    P_OMEGA2,
+    SLIDER_CRANK,
+)
+from .slider_crank import coupler, foreshortening
 from .status import check_state
 
 
@@ -24,7 +34,7 @@ def generalized_alpha(
     linkage,
     p,
     geometry,
-    nonlinear,
+    model,
     v0,
     vd0,
     dt,
@@ -61,8 +71,10 @@ def generalized_alpha(
         Constants of the case.
     geometry : ndarray, shape (g,)
         The linkage's dimensionless geometry (``eom.rigid_table``) [1].
-    nonlinear : bool
-        All terms, or the linearised variant.
+    model : int
+        The model of the elastic link (``MODEL_*`` of ``flexmech.core.layout``). The
+        iteration matrix is the thesis model's at rest whatever the model: the
+        foreshortening terms are of second order in v and leave it unchanged at rest.
     v0, vd0 : ndarray, shape (n, 1)
         State at theta2 = 0: deflections [m] and rates [m/s]; not modified.
     dt : float
@@ -104,7 +116,10 @@ def generalized_alpha(
     acc = np.empty((n, 1))
     eom.rigid_table(linkage, 0.0, 0.0, geometry, rigid[0])
     if linkage == SLIDER_CRANK:  # linkage dispatch: see eom.response
-        coupler.coupler_response(rigid, tab, 0, v, vd, p, nonlinear, acc, work, accs, forces)
+        if model == MODEL_FORESHORTENING:
+            foreshortening.response(rigid, tab, 0, v, vd, p, acc, work, accs, forces)
+        else:
+            coupler.coupler_response(rigid, tab, 0, v, vd, p, model, acc, work, accs, forces)
     elif linkage == MATHIEU:
         mathieu.response(rigid, tab, 0, v, p, acc)
     a = acc.copy()
@@ -135,9 +150,12 @@ def generalized_alpha(
                 vt[i, 0] = vhat[i] + bp * x[i]
                 vdt[i, 0] = vdhat[i] + gp * x[i]
             if linkage == SLIDER_CRANK:  # linkage dispatch: see eom.response
-                coupler.coupler_response(
-                    rigid, tab, 0, vt, vdt, p, nonlinear, f, work, accs, forces
-                )
+                if model == MODEL_FORESHORTENING:
+                    foreshortening.response(rigid, tab, 0, vt, vdt, p, f, work, accs, forces)
+                else:
+                    coupler.coupler_response(
+                        rigid, tab, 0, vt, vdt, p, model, f, work, accs, forces
+                    )
             elif linkage == MATHIEU:
                 mathieu.response(rigid, tab, 0, vt, p, f)
             scale = p[0, P_L2] * om2 * om2

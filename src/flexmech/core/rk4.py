@@ -16,8 +16,8 @@ import numpy as np
 from numba import njit, prange
 
 from . import eom
-from .layout import N_SUMMARY, OK, P_BOUND, P_OMEGA2, SLIDER_CRANK
-from .slider_crank import coupler
+from .layout import MODEL_FORESHORTENING, N_SUMMARY, OK, P_BOUND, P_OMEGA2, SLIDER_CRANK
+from .slider_crank import coupler, foreshortening
 from .status import check_state
 
 #: |lambda h| bound of classical RK4 on the imaginary axis: 2 sqrt(2).
@@ -30,7 +30,7 @@ def rk4(
     p,
     rigid_tables,
     table_of_case,
-    nonlinear,
+    model,
     v0,
     vd0,
     period_steps,
@@ -57,8 +57,8 @@ def rk4(
         row 2k + 1 at its midpoint.
     table_of_case : ndarray of int64, shape (B,)
         The table of each case.
-    nonlinear : bool
-        All terms, or the linearised variant.
+    model : int
+        The model of the elastic link (``MODEL_*`` of ``flexmech.core.layout``).
     v0, vd0 : ndarray, shape (n, B)
         State at theta2 = 0: deflections [m] and rates [m/s]; not modified.
     period_steps : int
@@ -108,9 +108,14 @@ def rk4(
     for step in range(n_steps):
         row = (2 * step) % rows
         if linkage == SLIDER_CRANK:  # linkage dispatch: see eom.response
-            coupler.coupler_response(
-                rigid_tables, table_of_case, row, v, vd, p, nonlinear, k1, work, acc, forces
-            )
+            if model == MODEL_FORESHORTENING:
+                foreshortening.response(
+                    rigid_tables, table_of_case, row, v, vd, p, k1, work, acc, forces
+                )
+            else:
+                coupler.coupler_response(
+                    rigid_tables, table_of_case, row, v, vd, p, model, k1, work, acc, forces
+                )
         if not store:  # histories carry everything; the summary is for summary-only runs
             eom.moments(linkage, work, p, acc, moments)
             for c in range(B):
@@ -121,56 +126,51 @@ def rk4(
                 vt[i, c] = v[i, c] + 0.5 * dt[c] * vd[i, c]
                 vdt[i, c] = vd[i, c] + 0.5 * dt[c] * k1[i, c]
         if linkage == SLIDER_CRANK:  # linkage dispatch: see eom.response
-            coupler.coupler_response(
-                rigid_tables,
-                table_of_case,
-                row + 1,
-                vt,
-                vdt,
-                p,
-                nonlinear,
-                k2,
-                work,
-                acc,
-                forces,
-            )
+            if model == MODEL_FORESHORTENING:
+                foreshortening.response(
+                    rigid_tables, table_of_case, row + 1, vt, vdt, p, k2, work, acc, forces
+                )
+            else:
+                coupler.coupler_response(
+                    rigid_tables, table_of_case, row + 1, vt, vdt, p, model, k2, work, acc, forces
+                )
         for i in range(n):
             for c in range(B):
                 h2 = 0.5 * dt[c]
                 vt[i, c] = v[i, c] + h2 * (vd[i, c] + h2 * k1[i, c])
                 vdt[i, c] = vd[i, c] + h2 * k2[i, c]
         if linkage == SLIDER_CRANK:  # linkage dispatch: see eom.response
-            coupler.coupler_response(
-                rigid_tables,
-                table_of_case,
-                row + 1,
-                vt,
-                vdt,
-                p,
-                nonlinear,
-                k3,
-                work,
-                acc,
-                forces,
-            )
+            if model == MODEL_FORESHORTENING:
+                foreshortening.response(
+                    rigid_tables, table_of_case, row + 1, vt, vdt, p, k3, work, acc, forces
+                )
+            else:
+                coupler.coupler_response(
+                    rigid_tables, table_of_case, row + 1, vt, vdt, p, model, k3, work, acc, forces
+                )
         for i in range(n):
             for c in range(B):
                 vt[i, c] = v[i, c] + dt[c] * (vd[i, c] + 0.5 * dt[c] * k2[i, c])
                 vdt[i, c] = vd[i, c] + dt[c] * k3[i, c]
         if linkage == SLIDER_CRANK:  # linkage dispatch: see eom.response
-            coupler.coupler_response(
-                rigid_tables,
-                table_of_case,
-                (row + 2) % rows,
-                vt,
-                vdt,
-                p,
-                nonlinear,
-                k4,
-                work,
-                acc,
-                forces,
-            )
+            if model == MODEL_FORESHORTENING:
+                foreshortening.response(
+                    rigid_tables, table_of_case, (row + 2) % rows, vt, vdt, p, k4, work, acc, forces
+                )
+            else:
+                coupler.coupler_response(
+                    rigid_tables,
+                    table_of_case,
+                    (row + 2) % rows,
+                    vt,
+                    vdt,
+                    p,
+                    model,
+                    k4,
+                    work,
+                    acc,
+                    forces,
+                )
         for i in range(n):
             for c in range(B):
                 h = dt[c]
@@ -193,19 +193,33 @@ def rk4(
             VD[(step + 1) // stride] = vd
     if not store:
         if linkage == SLIDER_CRANK:  # linkage dispatch: see eom.response
-            coupler.coupler_response(
-                rigid_tables,
-                table_of_case,
-                (2 * n_steps) % rows,
-                v,
-                vd,
-                p,
-                nonlinear,
-                k1,
-                work,
-                acc,
-                forces,
-            )
+            if model == MODEL_FORESHORTENING:
+                foreshortening.response(
+                    rigid_tables,
+                    table_of_case,
+                    (2 * n_steps) % rows,
+                    v,
+                    vd,
+                    p,
+                    k1,
+                    work,
+                    acc,
+                    forces,
+                )
+            else:
+                coupler.coupler_response(
+                    rigid_tables,
+                    table_of_case,
+                    (2 * n_steps) % rows,
+                    v,
+                    vd,
+                    p,
+                    model,
+                    k1,
+                    work,
+                    acc,
+                    forces,
+                )
         eom.moments(linkage, work, p, acc, moments)
         for c in range(B):
             if status[c] == OK:
@@ -221,7 +235,7 @@ def rk4_blocks(
     table_of_case,
     block_start,
     block_steps,
-    nonlinear,
+    model,
     n,
     cycles,
     status,
@@ -244,8 +258,8 @@ def rk4_blocks(
         Block b holds the cases block_start[b]:block_start[b + 1].
     block_steps : ndarray of int64, shape (blocks,)
         Steps per revolution of each block.
-    nonlinear : bool
-        All terms, or the linearised variant.
+    model : int
+        The model of the elastic link (``MODEL_*`` of ``flexmech.core.layout``).
     n : int
         Masses of every case.
     cycles : float
@@ -267,7 +281,7 @@ def rk4_blocks(
             p[lo:hi],
             rigid_tables,
             table_of_case[lo:hi],
-            nonlinear,
+            model,
             zero,
             zero,
             steps,

@@ -205,6 +205,32 @@ VARIABLES: dict[str, Variable] = {
         "mode": ("1", "mode number"),
         "steps": ("1", "integration steps per revolution"),
         "galerkin_modes": ("1", "number of sine modes of the Galerkin model"),
+        "fe_midpoint_deflection": (
+            "m",
+            "midpoint deflection, finite-element beam (Exudyn ANCF cables, geometrically exact)",
+        ),
+        "thesis_midpoint_deflection": (
+            "m",
+            "midpoint deflection, thesis model's Richardson limit n -> infinity",
+        ),
+        "foreshortening_midpoint_deflection": (
+            "m",
+            "midpoint deflection, foreshortening model's Richardson limit n -> infinity",
+        ),
+        **{
+            f"{model}_fe_{what}": ("1", f"{text}, {name}")
+            for model, name in (
+                ("thesis", "thesis model"),
+                ("foreshortening", "foreshortening model"),
+            )
+            for what, text in (
+                ("rms", "RMS of (model - FE) over the second revolution / FE peak"),
+                ("max", "max |model - FE| over the second revolution / FE peak"),
+                ("peak", "peak |model| / FE peak - 1, second revolution"),
+            )
+        },
+        "fe_elements": ("1", "ANCF cable elements of the finite-element coupler"),
+        "fe_steps_per_cycle": ("1", "finite-element time steps per revolution"),
     }.items()
 }
 

@@ -26,7 +26,7 @@ def summaries(
     n: np.ndarray,
     geometry: np.ndarray,
     steps: np.ndarray,
-    nonlinear: bool,
+    model: int,
     cycles: float,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Run many cases from rest, summary only.
@@ -42,8 +42,9 @@ def summaries(
     steps : ndarray of int, shape (cases,)
         RK4 steps per revolution of each case (below its stability limit: not checked
         here).
-    nonlinear : bool
-        All terms, or the linearised variant.
+    model : int or bool
+        The model's code (``settings.model_code``); True and False, the flag this took
+        before the third model, are the codes of "nonlinear" and "linear".
     cycles : float
         Revolutions from rest [1].
 
@@ -86,7 +87,7 @@ def summaries(
             table_of_case[idx],
             starts,
             block_steps,
-            nonlinear,
+            int(model),
             int(key[0]),
             float(cycles),
             s_status,

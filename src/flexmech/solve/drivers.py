@@ -28,6 +28,7 @@ from .settings import (
     Settings,
     generalized_alpha_coefficients,
     least_steps,
+    model_code,
     resolve_steps,
 )
 
@@ -40,6 +41,11 @@ MESSAGES = {
 
 #: Newton iterations allowed per generalized-alpha step.
 MAX_NEWTON_ITERATIONS = 50
+
+
+def _code(nonlinear: bool, model: str | None) -> int:
+    """The kernels' model code: of ``model`` if given, else of the flag ``nonlinear``."""
+    return model_code(bool(nonlinear) if model is None else model)
 
 
 @dataclass(frozen=True)
@@ -134,7 +140,7 @@ def _rk4(mech, settings, p, start_v, start_vd, steps, n_steps, stride, V, VD):
             p,
             rigid_tables(mech, steps),
             np.zeros(1, np.int64),
-            settings.model == "nonlinear",
+            model_code(settings.model),
             start_v,
             start_vd,
             steps,
@@ -168,7 +174,7 @@ def _rk4(mech, settings, p, start_v, start_vd, steps, n_steps, stride, V, VD):
                 p,
                 doubled[:, row : row + 2 * steps],
                 np.zeros(1, np.int64),
-                settings.model == "nonlinear",
+                model_code(settings.model),
                 V[first].copy(),
                 VD[first].copy(),
                 steps,
@@ -249,7 +255,7 @@ def _generalized_alpha(mech, settings, p, start_v, start_vd, steps, n_steps, str
         SLIDER_CRANK.code,
         p,
         SLIDER_CRANK.geometry(mech.as_dict()),
-        settings.model == "nonlinear",
+        model_code(settings.model),
         start_v,
         start_vd,
         dt,
@@ -422,6 +428,7 @@ def revolution(
     steps: int,
     nonlinear: bool = True,
     bound: float | None = None,
+    model: str | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """States after one revolution of RK4 from many starts of one case, in lockstep.
 
@@ -434,9 +441,11 @@ def revolution(
     steps : int
         Steps per revolution.
     nonlinear : bool
-        All terms, or the linearised variant.
+        All terms, or the linearised variant (when ``model`` is not given).
     bound : float, optional
         Overrides the |v| > L3 stop [m].
+    model : str, optional
+        A name of ``settings.MODELS``; overrides ``nonlinear``.
 
     Returns
     -------
@@ -467,7 +476,7 @@ def revolution(
         p,
         rigid_tables(mech, steps),
         np.zeros(B, np.int64),
-        nonlinear,
+        _code(nonlinear, model),
         v0,
         vd0,
         steps,
@@ -486,7 +495,7 @@ def revolution(
 
 
 def response(
-    mech: Mechanism, theta2: float, v, vd, nonlinear: bool = True
+    mech: Mechanism, theta2: float, v, vd, nonlinear: bool = True, model: str | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
     """The equation of motion of one case at one crank angle, from Python.
 
@@ -499,14 +508,17 @@ def response(
     v, vd : array_like, shape (n,)
         Deflections [m] and rates [m/s].
     nonlinear : bool
-        All terms, or the linearised variant.
+        All terms, or the linearised variant (when ``model`` is not given).
+    model : str, optional
+        A name of ``settings.MODELS``; overrides ``nonlinear``.
 
     Returns
     -------
     vdd : ndarray, shape (n,)
         Accelerations [m/s^2].
     forces : ndarray, shape (4,)
-        F23_x, F23_y, F43_x, F43_y on the coupler in its frame [N].
+        F23_x, F23_y, F43_x, F43_y on the coupler in its frame (the chord's, for the
+        foreshortening model) [N].
     """
     code = SLIDER_CRANK.code
     table = np.empty((1, 1, eom.table_width(code)))
@@ -523,7 +535,7 @@ def response(
         v2,
         vd2,
         case_constants(mech),
-        nonlinear,
+        _code(nonlinear, model),
         vdd,
         work,
         acc,
@@ -532,7 +544,9 @@ def response(
     return vdd[:, 0].copy(), forces[0].copy()
 
 
-def histories(mech: Mechanism, run: Run, nonlinear: bool) -> tuple[np.ndarray, np.ndarray]:
+def histories(
+    mech: Mechanism, run: Run, nonlinear: bool = True, model: str | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Joint forces and bending moments along a run, from its stored states.
 
     Parameters
@@ -542,7 +556,10 @@ def histories(mech: Mechanism, run: Run, nonlinear: bool) -> tuple[np.ndarray, n
     run : Run
         Its stored states.
     nonlinear : bool
-        The model the run was integrated with.
+        The model the run was integrated with: all terms, or the linearised variant
+        (when ``model`` is not given).
+    model : str, optional
+        That model, a name of ``settings.MODELS``; overrides ``nonlinear``.
 
     Returns
     -------
@@ -560,7 +577,7 @@ def histories(mech: Mechanism, run: Run, nonlinear: bool) -> tuple[np.ndarray, n
         run.V[:, :, None],
         run.VD[:, :, None],
         case_constants(mech),
-        nonlinear,
+        _code(nonlinear, model),
         forces,
         moments,
     )

@@ -276,7 +276,7 @@ def _trapezoidal_runs(linkage, p, geometry, v0, vd0, dt, steps, J, progress=None
             linkage,
             p,
             geometry,
-            False,
+            layout.MODEL_LINEAR,
             v0[:, c : c + 1].copy(),
             vd0[:, c : c + 1].copy(),
             dt,

@@ -12,6 +12,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from ..core import layout
 from ..core.rk4 import RK4_STABILITY_BOUND
 from ..errors import ParameterError
 from ..model.checks import positive, positive_int, real
@@ -20,7 +21,14 @@ from ..model.mechanism import Mechanism
 from . import budget
 
 INTEGRATORS = ("rk4", "generalized-alpha")
-MODELS = ("nonlinear", "linear")
+MODELS = ("nonlinear", "linear", "foreshortening")
+
+#: The kernels' code of each model (``flexmech.core.layout``, ``MODEL_*``).
+MODEL_CODES = {
+    "linear": layout.MODEL_LINEAR,
+    "nonlinear": layout.MODEL_NONLINEAR,
+    "foreshortening": layout.MODEL_FORESHORTENING,
+}
 
 #: Fewest implicit steps per revolution: one per 10 degrees of crank angle. (An implicit
 #: step that does not resolve omega1 is allowed, it damps that mode: a warning says so.)
@@ -58,7 +66,9 @@ class Settings:
     samples_per_cycle : int
         Stored samples per revolution [1] (360: one per degree).
     model : str
-        ``"nonlinear"`` (all terms of 2.79) or ``"linear"`` (products with v dropped).
+        ``"nonlinear"`` (all terms of 2.79), ``"linear"`` (products with v dropped) or
+        ``"foreshortening"`` (the chord between the pins shortens as the coupler bends:
+        ``docs/model.md``, "Foreshortening").
     rho_inf : float
         Spectral radius at infinite step of generalized-alpha [1], in [0, 1].
 
@@ -138,6 +148,33 @@ class Settings:
             ``{field: value}`` for every field, in declaration order.
         """
         return asdict(self)
+
+
+def model_code(model: str | bool) -> int:
+    """The kernels' code of a model (``MODEL_CODES``).
+
+    Parameters
+    ----------
+    model : str or bool
+        A name of ``MODELS``; or, as the drivers took it before the third model, a flag:
+        True for ``"nonlinear"``, False for ``"linear"``.
+
+    Returns
+    -------
+    int
+        ``MODEL_LINEAR``, ``MODEL_NONLINEAR`` or ``MODEL_FORESHORTENING`` of
+        ``flexmech.core.layout``.
+
+    Raises
+    ------
+    ParameterError
+        For a name not in ``MODELS``.
+    """
+    if isinstance(model, bool | np.bool_):
+        return layout.MODEL_NONLINEAR if model else layout.MODEL_LINEAR
+    if model not in MODEL_CODES:
+        raise ParameterError(f"model = {model!r} is not allowed: choose one of {', '.join(MODELS)}")
+    return MODEL_CODES[model]
 
 
 #: Largest |z| at which a ray from 0 into the left half-plane leaves the stability region

@@ -69,9 +69,7 @@ def shoot(
         cols = np.repeat(y[:, None], 2 * n + 1, axis=1)
         cols[np.arange(2 * n), np.arange(1, 2 * n + 1)] += eps
         try:
-            v, vd = revolution(
-                mech, cols[:n] * sv, cols[n:] * svd, steps, settings.model == "nonlinear"
-            )
+            v, vd = revolution(mech, cols[:n] * sv, cols[n:] * svd, steps, model=settings.model)
         except SolverError as exc:
             raise SolverError(f"shooting: {exc}", exc.status, exc.crank_angle_deg) from None
         P = np.vstack([v / sv, vd / svd])

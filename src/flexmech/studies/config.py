@@ -8,6 +8,7 @@ key, its default and its meaning are listed in ``config/README.md``.
 from __future__ import annotations
 
 import copy
+import importlib.util
 import math
 from pathlib import Path
 
@@ -220,6 +221,11 @@ def validate_config(config: dict) -> dict:
                     f"validation.grid.{key}",
                     lambda: Mechanism(**{**config["mechanism"], key: value}),
                 )
+        if config["validation"]["fe"]["enabled"] and importlib.util.find_spec("exudyn") is None:
+            raise ParameterError(
+                "config key validation.fe.enabled: true needs the Python package exudyn "
+                "(pip install 'flexmech[fe]'); set it to false to leave the FE comparison out"
+            )
     return config
 
 

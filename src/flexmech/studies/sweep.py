@@ -34,7 +34,7 @@ from ..solve import budget
 from ..solve.batch import summaries
 from ..solve.floquet import largest_modulus
 from ..solve.linkages import SLIDER_CRANK, kernel_constants
-from ..solve.settings import Settings, rk4_step_limit
+from ..solve.settings import Settings, model_code, rk4_step_limit
 from . import chunks
 from .axes import axis, check_selection
 
@@ -288,7 +288,7 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
     width = eom.table_width(SLIDER_CRANK.code)
     budget.require_memory(what, budget.table_bytes(int(steps.max()), width, tables))
     status, stop_step, summary = summaries(
-        p, n, geometry, steps, sweep.model == "nonlinear", sweep.cycles
+        p, n, geometry, steps, model_code(sweep.model), sweep.cycles
     )
     failed = status != layout.OK
     summary[failed] = np.nan

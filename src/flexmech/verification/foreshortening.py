@@ -139,7 +139,9 @@ def positions(mech: Mechanism, theta2: float, v, foreshortening: bool = True):
     return masses, A + kin["c"][0] * ei
 
 
-def residual(mech: Mechanism, theta2: float, v, vd, vdd, foreshortening: bool = True):
+def residual(
+    mech: Mechanism, theta2: float, v, vd, vdd, foreshortening: bool = True, forces: bool = False
+):
     """EI (d2v/dx2)_i - M_i of the lumped coupler, for trial accelerations ``vdd``.
 
     Parameters
@@ -155,11 +157,16 @@ def residual(mech: Mechanism, theta2: float, v, vd, vdd, foreshortening: bool = 
     foreshortening : bool
         Take the chord's shortening and the masses' axial motion in (True), or keep the
         chord at L3 (the thesis model).
+    forces : bool
+        Also return the joint forces of each trial.
 
     Returns
     -------
     ndarray, shape (n, k)
         The residual of the moment equation [N m] for each trial; zero for the solution.
+    tuple of 4 ndarray, shape (k,)
+        Only with ``forces``: F23_x, F23_y, F43_x, F43_y on the coupler in the chord frame
+        [N] of each trial.
     """
     n = mech.n_masses
     m = mech.M3 / n
@@ -184,6 +191,8 @@ def residual(mech: Mechanism, theta2: float, v, vd, vdd, foreshortening: bool = 
         + np.cumsum(V * Dx, axis=0)
     )
     curvature = difference_matrix(n, mech.L3) @ v
+    if forces:
+        return mech.EI * curvature[:, None] - M, (F23x, F23y, F43x, F43y)
     return mech.EI * curvature[:, None] - M
 
 

@@ -36,7 +36,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from ..beam import apply_T, midpoint
@@ -172,6 +171,56 @@ def case_rigid(rigid_tables, table_of_case, row, p, acc):
 
 
 @njit(cache=True)
+def rayleigh_damping(vd, p, work, acc, vdd):
+    """Subtract Rayleigh damping from the accelerations of a block: ddv -= (alpha + beta S) dv.
+
+    In the accelerations' own coordinates, where the coupler at rest reads
+    ddv + S v = ..., S = (EI/m) T W^-1 T, so that mode k has the damping ratio
+    alpha/(2 omega_k) + beta omega_k/2 (``docs/model.md``, section 7). Applied in O(n)
+    with two passes of T; nothing is done when no case of the block is damped. Shared by
+    every model of the coupler (``coupler_response``, ``foreshortening``): the damping
+    is a transverse force on each mass that the balances see only through D_y + (force)
+    = -m w, so it comes after the undamped solve and leaves the joint forces alone.
+
+    Parameters
+    ----------
+    vd : ndarray, shape (n, B)
+        Deflection rates [m/s].
+    p : ndarray, shape (B, N_CONSTANTS)
+        Constants of each case: ``P_ALPHA`` [1/s], ``P_BETA`` [s], ``P_EI`` are read.
+    work : ndarray, shape (rows >= 5, n, B)
+        Scratch: rows 0, 2 and 4 are overwritten (the other rows are left alone).
+    acc : ndarray, shape (N_ACC, B)
+        Per-case scratch holding 1/(2l) [1/m] and 1/m [1/kg] in the rows ``A_INV2L`` and
+        ``A_INV_M``.
+    vdd : ndarray, shape (n, B)
+        Accelerations [m/s^2], damped in place.
+    """
+    n = vd.shape[0]
+    B = vd.shape[1]
+    damped = False
+    for c in range(B):
+        if p[c, P_ALPHA] != 0.0 or p[c, P_BETA] != 0.0:
+            damped = True
+    if not damped:
+        return
+    end_weight = 2.0 if n == 1 else 4.0 / 3.0
+    for i in range(n):
+        for c in range(B):
+            work[4, i, c] = vd[i, c]
+    apply_T(work, 4, 0, acc, A_INV2L)
+    for i in range(n):
+        w_factor = end_weight if (i == 0 or i == n - 1) else 1.0
+        for c in range(B):
+            work[0, i, c] *= w_factor * acc[A_INV2L, c]
+    apply_T(work, 0, 2, acc, A_INV2L)
+    for i in range(n):
+        for c in range(B):
+            s_dv = p[c, P_EI] * acc[A_INV_M, c] * work[2, i, c]
+            vdd[i, c] -= p[c, P_ALPHA] * vd[i, c] + p[c, P_BETA] * s_dv
+
+
+@njit(cache=True)
 def coupler_response(rigid_tables, table_of_case, row, v, vd, p, nonlinear, vdd, work, acc, forces):
     """Accelerations ddv_i of the lumped coupler, and its joint forces, for a block of cases.
 
@@ -188,8 +237,11 @@ def coupler_response(rigid_tables, table_of_case, row, v, vd, p, nonlinear, vdd,
         Deflections [m] and their rates [m/s], cases innermost.
     p : ndarray, shape (B, N_CONSTANTS)
         Constants of each case (``flexmech.core.layout``).
-    nonlinear : bool
-        All terms of 2.79, or (False) the variant linearised in v.
+    nonlinear : int or bool
+        The model code (``flexmech.core.layout``): ``MODEL_NONLINEAR`` (or True), all
+        terms of 2.79; ``MODEL_LINEAR`` (0, False), the variant linearised in v. The
+        foreshortening model has a kernel of its own (``foreshortening``), which the
+        callers branch to.
     vdd : ndarray, shape (n, B)
         Output: the accelerations ddv_i [m/s^2].
     work : ndarray, shape (N_WORK, n, B)
@@ -287,27 +339,8 @@ def coupler_response(rigid_tables, table_of_case, row, v, vd, p, nonlinear, vdd,
             acc[13, c] += wi
             acc[14, c] += xi * wi
 
-    # Rayleigh damping, in the accelerations' own coordinates where the system at rest
-    # reads ddv + S v = ..., S = (EI/m) T W^-1 T: ddv -= (alpha + beta S) dv, so mode k
-    # has damping ratio alpha/(2 omega_k) + beta omega_k/2. Rows 0, 2, 4 are free now.
-    damped = False
-    for c in range(B):
-        if p[c, P_ALPHA] != 0.0 or p[c, P_BETA] != 0.0:
-            damped = True
-    if damped:
-        for i in range(n):
-            for c in range(B):
-                work[4, i, c] = vd[i, c]
-        apply_T(work, 4, 0, acc, A_INV2L)
-        for i in range(n):
-            w_factor = end_weight if (i == 0 or i == n - 1) else 1.0
-            for c in range(B):
-                work[0, i, c] *= w_factor * acc[A_INV2L, c]
-        apply_T(work, 0, 2, acc, A_INV2L)
-        for i in range(n):
-            for c in range(B):
-                s_dv = p[c, P_EI] * acc[A_INV_M, c] * work[2, i, c]
-                vdd[i, c] -= p[c, P_ALPHA] * vd[i, c] + p[c, P_BETA] * s_dv
+    # Rows 0, 2, 4 of work are free now.
+    rayleigh_damping(vd, p, work, acc, vdd)
 
     # Joint forces, with D_yj = -m w_j: 2.73, 2.74, 2.75 (corrected), 2.76.
     for c in range(B):
@@ -340,42 +373,6 @@ def bending_moments(work, p, acc, out):
         w_factor = end_weight if (i == 0 or i == n - 1) else 1.0
         for c in range(work.shape[2]):
             out[i, c] = -p[c, P_EI] * work[1, i, c] * w_factor * acc[A_INV2L, c]
-
-
-@njit(cache=True)
-def response_histories(theta, lam, V, VD, p, nonlinear, forces, moments):
-    """Joint forces and bending moments along stored histories of a block of one L2/L3.
-
-    Parameters
-    ----------
-    theta : ndarray, shape (k,)
-        Crank angles of the samples [rad].
-    lam : float
-        Length ratio L2/L3 [1] of every case of the block.
-    V, VD : ndarray, shape (k, n, B)
-        Deflections [m] and rates [m/s] at the samples.
-    p : ndarray, shape (B, N_CONSTANTS)
-        Constants of each case.
-    nonlinear : bool
-        The model the histories were integrated with.
-    forces : ndarray, shape (k, 4, B)
-        Output: F23_x, F23_y, F43_x, F43_y at each sample [N] (see ``coupler_response``).
-    moments : ndarray, shape (k, n, B)
-        Output: bending moments at each sample [N m].
-    """
-    n = V.shape[1]
-    B = V.shape[2]
-    table = np.empty((1, 1, N_RIGID))
-    table_of_case = np.zeros(B, dtype=np.int64)
-    vdd = np.empty((n, B))
-    work = np.empty((N_WORK, n, B))
-    acc = np.empty((N_ACC, B))
-    f = np.empty((B, N_FORCES))
-    for k in range(theta.shape[0]):
-        rigid_table(theta[k], 0.0, lam, table[0])
-        coupler_response(table, table_of_case, 0, V[k], VD[k], p, nonlinear, vdd, work, acc, f)
-        forces[k] = f.T
-        bending_moments(work, p, acc, moments[k])
 
 
 @njit(cache=True)

@@ -1,0 +1,343 @@
+"""The foreshortening model of the lumped coupler: the chord shortens as the coupler bends.
+
+The model (``docs/model.md``, Section 10; its dense reference is
+``flexmech.verification.foreshortening``): the deflection v is piecewise linear through
+the nodes 0, x_1..x_n, L3 of 2.82 (spacings h = l, 2l, ..., 2l, l; slopes s_k, v = 0 at
+both pins), the coupler is inextensible, so mass i sits at X_i = x_i - u_i along the
+chord, u_i = 1/2 sum_{k<i} h_k s_k^2, and the chord between the pins is c = L3 - delta,
+delta = 1/2 sum_k h_k s_k^2 over every segment. The loop closes with c, so theta3,
+omega3 and alpha3 carry dc/dt = -ddelta/dt and d2c/dt2 = -d2delta/dt2; the accelerations
+of the masses carry -d2u_i/dt2 (axial) and -2 omega3 du_i/dt (Coriolis); the slider sits
+at B = (c, 0); every moment arm is a deformed position. The curvature stays the
+difference 2.82 on the material spacing.
+
+The accelerations d2v/dt2 enter linearly and, through d2u/dt2 and d2delta/dt2, every
+mass's axial force: they are solved exactly, in O(n), by marching the moment balance
+from A (``response``). Same array protocol as ``coupler.coupler_response``: blocks of B
+cases in lockstep, arrays (n, B) with cases innermost, constants in rows of ``p``, the
+crank-angle terms from the tables of ``coupler.rigid_terms``; the joint forces and the
+bending moments come out as there (``coupler.bending_moments``, ``coupler.summarise``).
+Compiled without fastmath, for the reason given in ``coupler``.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from ..layout import P_EI, P_L, P_L3, P_M, P_M4, P_OMEGA2
+from .coupler import A_INV2L, A_INV_L3, A_INV_M, rayleigh_damping
+
+#: Rows of the per-station scratch ``work`` (N_WORK, n, B). Row 1 holds z = T v, as in
+#: ``coupler_response``, for ``coupler.bending_moments``; rows 0, 2 and 4 are spent
+#: before the damping, which reuses them. Per mass i (0-based): W_X its chord
+#: coordinate X_i [m], W_DU du_i/dt [m/s], W_EL h ds/dt^2 of the segment left of it
+#: [m/s^2], W_SL that segment's slope [1], W_NU and W_MU the slope Dv/DX [1] and
+#: DM/DX [N] of the segment right of it (W_MU holds M_i [N m] until the next mass),
+#: W_G 1/(1 + nu s) [1]; W_V0, W_VA, W_VD d2v/dt2 as value [m/s^2] and coefficients
+#: of A_0 [m/s^2/N] and of d2delta/dt2 [1].
+W_V0, W_Z, W_X, W_DU, W_EL, W_SL, W_NU, W_MU, W_G, W_VA, W_VD = range(11)
+N_WORK = 11
+
+#: Rows of the per-case scratch ``acc`` (N_ACC, B); 15-17 hold 1/(2l), 1/m and 1/L3 as
+#: in ``coupler`` (``A_INV2L``, ``A_INV_M``, ``A_INV_L3``: the damping and the bending
+#: moments read them). The chord-frame terms: aA_x, aA_y [m/s^2], omega3^2 [1/s^2],
+#: alpha3 at d2delta/dt2 = 0 [rad/s^2], omega3 [rad/s], F43_X sec theta3 at
+#: d2delta/dt2 = 0 [N], tan theta3 [1], kappa = d alpha3/d d2delta [rad/m], k_F =
+#: d(F43_X sec theta3)/d d2delta = M4 sec^2 theta3 [kg].
+R_AX, R_AY, R_W3SQ, R_AL3, R_OM3, R_FSEC, R_TAN, R_KAPPA, R_KF = range(9)
+#: Running sums of pass 1 (u, then delta [m]; du/dt, then ddelta/dt [m/s]), the two
+#: end segments (nu, DM/DX of the segment at A; slope and h ds/dt^2 of the one at B).
+R_U, R_DU, R_NU0, R_MU0, R_SN, R_EN = 9, 10, 11, 12, 13, 14
+#: The march's solution: A_0 = F23_x [N] and d2delta/dt2 [m/s^2], two rows from R_MARCH.
+R_MARCH = 18
+N_ACC = R_MARCH + 2
+
+
+@njit(cache=True)
+def _chord_terms(rigid_tables, table_of_case, row, p, acc):
+    """The crank-angle terms of each case on the chord c = L3 - delta, into acc rows 0-8.
+
+    From the rigid terms of the table (``coupler.rigid_terms``, on the chord L3) and the
+    case's delta, ddelta/dt (rows ``R_U``, ``R_DU``). Written as the rigid terms plus
+    corrections that vanish with delta and its rate, so that a coupler at rest gets the
+    numbers of ``coupler.case_rigid`` bit for bit; d2delta/dt2, still unknown, enters
+    alpha3 and the slider force linearly, through the rows ``R_KAPPA`` and ``R_KF``.
+
+    Parameters
+    ----------
+    rigid_tables : ndarray, shape (tables, rows, N_RIGID)
+        Tables of ``coupler.rigid_terms`` [scaled units, see there].
+    table_of_case : ndarray of int64, shape (B,)
+        The table of each case.
+    row : int
+        The row of the tables to read.
+    p : ndarray, shape (B, N_CONSTANTS)
+        Constants of each case: omega2, L3 and M4 are read.
+    acc : ndarray, shape (N_ACC, B)
+        Per-case scratch: delta [m] and ddelta/dt [m/s] are read from the rows ``R_U``
+        and ``R_DU``; the rows ``R_AX`` .. ``R_KF`` are written (units at ``R_AX``).
+    """
+    for c in range(p.shape[0]):
+        t = table_of_case[c]
+        aAx_r = rigid_tables[t, row, 0]
+        aAy_r = rigid_tables[t, row, 1]
+        w33_r = rigid_tables[t, row, 2]
+        al3_r = rigid_tables[t, row, 3]
+        om3_r = rigid_tables[t, row, 4]
+        fsec_r = rigid_tables[t, row, 5]
+        tan3_r = rigid_tables[t, row, 6]
+        # The rigid coupler's direction from its tangent (cos theta3 > 0); only its
+        # accuracy matters here, not its bits: every term below that must be the rigid
+        # one at delta = 0 uses it on both sides of a difference, or as c3_r/c3 = 1.
+        c3_r = 1.0 / math.sqrt(1.0 + tan3_r * tan3_r)
+        s3_r = tan3_r * c3_r
+        om = p[c, P_OMEGA2]
+        w2 = om * om
+        L3 = p[c, P_L3]
+        a = L3 * w2
+        delta = acc[R_U, c]
+        ddelta = acc[R_DU, c]
+        chord = L3 - delta
+        q = delta / chord
+        rho = L3 / chord
+        # sin theta3 = -L2 sin theta2 / c = s3_r L3/c; cos theta3 as c3_r plus a difference
+        # written without cancellation, so that it is exactly c3_r at delta = 0.
+        s3 = s3_r + s3_r * q
+        dc = -(q * s3_r) * (s3 + s3_r) / (math.sqrt(1.0 - s3 * s3) + c3_r)
+        c3 = c3_r + dc
+        # The chord frame is the rigid one turned by phi = theta3 - theta3_r.
+        sphi = s3_r * (q * c3_r - dc)
+        omc = sphi * sphi / (1.0 + math.sqrt(1.0 - sphi * sphi))  # 1 - cos phi
+        acc[R_AX, c] = (aAx_r + (aAy_r * sphi - aAx_r * omc)) * a
+        acc[R_AY, c] = (aAy_r - (aAx_r * sphi + aAy_r * omc)) * a
+        # Loop closure L2 sin theta2 + c sin theta3 = 0, differentiated once and twice, in
+        # units of omega2: omega3 = -(lam rho cos theta2 + d1 sin theta3)/cos theta3 with
+        # d1 = (dc/dt)/(c omega2), and lam cos theta2 = -om3_r c3_r.
+        cr = c3_r / c3
+        d1 = -ddelta / (chord * om)
+        om3 = om3_r * (rho * cr) - d1 * s3 / c3
+        w33 = om3 * om3
+        # alpha3 (c cos theta3) = L2 omega2^2 sin theta2 + c omega3^2 sin theta3
+        # - 2 (dc/dt) omega3 cos theta3 - (d2c/dt2) sin theta3, with the rigid
+        # lam sin theta2 = al3_r c3_r - w33_r s3_r; the d2c/dt2 term goes to kappa.
+        al3 = (rho * al3_r) * cr + ((w33 * s3 - (rho * w33_r) * s3_r) - 2.0 * d1 * om3 * c3) / c3
+        acc[R_OM3, c] = om3 * om
+        acc[R_W3SQ, c] = w33 * w2
+        acc[R_AL3, c] = al3 * w2
+        acc[R_KAPPA, c] = s3 / (chord * c3)
+        acc[R_TAN, c] = tan3_r * ((1.0 + q) * cr)  # s3/c3, the table's at delta = 0
+        # The slider at B = (c, 0): F43_X = M4 (L2 omega2^2 cos theta2 + c omega3^2 cos
+        # theta3 + c alpha3 sin theta3 + 2 (dc/dt) omega3 sin theta3 - (d2c/dt2) cos theta3)
+        # = M4 (F0 + d2delta/dt2 / cos theta3); F0 as the rigid FX plus its change dF.
+        sigma = chord / L3
+        cd = -ddelta / (L3 * om)
+        dF = sigma * (w33 * c3 + al3 * s3) - (w33_r * c3_r + al3_r * s3_r) + 2.0 * cd * om3 * s3
+        acc[R_FSEC, c] = (fsec_r * cr + dF / c3) * p[c, P_M4] * a
+        acc[R_KF, c] = p[c, P_M4] / (c3 * c3)
+
+
+@njit(cache=True)
+def response(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
+    """Accelerations d2v/dt2 of the foreshortening model, and its joint forces, for a block.
+
+    The moment balance as a chain from A: with S_i, A_i the transverse and axial
+    resultants on the part left of a cut just after mass i (S_0 = F23_y, A_0 = F23_x;
+    S_i = S_{i-1} + D_yi, A_i = A_{i-1} + D_xi), M_{i+1} - M_i = S_i (X_{i+1} - X_i) -
+    A_i (v_{i+1} - v_i) for i = 0..n, M_0 = M_{n+1} = 0, M_i = EI (K v)_i known from the
+    state. Marching from A, each mass's d2v/dt2 follows from a scalar equation (it enters
+    D_yi directly and D_xi through d2u_i/dt2), with every quantity carried as affine in
+    the two unknown scalars A_0 and d2delta/dt2; the slider's balance and the definition
+    of d2delta/dt2 then give them (a 2x2 solve per case). Exact: no lagging, no iteration
+    (``docs/model.md``, "Solving for the accelerations in O(n)").
+
+    Parameters
+    ----------
+    rigid_tables : ndarray, shape (tables, rows, N_RIGID)
+        Tables of ``coupler.rigid_terms`` [scaled units, see there].
+    table_of_case : ndarray of int64, shape (B,)
+        The table of each case.
+    row : int
+        The row of the tables at the crank angle of this evaluation.
+    v, vd : ndarray, shape (n, B)
+        Deflections from the chord [m] and their rates [m/s], cases innermost.
+    p : ndarray, shape (B, N_CONSTANTS)
+        Constants of each case (``flexmech.core.layout``).
+    vdd : ndarray, shape (n, B)
+        Output: the accelerations d2v_i/dt2 [m/s^2].
+    work : ndarray, shape (>= N_WORK, n, B)
+        Scratch per station (rows ``W_*``); row 1 holds z = T v [1] afterwards, read by
+        ``coupler.bending_moments``.
+    acc : ndarray, shape (>= N_ACC, B)
+        Scratch per case (rows ``R_*``); the 1/(2l) row ``A_INV2L`` [1/m] is read
+        afterwards by ``coupler.bending_moments``.
+    forces : ndarray, shape (B, 4)
+        Output: the joint forces on the coupler in the chord frame [N], x along A->B:
+        F23_x, F23_y (by the crank at A), F43_x, F43_y (by the slider at B).
+
+    Notes
+    -----
+    Rayleigh damping is applied as in ``coupler_response`` (``coupler.rayleigh_damping``),
+    after the undamped solve; the joint forces are those of the undamped accelerations.
+    With v = dv/dt = 0 every number is the thesis kernel's (a zero may differ in sign).
+    The march carries rounding from A to B with a gain per mass of 1 + O(s_{i-1} s_i):
+    on beam-like states it stays at rounding (1e-15 of the scale with slopes up to 0.5),
+    and only a deflection that zigzags with slopes of +-0.5 from mass to mass (1 mm of
+    white noise at n = 40) reaches 1e-11.
+    """
+    n = v.shape[0]
+    B = v.shape[1]
+    for c in range(B):
+        acc[A_INV2L, c] = 0.5 / p[c, P_L]
+        acc[A_INV_M, c] = 1.0 / p[c, P_M]
+        acc[A_INV_L3, c] = 1.0 / p[c, P_L3]
+        acc[R_U, c] = 0.0
+        acc[R_DU, c] = 0.0
+    end_weight = 2.0 if n == 1 else 4.0 / 3.0
+
+    # Pass 1, from A: the slope of the segment left of each mass, the running u and
+    # du/dt (X_i, du_i/dt), the bending moment M_i = EI (K v)_i = -EI (T v)_i / W_i, and
+    # for the segment left of mass i, now known, the previous mass's right-hand terms:
+    # nu = Dv/DX = s/(1 - s^2/2) and DM/DX, DX = h (1 - s^2/2) its chord length.
+    for i in range(n):
+        w_factor = end_weight if (i == 0 or i == n - 1) else 1.0
+        h_factor = 1.0 if i == 0 else 2.0  # h = l at the pin A, 2l between masses
+        for c in range(B):
+            inv2l = acc[A_INV2L, c]
+            l = p[c, P_L]
+            h = h_factor * l
+            inv_h = inv2l * (2.0 / h_factor)
+            left = v[i - 1, c] if i > 0 else 0.0
+            left_d = vd[i - 1, c] if i > 0 else 0.0
+            s = (v[i, c] - left) * inv_h
+            sd = (vd[i, c] - left_d) * inv_h
+            acc[R_U, c] += 0.5 * h * s * s
+            acc[R_DU, c] += h * s * sd
+            work[W_X, i, c] = (2.0 * i + 1.0) * l - acc[R_U, c]
+            work[W_DU, i, c] = acc[R_DU, c]
+            work[W_EL, i, c] = h * sd * sd
+            work[W_SL, i, c] = s
+            # z = T v, as ``beam.apply_T`` computes it.
+            if n == 1:
+                z = 4.0 * inv2l * v[0, c]
+            elif i == 0:
+                z = inv2l * (3.0 * v[0, c] - v[1, c])
+            elif i == n - 1:
+                z = inv2l * (3.0 * v[n - 1, c] - v[n - 2, c])
+            else:
+                z = inv2l * (2.0 * v[i, c] - v[i - 1, c] - v[i + 1, c])
+            work[W_Z, i, c] = z
+            M = -p[c, P_EI] * z * (w_factor * inv2l)
+            stretch = 1.0 - 0.5 * s * s  # DX / h
+            if i == 0:
+                acc[R_NU0, c] = s / stretch
+                acc[R_MU0, c] = M / (h * stretch)
+            else:
+                nu = s / stretch
+                work[W_NU, i - 1, c] = nu
+                work[W_MU, i - 1, c] = (M - work[W_MU, i - 1, c]) / (h * stretch)
+                work[W_G, i - 1, c] = 1.0 / (1.0 + nu * work[W_SL, i - 1, c])
+            work[W_MU, i, c] = M
+    # The segment at B (h = l, v = 0 at the pin): it closes delta and ddelta/dt.
+    for c in range(B):
+        l = p[c, P_L]
+        inv_h = 2.0 * acc[A_INV2L, c]
+        s = -v[n - 1, c] * inv_h
+        sd = -vd[n - 1, c] * inv_h
+        acc[R_U, c] += 0.5 * l * s * s
+        acc[R_DU, c] += l * s * sd
+        stretch = 1.0 - 0.5 * s * s
+        nu = s / stretch
+        work[W_NU, n - 1, c] = nu
+        work[W_MU, n - 1, c] = -work[W_MU, n - 1, c] / (l * stretch)
+        work[W_G, n - 1, c] = 1.0 / (1.0 + nu * work[W_SL, n - 1, c])
+        acc[R_SN, c] = s
+        acc[R_EN, c] = l * sd * sd
+
+    _chord_terms(rigid_tables, table_of_case, row, p, acc)
+
+    # Pass 2, the march from A, one case at a time (the chain is sequential in the masses;
+    # its state stays in registers). Per mass, with P = d2u_{i-1} + h ds^2 - s d2v_{i-1}
+    # (the part of d2u_i/dt2 known before d2v_i), A' = A_{i-1} + Q_i + m P (Q_i = -m a_xi
+    # without d2u_i) and R_i = a_yi - d2v_i:
+    #   S_i = DM_i/DX_i + nu_i A_i,  A_i = A' + m s d2v_i,  S_i = S_{i-1} - m (R_i + d2v_i)
+    # give d2v_i = g_i ((S_{i-1} - DM_i/DX_i - nu_i A') / m - R_i), g_i = 1/(1 + nu_i s).
+    # Three lanes: the value (A_0 = d2delta = 0), and the responses to a unit A_0 and to a
+    # unit d2delta/dt2 (which enters through alpha3 = alpha3(0) + kappa d2delta).
+    for c in range(B):
+        m = p[c, P_M]
+        inv_m = acc[A_INV_M, c]
+        aAx = acc[R_AX, c]
+        aAy = acc[R_AY, c]
+        al3 = acc[R_AL3, c]
+        w3sq = acc[R_W3SQ, c]
+        om3_2 = 2.0 * acc[R_OM3, c]
+        kappa = acc[R_KAPPA, c]
+        m_kappa = m * kappa
+        # (A, S, d2u, d2v of the previous mass) of each lane; S_0 = M_1/DX_0 + nu_0 A_0.
+        A, S, U, W = 0.0, acc[R_MU0, c], 0.0, 0.0
+        A_a, S_a, U_a, W_a = 1.0, acc[R_NU0, c], 0.0, 0.0
+        A_d, S_d, U_d, W_d = 0.0, 0.0, 0.0, 0.0
+        for i in range(n):
+            vi = v[i, c]
+            X = work[W_X, i, c]
+            s = work[W_SL, i, c]
+            nu = work[W_NU, i, c]
+            mu = work[W_MU, i, c]
+            g = work[W_G, i, c]
+            Q = -m * (((aAx - al3 * vi) - w3sq * X) - om3_2 * vd[i, c])
+            R = ((aAy + al3 * X) - w3sq * vi) - om3_2 * work[W_DU, i, c]
+            # the value
+            P = (U + work[W_EL, i, c]) - s * W
+            Ap = (A + Q) + m * P
+            W = g * (((S - mu) - nu * Ap) * inv_m - R)
+            U = P + s * W
+            A = Ap + m * (s * W)
+            S = mu + nu * A
+            work[W_V0, i, c] = W
+            # per unit A_0
+            P = U_a - s * W_a
+            Ap = A_a + m * P
+            W_a = g * ((S_a - nu * Ap) * inv_m)
+            U_a = P + s * W_a
+            A_a = Ap + m * (s * W_a)
+            S_a = nu * A_a
+            work[W_VA, i, c] = W_a
+            # per unit d2delta/dt2
+            P = U_d - s * W_d
+            Ap = (A_d + m_kappa * vi) + m * P
+            W_d = g * ((S_d - nu * Ap) * inv_m - kappa * X)
+            U_d = P + s * W_d
+            A_d = Ap + m * (s * W_d)
+            S_d = nu * A_d
+            work[W_VD, i, c] = W_d
+        # The two end conditions: the slider, F43_x cos theta3 - F43_y sin theta3 = F43_X
+        # with (F43_x, F43_y) = -(A_n, S_n); and d2delta/dt2 = d2u/dt2 at B (the last
+        # segment: slope s_n, d2v = 0 at the pin).
+        tan3 = acc[R_TAN, c]
+        sn = acc[R_SN, c]
+        a11 = A_a - tan3 * S_a
+        a12 = (A_d - tan3 * S_d) + acc[R_KF, c]
+        b1 = -((A - tan3 * S) + acc[R_FSEC, c])
+        a21 = U_a - sn * W_a
+        a22 = (U_d - sn * W_d) - 1.0
+        b2 = -((U + acc[R_EN, c]) - sn * W)
+        det = a11 * a22 - a12 * a21
+        A0 = (b1 * a22 - a12 * b2) / det
+        ddelta = (a11 * b2 - a21 * b1) / det
+        # Joint forces: F23 = (A_0, S_0), F43_y = -S_n, F43_x from the slider's balance.
+        F43y = -((S + S_a * A0) + S_d * ddelta)
+        forces[c, 0] = A0
+        forces[c, 1] = acc[R_MU0, c] + acc[R_NU0, c] * A0
+        forces[c, 2] = (acc[R_FSEC, c] + acc[R_KF, c] * ddelta) + F43y * tan3
+        forces[c, 3] = F43y
+        acc[R_MARCH, c] = A0
+        acc[R_MARCH + 1, c] = ddelta
+    # d2v/dt2: the three lanes combined.
+    for i in range(n):
+        for c in range(B):
+            a = work[W_V0, i, c] + work[W_VA, i, c] * acc[R_MARCH, c]
+            vdd[i, c] = a + work[W_VD, i, c] * acc[R_MARCH + 1, c]
+
+    rayleigh_damping(vd, p, work, acc, vdd)

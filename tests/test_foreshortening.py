@@ -1,0 +1,199 @@
+"""The O(n) kernel of the foreshortening model (``core/slider_crank/foreshortening.py``):
+against its dense reference (``verification/foreshortening.py``), against the thesis kernel
+at rest, and through both integrators, a batch and the dataset."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
+
+import flexmech
+from flexmech import Mechanism, Settings
+from flexmech.core import eom
+from flexmech.model.lumped import highest_frequency, stations
+from flexmech.solve import batch, drivers
+from flexmech.solve.linkages import SLIDER_CRANK
+from flexmech.solve.settings import model_code
+from flexmech.verification import foreshortening as fs
+
+
+def kernel(mech, theta2, v, vd, model="foreshortening"):
+    """Accelerations [m/s^2], joint forces [N] and bending moments [N m] of the kernel."""
+    n, code = mech.n_masses, SLIDER_CRANK.code
+    table = np.empty((1, 1, eom.table_width(code)))
+    eom.rigid_table(code, theta2, 0.0, np.array([mech.length_ratio]), table[0])
+    vdd, moments = np.zeros((n, 1)), np.zeros((n, 1))
+    work, acc, forces = eom.scratch(code, n, 1)
+    p = drivers.case_constants(mech)
+    state = [np.ascontiguousarray(np.asarray(q, float)[:, None]) for q in (v, vd)]
+    tab = np.zeros(1, np.int64)
+    eom.response(code, table, tab, 0, *state, p, model_code(model), vdd, work, acc, forces)
+    eom.moments(code, work, p, acc, moments)
+    return vdd[:, 0], forces[0], moments[:, 0]
+
+
+def vibrating_state(mech, rng, kind):
+    """The first three sine modes with random amplitudes up to 1 % of L3 (3 mm on the
+    thesis coupler), falling as 1/k^2, each moving at its own pinned-beam frequency, plus
+    1e-4 of that at every station; ``kind`` zeroes the deflections or the rates."""
+    k = np.arange(1, 4)
+    shapes = np.sin(np.outer(stations(mech.n_masses, mech.L3) / mech.L3, np.pi * k))
+    scale = 0.01 * mech.L3 / k**2
+    v = shapes @ (scale * rng.uniform(-1, 1, 3))
+    vd = shapes @ (scale * mech.omega1 * k**2 * rng.uniform(-1, 1, 3))
+    v += 1e-4 * np.abs(v).max() * rng.normal(size=v.size)
+    vd += 1e-4 * np.abs(vd).max() * rng.normal(size=vd.size)
+    if kind == "rates only":
+        v[:] = 0.0
+    if kind == "deflections only":
+        vd[:] = 0.0
+    return v, vd
+
+
+def rate_term(mech, vd):
+    """sum_k h_k (ds_k/dt)^2 over the n + 1 segments [m/s^2]: d2delta/dt2 at v = 0."""
+    nodes = np.concatenate([[0.0], stations(mech.n_masses, mech.L3), [mech.L3]])
+    h = np.diff(nodes)
+    sd = np.diff(np.concatenate([[0.0], vd, [0.0]])) / h
+    return float(np.sum(h * sd * sd))
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    n=st.integers(1, 40),
+    theta2=st.floats(0.0, 2 * math.pi),
+    lam=st.floats(0.05, 0.9),
+    mu=st.floats(0.01, 2.0),
+    omega2=st.floats(1.0, 200.0),
+    kind=st.sampled_from(["both", "both", "rates only", "deflections only"]),
+    seed=st.integers(0, 2**32 - 1),
+)
+@example(n=1, theta2=0.7, lam=0.5, mu=0.25, omega2=50.0, kind="both", seed=1)
+@example(n=2, theta2=2.0, lam=0.9, mu=2.0, omega2=200.0, kind="both", seed=2)
+@example(n=40, theta2=4.0, lam=0.5, mu=0.25, omega2=150.0, kind="rates only", seed=3)
+def test_kernel_equals_the_dense_reference(n, theta2, lam, mu, omega2, kind, seed):
+    """The O(n) march and the dense solve of the same affine residual agree to rounding:
+    1e-12 of the largest term in the balance, the bending acceleration omega_max^2 |v|, the
+    rigid-body (L2 + L3) omega2^2 (as in test_lumped) or the foreshortening term
+    sum h (ds/dt)^2 of d2delta/dt2, for the accelerations and the joint forces (those of
+    the reference's residual at its solution). Observed over 400 random cases: below 1e-13
+    (accelerations) and 2e-15 (forces); where above 2e-14, the kernel's solution has the
+    smaller residual in the reference's own equations. "rates only" (v = 0, dv != 0)
+    leaves that sum alone of the foreshortening terms."""
+    mech = Mechanism(n_masses=n, length_ratio=lam, mass_ratio=mu, omega2=omega2)
+    v, vd = vibrating_state(mech, np.random.default_rng(seed), kind)
+    a_ref = fs.accelerations(mech, theta2, v, vd, foreshortening=True)
+    _, f_ref = fs.residual(mech, theta2, v, vd, a_ref[:, None], True, forces=True)
+    a, f, _ = kernel(mech, theta2, v, vd)
+    acc_scale = (
+        highest_frequency(mech) ** 2 * np.max(np.abs(v))
+        + (mech.L2 + mech.L3) * omega2**2
+        + rate_term(mech, vd)
+    )
+    assert np.max(np.abs(a - a_ref)) <= 1e-12 * acc_scale
+    f_ref = np.array([q[0] for q in f_ref])
+    assert np.max(np.abs(f - f_ref)) <= 1e-12 * (mech.M3 + mech.M4) * acc_scale
+
+
+@pytest.mark.parametrize("n", [1, 2, 9, 40])
+def test_the_foreshortening_terms_are_there(n):
+    # The kernel is not the thesis model in disguise: on a vibrating state the two differ
+    # by 1e4 times the tolerance of the test above, and more.
+    mech = Mechanism(n_masses=n)
+    v, vd = vibrating_state(mech, np.random.default_rng(n), "both")
+    a, _, _ = kernel(mech, 1.0, v, vd)
+    thesis, _, _ = kernel(mech, 1.0, v, vd, "nonlinear")
+    acc_scale = (
+        highest_frequency(mech) ** 2 * np.max(np.abs(v))
+        + (mech.L2 + mech.L3) * mech.omega2**2
+        + rate_term(mech, vd)
+    )
+    assert np.max(np.abs(a - thesis)) > 1e4 * 1e-12 * acc_scale
+
+
+@pytest.mark.parametrize("n", [1, 2, 5, 9, 31])
+@pytest.mark.parametrize("damped", [False, True])
+def test_at_rest_it_is_the_thesis_kernel_bit_for_bit(n, damped):
+    # With v = dv = 0 the chord is L3, u = du = 0, d2delta/dt2 = sum h (s ds2 + ds^2) = 0:
+    # the kernel writes its crank-angle terms as the rigid ones plus corrections that
+    # vanish exactly, so every number is the thesis kernel's.
+    mech = Mechanism(n_masses=n, length_ratio=0.4, mass_ratio=0.7, omega2=120.0)
+    if damped:
+        mech = mech.with_damping_ratio(0.05)
+    zero = np.zeros(n)
+    for theta2 in np.linspace(0.0, 2 * math.pi, 13):
+        ours = kernel(mech, theta2, zero, zero)
+        thesis = kernel(mech, theta2, zero, zero, "nonlinear")
+        for q, r in zip(ours, thesis):  # equal numbers (a zero force may differ in sign)
+            assert np.array_equal(q, r)
+
+
+def test_its_bending_moments_and_damping_are_those_of_the_thesis_kernel():
+    # The same curvature EI (K v)_i on the material spacing (coupler.bending_moments reads
+    # the same scratch rows), and the same Rayleigh term -(alpha + beta S) dv, subtracted
+    # after the undamped solve by the one shared function.
+    mech = Mechanism(n_masses=11, omega2=80.0)
+    damped = mech.with_damping_ratio(0.1)
+    v, vd = vibrating_state(mech, np.random.default_rng(5), "both")
+    a, _, moments = kernel(mech, 2.0, v, vd)
+    a_damped, _, _ = kernel(damped, 2.0, v, vd)
+    thesis, _, thesis_moments = kernel(mech, 2.0, v, vd, "nonlinear")
+    thesis_damped, _, _ = kernel(damped, 2.0, v, vd, "nonlinear")
+    assert moments.tobytes() == thesis_moments.tobytes()
+    damping = thesis_damped - thesis
+    assert np.max(np.abs(a_damped - a - damping)) <= 1e-12 * np.max(np.abs(a))
+
+
+def final_state(integrator, steps, model="foreshortening"):
+    ds = flexmech.simulate(
+        n_masses=5,
+        cycles=0.5,
+        integrator=integrator,
+        steps_per_cycle=steps,
+        samples_per_cycle=4,
+        model=model,
+    )
+    assert ds.attrs["model"] == model
+    return ds["deflection"].values[-1]
+
+
+def test_rk4_and_generalized_alpha_agree_to_their_step_error():
+    # Generalized-alpha iterates on the thesis model's matrix at rest (the foreshortening
+    # terms are second order in v): it converges (no SolverError) and meets RK4 within
+    # the two step errors, by Richardson (orders 4 and 2).
+    rk4 = [final_state("rk4", s) for s in (1440, 2880)]
+    ga = [final_state("generalized-alpha", s) for s in (2880, 5760)]
+    rk4_error = np.max(np.abs(rk4[0] - rk4[1])) / 15
+    ga_error = np.max(np.abs(ga[0] - ga[1])) / 3
+    gap = np.max(np.abs(rk4[1] - ga[1]))
+    assert gap <= 2 * (rk4_error + ga_error)
+    # ... and the model it ran is the foreshortening one, not the thesis model.
+    thesis = final_state("rk4", 2880, model="nonlinear")
+    assert np.max(np.abs(thesis - rk4[1])) > 10 * gap
+
+
+def test_a_batch_runs_the_model_it_is_given():
+    # The summary-only block kernel (batch.summaries, as a sweep calls it) against the
+    # stored history of one case at the same step: the peak |midpoint| over every step.
+    mech = Mechanism(n_masses=7)
+    steps = 720
+    settings_ = Settings(cycles=0.5, steps_per_cycle=steps, samples_per_cycle=steps)
+    for model in ("foreshortening", "nonlinear"):
+        run = drivers.run_case(mech, Settings(**{**settings_.as_dict(), "model": model}))
+        _, _, summary = batch.summaries(
+            drivers.case_constants(mech),
+            np.array([7]),
+            np.array([[mech.length_ratio]]),
+            np.array([steps]),
+            model_code(model),
+            0.5,
+        )
+        assert summary[0, 0] == np.abs(drivers.midpoint(run.V)).max()
+
+
+def test_the_model_is_a_setting():
+    assert Settings(model="foreshortening").model == "foreshortening"
+    with pytest.raises(flexmech.ParameterError, match="foreshortening"):
+        Settings(model="inextensible")
