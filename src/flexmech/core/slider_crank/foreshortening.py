@@ -26,6 +26,7 @@ import math
 
 from numba import njit
 
+from ..beam import apply_T
 from ..layout import P_EI, P_L, P_L3, P_M, P_M4, P_OMEGA2
 from .coupler import A_INV2L, A_INV_L3, A_INV_M, rayleigh_damping
 
@@ -52,7 +53,13 @@ R_AX, R_AY, R_W3SQ, R_AL3, R_OM3, R_FSEC, R_TAN, R_KAPPA, R_KF = range(9)
 R_U, R_DU, R_NU0, R_MU0, R_SN, R_EN = 9, 10, 11, 12, 13, 14
 #: The march's solution: A_0 = F23_x [N] and d2delta/dt2 [m/s^2], two rows from R_MARCH.
 R_MARCH = 18
-N_ACC = R_MARCH + 2
+#: The march's state per case: three lanes (the value, per unit A_0, per unit d2delta/dt2)
+#: of four rows each, from ``L_A`` in steps of 4: the axial and transverse resultants A,
+#: S [N], d2u/dt2 and d2v/dt2 of the last mass [m/s^2] (per unit: per N, per m/s^2); then
+#: m [kg] and 2 omega3 [rad/s] (``L_M``, ``L_M + 1``), so that the march reads rows only.
+L_A, L_S, L_U, L_W = 20, 21, 22, 23
+L_M = L_A + 12
+N_ACC = L_M + 2
 
 
 @njit(cache=True)
@@ -196,122 +203,125 @@ def response(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
         acc[R_DU, c] = 0.0
     end_weight = 2.0 if n == 1 else 4.0 / 3.0
 
-    # Pass 1, from A: the slope of the segment left of each mass, the running u and
-    # du/dt (X_i, du_i/dt), the bending moment M_i = EI (K v)_i = -EI (T v)_i / W_i, and
-    # for the segment left of mass i, now known, the previous mass's right-hand terms:
-    # nu = Dv/DX = s/(1 - s^2/2) and DM/DX, DX = h (1 - s^2/2) its chord length.
+    # Pass 1, from A, in loops over the cases without branches (they vectorise): z = T v
+    # (as the thesis kernel), the moments M_i = EI (K v)_i = -EI z_i / W_i, the slope of
+    # the segment left of each mass, the running u and du/dt (X_i, du_i/dt), and for each
+    # segment its nu = Dv/DX = s/(1 - s^2/2) and DM/DX, DX = h (1 - s^2/2) its chord
+    # length (rows W_NU, W_MU, W_G of the mass left of it; at A the rows R_NU0, R_MU0).
+    for i in range(n):
+        for c in range(B):
+            work[W_V0, i, c] = v[i, c]
+    apply_T(work, W_V0, W_Z, acc, A_INV2L)
     for i in range(n):
         w_factor = end_weight if (i == 0 or i == n - 1) else 1.0
-        h_factor = 1.0 if i == 0 else 2.0  # h = l at the pin A, 2l between masses
+        for c in range(B):
+            work[W_MU, i, c] = -p[c, P_EI] * work[W_Z, i, c] * (w_factor * acc[A_INV2L, c])
+    for i in range(n + 1):
+        # Segment i joins mass i - 1 and mass i (the pins at i = 0 and i = n); h = l at
+        # the pins, 2l between masses.
+        h_factor = 1.0 if (i == 0 or i == n) else 2.0
         for c in range(B):
             inv2l = acc[A_INV2L, c]
-            l = p[c, P_L]
-            h = h_factor * l
+            h = h_factor * p[c, P_L]
             inv_h = inv2l * (2.0 / h_factor)
+            right = v[i, c] if i < n else 0.0
+            right_d = vd[i, c] if i < n else 0.0
             left = v[i - 1, c] if i > 0 else 0.0
             left_d = vd[i - 1, c] if i > 0 else 0.0
-            s = (v[i, c] - left) * inv_h
-            sd = (vd[i, c] - left_d) * inv_h
-            acc[R_U, c] += 0.5 * h * s * s
-            acc[R_DU, c] += h * s * sd
-            work[W_X, i, c] = (2.0 * i + 1.0) * l - acc[R_U, c]
-            work[W_DU, i, c] = acc[R_DU, c]
-            work[W_EL, i, c] = h * sd * sd
-            work[W_SL, i, c] = s
-            # z = T v, as ``beam.apply_T`` computes it.
-            if n == 1:
-                z = 4.0 * inv2l * v[0, c]
-            elif i == 0:
-                z = inv2l * (3.0 * v[0, c] - v[1, c])
-            elif i == n - 1:
-                z = inv2l * (3.0 * v[n - 1, c] - v[n - 2, c])
-            else:
-                z = inv2l * (2.0 * v[i, c] - v[i - 1, c] - v[i + 1, c])
-            work[W_Z, i, c] = z
-            M = -p[c, P_EI] * z * (w_factor * inv2l)
-            stretch = 1.0 - 0.5 * s * s  # DX / h
-            if i == 0:
-                acc[R_NU0, c] = s / stretch
-                acc[R_MU0, c] = M / (h * stretch)
-            else:
-                nu = s / stretch
+            sl = (right - left) * inv_h
+            sd = (right_d - left_d) * inv_h
+            acc[R_U, c] += 0.5 * h * sl * sl
+            acc[R_DU, c] += h * sl * sd
+            stretch = 1.0 - 0.5 * sl * sl  # DX / h
+            nu = sl / stretch
+            M_right = work[W_MU, i, c] if i < n else 0.0
+            M_left = work[W_MU, i - 1, c] if i > 0 else 0.0
+            dmdx = (M_right - M_left) / (h * stretch)
+            if i < n:
+                work[W_X, i, c] = (2.0 * i + 1.0) * p[c, P_L] - acc[R_U, c]
+                work[W_DU, i, c] = acc[R_DU, c]
+                work[W_EL, i, c] = h * sd * sd
+                work[W_SL, i, c] = sl
+            if i > 0:
                 work[W_NU, i - 1, c] = nu
-                work[W_MU, i - 1, c] = (M - work[W_MU, i - 1, c]) / (h * stretch)
+                work[W_V0, i - 1, c] = dmdx  # DM/DX until the march (W_MU holds M_i)
                 work[W_G, i - 1, c] = 1.0 / (1.0 + nu * work[W_SL, i - 1, c])
-            work[W_MU, i, c] = M
-    # The segment at B (h = l, v = 0 at the pin): it closes delta and ddelta/dt.
-    for c in range(B):
-        l = p[c, P_L]
-        inv_h = 2.0 * acc[A_INV2L, c]
-        s = -v[n - 1, c] * inv_h
-        sd = -vd[n - 1, c] * inv_h
-        acc[R_U, c] += 0.5 * l * s * s
-        acc[R_DU, c] += l * s * sd
-        stretch = 1.0 - 0.5 * s * s
-        nu = s / stretch
-        work[W_NU, n - 1, c] = nu
-        work[W_MU, n - 1, c] = -work[W_MU, n - 1, c] / (l * stretch)
-        work[W_G, n - 1, c] = 1.0 / (1.0 + nu * work[W_SL, n - 1, c])
-        acc[R_SN, c] = s
-        acc[R_EN, c] = l * sd * sd
+            else:
+                acc[R_NU0, c] = nu
+                acc[R_MU0, c] = dmdx
+            if i == n:
+                acc[R_SN, c] = sl
+                acc[R_EN, c] = h * sd * sd
+    for i in range(n):
+        for c in range(B):
+            work[W_MU, i, c] = work[W_V0, i, c]
 
     _chord_terms(rigid_tables, table_of_case, row, p, acc)
 
-    # Pass 2, the march from A, one case at a time (the chain is sequential in the masses;
-    # its state stays in registers). Per mass, with P = d2u_{i-1} + h ds^2 - s d2v_{i-1}
-    # (the part of d2u_i/dt2 known before d2v_i), A' = A_{i-1} + Q_i + m P (Q_i = -m a_xi
-    # without d2u_i) and R_i = a_yi - d2v_i:
+    # Pass 2, the march from A. It is sequential in the masses, so the cases are the inner
+    # loop (it vectorises over the block; a case at a time, its chain of dependent steps
+    # made the kernel 2.7 times slower in blocks of 64). Per mass, with
+    # P = d2u_{i-1} + h ds^2 - s d2v_{i-1} (the part of d2u_i/dt2 known before d2v_i),
+    # A' = A_{i-1} + Q_i + m P (Q_i = -m a_xi without d2u_i) and R_i = a_yi - d2v_i:
     #   S_i = DM_i/DX_i + nu_i A_i,  A_i = A' + m s d2v_i,  S_i = S_{i-1} - m (R_i + d2v_i)
     # give d2v_i = g_i ((S_{i-1} - DM_i/DX_i - nu_i A') / m - R_i), g_i = 1/(1 + nu_i s).
     # Three lanes: the value (A_0 = d2delta = 0), and the responses to a unit A_0 and to a
     # unit d2delta/dt2 (which enters through alpha3 = alpha3(0) + kappa d2delta).
     for c in range(B):
-        m = p[c, P_M]
-        inv_m = acc[A_INV_M, c]
-        aAx = acc[R_AX, c]
-        aAy = acc[R_AY, c]
-        al3 = acc[R_AL3, c]
-        w3sq = acc[R_W3SQ, c]
-        om3_2 = 2.0 * acc[R_OM3, c]
-        kappa = acc[R_KAPPA, c]
-        m_kappa = m * kappa
-        # (A, S, d2u, d2v of the previous mass) of each lane; S_0 = M_1/DX_0 + nu_0 A_0.
-        A, S, U, W = 0.0, acc[R_MU0, c], 0.0, 0.0
-        A_a, S_a, U_a, W_a = 1.0, acc[R_NU0, c], 0.0, 0.0
-        A_d, S_d, U_d, W_d = 0.0, 0.0, 0.0, 0.0
-        for i in range(n):
+        acc[L_A, c], acc[L_S, c], acc[L_U, c], acc[L_W, c] = 0.0, acc[R_MU0, c], 0.0, 0.0
+        acc[L_A + 4, c], acc[L_S + 4, c] = 1.0, acc[R_NU0, c]
+        acc[L_U + 4, c], acc[L_W + 4, c] = 0.0, 0.0
+        for k in range(L_A + 8, L_A + 12):
+            acc[k, c] = 0.0
+        acc[L_M, c] = p[c, P_M]
+        acc[L_M + 1, c] = 2.0 * acc[R_OM3, c]
+    for i in range(n):
+        for c in range(B):
+            m = acc[L_M, c]
+            inv_m = acc[A_INV_M, c]
+            om3_2 = acc[L_M + 1, c]
+            kappa = acc[R_KAPPA, c]
+            al3 = acc[R_AL3, c]
+            w3sq = acc[R_W3SQ, c]
             vi = v[i, c]
             X = work[W_X, i, c]
             s = work[W_SL, i, c]
             nu = work[W_NU, i, c]
             mu = work[W_MU, i, c]
             g = work[W_G, i, c]
-            Q = -m * (((aAx - al3 * vi) - w3sq * X) - om3_2 * vd[i, c])
-            R = ((aAy + al3 * X) - w3sq * vi) - om3_2 * work[W_DU, i, c]
-            # the value
-            P = (U + work[W_EL, i, c]) - s * W
-            Ap = (A + Q) + m * P
-            W = g * (((S - mu) - nu * Ap) * inv_m - R)
-            U = P + s * W
+            Q = -m * (((acc[R_AX, c] - al3 * vi) - w3sq * X) - om3_2 * vd[i, c])
+            R = ((acc[R_AY, c] + al3 * X) - w3sq * vi) - om3_2 * work[W_DU, i, c]
+            P = (acc[L_U, c] + work[W_EL, i, c]) - s * acc[L_W, c]
+            Ap = (acc[L_A, c] + Q) + m * P
+            W = g * (((acc[L_S, c] - mu) - nu * Ap) * inv_m - R)
+            acc[L_U, c] = P + s * W
             A = Ap + m * (s * W)
-            S = mu + nu * A
+            acc[L_A, c] = A
+            acc[L_S, c] = mu + nu * A
+            acc[L_W, c] = W
             work[W_V0, i, c] = W
-            # per unit A_0
-            P = U_a - s * W_a
-            Ap = A_a + m * P
-            W_a = g * ((S_a - nu * Ap) * inv_m)
-            U_a = P + s * W_a
-            A_a = Ap + m * (s * W_a)
-            S_a = nu * A_a
-            work[W_VA, i, c] = W_a
-            # per unit d2delta/dt2
-            P = U_d - s * W_d
-            Ap = (A_d + m_kappa * vi) + m * P
-            W_d = g * ((S_d - nu * Ap) * inv_m - kappa * X)
-            U_d = P + s * W_d
-            A_d = Ap + m * (s * W_d)
-            S_d = nu * A_d
-            work[W_VD, i, c] = W_d
+            P = acc[L_U + 4, c] - s * acc[L_W + 4, c]
+            Ap = acc[L_A + 4, c] + m * P
+            W = g * ((acc[L_S + 4, c] - nu * Ap) * inv_m)
+            acc[L_U + 4, c] = P + s * W
+            A = Ap + m * (s * W)
+            acc[L_A + 4, c] = A
+            acc[L_S + 4, c] = nu * A
+            acc[L_W + 4, c] = W
+            work[W_VA, i, c] = W
+            P = acc[L_U + 8, c] - s * acc[L_W + 8, c]
+            Ap = (acc[L_A + 8, c] + (m * kappa) * vi) + m * P
+            W = g * ((acc[L_S + 8, c] - nu * Ap) * inv_m - kappa * X)
+            acc[L_U + 8, c] = P + s * W
+            A = Ap + m * (s * W)
+            acc[L_A + 8, c] = A
+            acc[L_S + 8, c] = nu * A
+            acc[L_W + 8, c] = W
+            work[W_VD, i, c] = W
+    for c in range(B):
+        A, S, U, W = acc[L_A, c], acc[L_S, c], acc[L_U, c], acc[L_W, c]
+        A_a, S_a, U_a, W_a = acc[L_A + 4, c], acc[L_S + 4, c], acc[L_U + 4, c], acc[L_W + 4, c]
+        A_d, S_d, U_d, W_d = acc[L_A + 8, c], acc[L_S + 8, c], acc[L_U + 8, c], acc[L_W + 8, c]
         # The two end conditions: the slider, F43_x cos theta3 - F43_y sin theta3 = F43_X
         # with (F43_x, F43_y) = -(A_n, S_n); and d2delta/dt2 = d2u/dt2 at B (the last
         # segment: slope s_n, d2v = 0 at the pin).
