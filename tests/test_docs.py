@@ -139,9 +139,9 @@ def test_figures_are_on_their_pages(site):
 
 # --- the mathematics: TeX in the pages, MathML on the site (docs/gen/hooks.py) -------------
 
-#: The formulas of docs/model.md when its equations were typeset (Sections 1-9 and the
-#: errata table): 18 display equations, 8 of them with the thesis number, and 268 inline.
-MODEL_DISPLAY, MODEL_INLINE, MODEL_TAGGED = 18, 268, 8
+#: The formulas of docs/model.md when its equations were typeset (Sections 1-10 and the
+#: errata table): 22 display equations, 8 of them with the thesis number, and 363 inline.
+MODEL_DISPLAY, MODEL_INLINE, MODEL_TAGGED = 22, 363, 8
 
 
 def source_formulas(page: str) -> tuple[list[str], list[str]]:

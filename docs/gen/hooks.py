@@ -299,6 +299,8 @@ POLISH = (
     ),
     # \dots: an ellipsis, not an operator (spaced as one, "= … ," reads oddly).
     (re.compile(r"<mo>&#x02026;</mo>"), r"<mi>&#x02026;</mi>"),
+    # \infty: a symbol, not an operator ("n \to \infty", "\rho_\infty" are spaced as TeX).
+    (re.compile(r"<mo>&#x0221E;</mo>"), r"<mi>&#x0221E;</mi>"),
     # Primes beside their symbol, not raised again as a superscript (a prime is a raised
     # glyph already; without a math font the browser would set it twice as high).
     (
