@@ -13,7 +13,7 @@ import flexmech
 from flexmech import Mechanism, Settings
 from flexmech.core import eom
 from flexmech.model.lumped import highest_frequency, stations
-from flexmech.solve import batch, drivers
+from flexmech.solve import batch, drivers, shooting
 from flexmech.solve.linkages import SLIDER_CRANK
 from flexmech.solve.settings import model_code
 from flexmech.verification import foreshortening as fs
@@ -197,3 +197,42 @@ def test_the_model_is_a_setting():
     assert Settings(model="foreshortening").model == "foreshortening"
     with pytest.raises(flexmech.ParameterError, match="foreshortening"):
         Settings(model="inextensible")
+
+
+def test_a_sweep_runs_the_foreshortening_model():
+    # A sweep (its lockstep summary kernel) against simulate of the same cases, same step:
+    # the peak |midpoint deflection| over the stored samples can only be below the peak
+    # over every step, and the sweep's own peak differs from the thesis model's.
+    from flexmech.studies.sweep import Sweep, run_summary
+
+    axes = {"omega2": [40.0, 60.0], "n_masses": [7]}
+    steps = 1440
+    peaks = {}
+    for model in ("foreshortening", "nonlinear"):
+        sweep = Sweep("t", axes=axes, cycles=1.0, steps_per_cycle=steps, model=model)
+        peaks[model] = run_summary(sweep, 0, 2)["peak_midpoint_deflection"].values
+    for k, w in enumerate(axes["omega2"]):
+        run = flexmech.simulate(
+            omega2=w,
+            n_masses=7,
+            cycles=1.0,
+            steps_per_cycle=steps,
+            samples_per_cycle=steps,
+            model="foreshortening",
+        )
+        assert peaks["foreshortening"][k] == np.abs(run["midpoint_deflection"].values).max()
+    assert np.all(np.abs(peaks["foreshortening"] / peaks["nonlinear"] - 1) > 1e-4)
+
+
+def test_shooting_finds_the_foreshortening_models_steady_state():
+    # Newton on the one-revolution map of the foreshortening model: y(T) = y(0), and the
+    # state is not the thesis model's (the models differ by ~1 % in deflection here).
+    m = Mechanism(n_masses=9).with_damping_ratio(0.02)
+    settings_ = Settings(model="foreshortening")
+    v0, vd0, residuals = shooting.shoot(m, settings_)
+    assert residuals[-1] <= 1e-10
+    run = drivers.run_case(m, Settings(cycles=1.0, model="foreshortening"), v0, vd0)
+    scale = np.abs(run.V).max()
+    assert np.abs(run.V[-1] - v0).max() <= 1e-9 * scale
+    thesis_v0, _, _ = shooting.shoot(m)
+    assert np.abs(thesis_v0 - v0).max() > 1e-4 * scale
