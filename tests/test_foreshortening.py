@@ -236,3 +236,41 @@ def test_shooting_finds_the_foreshortening_models_steady_state():
     assert np.abs(run.V[-1] - v0).max() <= 1e-9 * scale
     thesis_v0, _, _ = shooting.shoot(m)
     assert np.abs(thesis_v0 - v0).max() > 1e-4 * scale
+
+
+@pytest.mark.parametrize("n", [1, 2, 9, 31])
+def test_a_block_gives_each_case_what_it_gets_alone(n):
+    # Blocks of VECTOR_BLOCK cases or more march lane by lane (vectorised), smaller ones a
+    # case at a time: both give every case the same bits, as the same arithmetic must.
+    from flexmech.core.slider_crank.foreshortening import VECTOR_BLOCK
+
+    rng = np.random.default_rng(n)
+    B = VECTOR_BLOCK + 3
+    cases = [
+        Mechanism(
+            n_masses=n,
+            omega2=rng.uniform(20, 150),
+            length_ratio=rng.uniform(0.2, 0.6),
+            mass_ratio=rng.uniform(0.1, 1.0),
+        )
+        for _ in range(B)
+    ]
+    states = [vibrating_state(m, rng, "both") for m in cases]
+    code = SLIDER_CRANK.code
+    theta2 = 1.3
+    tables = np.empty((B, 1, eom.table_width(code)))
+    for k, m in enumerate(cases):
+        eom.rigid_table(code, theta2, 0.0, np.array([m.length_ratio]), tables[k])
+    p = np.concatenate([drivers.case_constants(m) for m in cases])
+    v = np.ascontiguousarray(np.array([s[0] for s in states]).T)
+    vd = np.ascontiguousarray(np.array([s[1] for s in states]).T)
+    vdd = np.zeros((n, B))
+    work, acc, forces = eom.scratch(code, n, B)
+    tab = np.arange(B, dtype=np.int64)
+    eom.response(
+        code, tables, tab, 0, v, vd, p, model_code("foreshortening"), vdd, work, acc, forces
+    )
+    for k, m in enumerate(cases):
+        alone, alone_forces, _ = kernel(m, theta2, *states[k])
+        assert np.array_equal(vdd[:, k], alone)
+        assert np.array_equal(forces[k], alone_forces)

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from ..beam import apply_T
@@ -53,12 +54,13 @@ R_AX, R_AY, R_W3SQ, R_AL3, R_OM3, R_FSEC, R_TAN, R_KAPPA, R_KF = range(9)
 R_U, R_DU, R_NU0, R_MU0, R_SN, R_EN = 9, 10, 11, 12, 13, 14
 #: The march's solution: A_0 = F23_x [N] and d2delta/dt2 [m/s^2], two rows from R_MARCH.
 R_MARCH = 18
-#: The march's state per case: three lanes (the value, per unit A_0, per unit d2delta/dt2)
-#: of four rows each, from ``L_A`` in steps of 4: the axial and transverse resultants A,
-#: S [N], d2u/dt2 and d2v/dt2 of the last mass [m/s^2] (per unit: per N, per m/s^2); then
-#: m [kg] and 2 omega3 [rad/s] (``L_M``, ``L_M + 1``), so that the march reads rows only.
-L_A, L_S, L_U, L_W = 20, 21, 22, 23
-L_M = L_A + 12
+#: Rows of the march's state per case (its own array, 12 rows): three lanes (the value,
+#: per unit A_0, per unit d2delta/dt2) of four rows each, in steps of 4 from ``L_A``: the
+#: axial and transverse resultants A, S [N], d2u/dt2 and d2v/dt2 of the last mass
+#: [m/s^2] (per unit: per N, per m/s^2).
+L_A, L_S, L_U, L_W = 0, 1, 2, 3
+#: Rows of ``acc`` with m [kg] and 2 omega3 [rad/s], so that the march reads rows only.
+L_M = R_MARCH + 2
 N_ACC = L_M + 2
 
 
@@ -145,7 +147,175 @@ def _chord_terms(rigid_tables, table_of_case, row, p, acc):
         acc[R_KF, c] = p[c, P_M4] / (c3 * c3)
 
 
+#: Blocks of at least this many cases march lane by lane over the cases (vectorised);
+#: smaller ones a case at a time, the three lanes together (fewer passes over memory).
+VECTOR_BLOCK = 8
+
+
+@njit(cache=True, inline="always")
+def _lane(A, S, U, W, m, inv_m, s, nu, mu, g, el, Q, R):
+    """One mass of one lane of the march: its d2v_i/dt2 and the lane's new (A, S, U, W).
+
+    With P = d2u_{i-1} + h ds^2 - s d2v_{i-1} (the part of d2u_i/dt2 known before d2v_i),
+    A' = A_{i-1} + Q_i + m P (Q_i = -m a_xi without d2u_i) and R_i = a_yi - d2v_i:
+    S_i = DM_i/DX_i + nu_i A_i, A_i = A' + m s d2v_i and S_i = S_{i-1} - m (R_i + d2v_i)
+    give d2v_i = g_i ((S_{i-1} - DM_i/DX_i - nu_i A') / m - R_i), g_i = 1/(1 + nu_i s).
+    The lanes per unit A_0 and per unit d2delta/dt2 are the same step with DM/DX, h ds^2,
+    Q and R replaced by their parts in A_0 (none) and in d2delta/dt2 (m kappa v_i in Q,
+    kappa X_i in R: alpha3 = alpha3(0) + kappa d2delta).
+    """
+    P = (U + el) - s * W
+    Ap = (A + Q) + m * P
+    W = g * (((S - mu) - nu * Ap) * inv_m - R)
+    U = P + s * W
+    A = Ap + m * (s * W)
+    return A, mu + nu * A, U, W
+
+
+@njit(cache=True, inline="always")
+def _loads(i, c, v, vd, work, acc):
+    """Q_i and R_i of the value lane, and the d2delta/dt2 lane's, of mass i, case c."""
+    m = acc[L_M, c]
+    al3 = acc[R_AL3, c]
+    w3sq = acc[R_W3SQ, c]
+    om3_2 = acc[L_M + 1, c]
+    kappa = acc[R_KAPPA, c]
+    vi = v[i, c]
+    X = work[W_X, i, c]
+    Q = -m * (((acc[R_AX, c] - al3 * vi) - w3sq * X) - om3_2 * vd[i, c])
+    R = ((acc[R_AY, c] + al3 * X) - w3sq * vi) - om3_2 * work[W_DU, i, c]
+    return Q, R, (m * kappa) * vi, kappa * X
+
+
 @njit(cache=True)
+def _march_start(acc, state):
+    """The march's state at A: S_0 = M_1/DX_0 + nu_0 A_0, A_0 = 1 in its own lane."""
+    for c in range(state.shape[1]):
+        for k in range(12):
+            state[k, c] = 0.0
+        state[L_S, c] = acc[R_MU0, c]
+        state[L_A + 4, c] = 1.0
+        state[L_S + 4, c] = acc[R_NU0, c]
+
+
+@njit(cache=True)
+def _march_cases(v, vd, work, acc, state, vdd, lanes):
+    """The march a case at a time, its three lanes together in registers.
+
+    Parameters as ``_march_lanes``.
+    """
+    n, B = v.shape
+    _march_start(acc, state)
+    for c in range(B):
+        m = acc[L_M, c]
+        inv_m = acc[A_INV_M, c]
+        A, S, U, W = state[0, c], state[1, c], state[2, c], state[3, c]
+        A_a, S_a, U_a, W_a = state[4, c], state[5, c], state[6, c], state[7, c]
+        A_d, S_d, U_d, W_d = state[8, c], state[9, c], state[10, c], state[11, c]
+        for i in range(n):
+            s = work[W_SL, i, c]
+            nu = work[W_NU, i, c]
+            g = work[W_G, i, c]
+            Q, R, Q_d, R_d = _loads(i, c, v, vd, work, acc)
+            A, S, U, W = _lane(
+                A, S, U, W, m, inv_m, s, nu, work[W_MU, i, c], g, work[W_EL, i, c], Q, R
+            )
+            A_a, S_a, U_a, W_a = _lane(A_a, S_a, U_a, W_a, m, inv_m, s, nu, 0.0, g, 0.0, 0.0, 0.0)
+            A_d, S_d, U_d, W_d = _lane(A_d, S_d, U_d, W_d, m, inv_m, s, nu, 0.0, g, 0.0, Q_d, R_d)
+            vdd[i, c] = W
+            lanes[0, i, c] = W_a
+            lanes[1, i, c] = W_d
+        state[0, c], state[1, c], state[2, c], state[3, c] = A, S, U, W
+        state[4, c], state[5, c], state[6, c], state[7, c] = A_a, S_a, U_a, W_a
+        state[8, c], state[9, c], state[10, c], state[11, c] = A_d, S_d, U_d, W_d
+
+
+@njit(cache=True)
+def _march_lanes(v, vd, work, acc, state, vdd, lanes):
+    """The march lane by lane, the cases innermost (it vectorises over a block).
+
+    Parameters
+    ----------
+    v, vd : ndarray, shape (n, B)
+        Deflections [m] and rates [m/s].
+    work, acc : ndarray
+        The scratch of ``response`` after its first pass (rows ``W_*``, ``R_*``, ``L_M``).
+    state : ndarray, shape (12, B)
+        Output: the lanes' (A, S, d2u, d2v) at the last mass (rows ``L_*``).
+    vdd : ndarray, shape (n, B)
+        Output: d2v_i/dt2 of the value lane [m/s^2].
+    lanes : ndarray, shape (2, n, B)
+        Output: d2v_i/dt2 per unit A_0 [m/s^2/N] and per unit d2delta/dt2 [1].
+    """
+    n, B = v.shape
+    _march_start(acc, state)
+    # One loop nest a lane, without branches inside (they vectorise); the lanes per unit
+    # A_0 (rows 4-7) and per unit d2delta/dt2 (rows 8-11) as in ``_march_cases``.
+    for i in range(n):
+        for c in range(B):
+            Q, R, _, _ = _loads(i, c, v, vd, work, acc)
+            A, S, U, W = _lane(
+                state[0, c],
+                state[1, c],
+                state[2, c],
+                state[3, c],
+                acc[L_M, c],
+                acc[A_INV_M, c],
+                work[W_SL, i, c],
+                work[W_NU, i, c],
+                work[W_MU, i, c],
+                work[W_G, i, c],
+                work[W_EL, i, c],
+                Q,
+                R,
+            )
+            state[0, c], state[1, c], state[2, c], state[3, c] = A, S, U, W
+            vdd[i, c] = W
+    for i in range(n):
+        for c in range(B):
+            A, S, U, W = _lane(
+                state[4, c],
+                state[5, c],
+                state[6, c],
+                state[7, c],
+                acc[L_M, c],
+                acc[A_INV_M, c],
+                work[W_SL, i, c],
+                work[W_NU, i, c],
+                0.0,
+                work[W_G, i, c],
+                0.0,
+                0.0,
+                0.0,
+            )
+            state[4, c], state[5, c], state[6, c], state[7, c] = A, S, U, W
+            lanes[0, i, c] = W
+    for i in range(n):
+        for c in range(B):
+            _, _, Q_d, R_d = _loads(i, c, v, vd, work, acc)
+            A, S, U, W = _lane(
+                state[8, c],
+                state[9, c],
+                state[10, c],
+                state[11, c],
+                acc[L_M, c],
+                acc[A_INV_M, c],
+                work[W_SL, i, c],
+                work[W_NU, i, c],
+                0.0,
+                work[W_G, i, c],
+                0.0,
+                Q_d,
+                R_d,
+            )
+            state[8, c], state[9, c], state[10, c], state[11, c] = A, S, U, W
+            lanes[1, i, c] = W
+
+
+# error_model="numpy": a float division raises nothing (an impossible state gives inf or
+# nan, which the integrators report as NONFINITE), so that the loops over the cases
+# vectorise; numba's default checks every divisor for zero, a branch that keeps them scalar.
+@njit(cache=True, error_model="numpy")
 def response(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
     """Accelerations d2v/dt2 of the foreshortening model, and its joint forces, for a block.
 
@@ -216,42 +386,64 @@ def response(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
         w_factor = end_weight if (i == 0 or i == n - 1) else 1.0
         for c in range(B):
             work[W_MU, i, c] = -p[c, P_EI] * work[W_Z, i, c] * (w_factor * acc[A_INV2L, c])
-    for i in range(n + 1):
-        # Segment i joins mass i - 1 and mass i (the pins at i = 0 and i = n); h = l at
-        # the pins, 2l between masses.
-        h_factor = 1.0 if (i == 0 or i == n) else 2.0
+    # Segment k joins mass k - 1 and mass k (the pins at k = 0 and k = n); h = l at the
+    # pins, 2l between masses. Its slope and rate go to the row of mass k (W_SL, and W_EL
+    # for the rate until it is squared), those of the segment at B to R_SN, R_EN; the
+    # pins' segments and the inner ones in loops of their own, without branches.
+    for c in range(B):
+        inv_h = 2.0 * acc[A_INV2L, c]
+        work[W_SL, 0, c] = v[0, c] * inv_h
+        work[W_EL, 0, c] = vd[0, c] * inv_h
+        acc[R_SN, c] = -v[n - 1, c] * inv_h
+        acc[R_EN, c] = -vd[n - 1, c] * inv_h
+    for k in range(1, n):
         for c in range(B):
-            inv2l = acc[A_INV2L, c]
+            inv_h = acc[A_INV2L, c]
+            work[W_SL, k, c] = (v[k, c] - v[k - 1, c]) * inv_h
+            work[W_EL, k, c] = (vd[k, c] - vd[k - 1, c]) * inv_h
+    # The running u and du/dt from A (X_i, du_i/dt), and h ds^2 of each mass's segment.
+    for i in range(n):
+        h_factor = 1.0 if i == 0 else 2.0
+        for c in range(B):
             h = h_factor * p[c, P_L]
-            inv_h = inv2l * (2.0 / h_factor)
-            right = v[i, c] if i < n else 0.0
-            right_d = vd[i, c] if i < n else 0.0
-            left = v[i - 1, c] if i > 0 else 0.0
-            left_d = vd[i - 1, c] if i > 0 else 0.0
-            sl = (right - left) * inv_h
-            sd = (right_d - left_d) * inv_h
+            sl = work[W_SL, i, c]
+            sd = work[W_EL, i, c]
             acc[R_U, c] += 0.5 * h * sl * sl
             acc[R_DU, c] += h * sl * sd
-            stretch = 1.0 - 0.5 * sl * sl  # DX / h
+            work[W_X, i, c] = (2.0 * i + 1.0) * p[c, P_L] - acc[R_U, c]
+            work[W_DU, i, c] = acc[R_DU, c]
+            work[W_EL, i, c] = h * sd * sd
+    for c in range(B):
+        l = p[c, P_L]
+        sl = acc[R_SN, c]
+        sd = acc[R_EN, c]
+        acc[R_U, c] += 0.5 * l * sl * sl
+        acc[R_DU, c] += l * sl * sd
+        acc[R_EN, c] = l * sd * sd
+    # Per segment, nu = Dv/DX = s/(1 - s^2/2) and DM/DX, DX = h (1 - s^2/2) its chord
+    # length (to the row of the mass left of it, W_V0 for DM/DX while W_MU holds M), and
+    # that mass's g = 1/(1 + nu s_left).
+    for c in range(B):
+        h = p[c, P_L]
+        sl = work[W_SL, 0, c]
+        stretch = 1.0 - 0.5 * sl * sl
+        acc[R_NU0, c] = sl / stretch
+        acc[R_MU0, c] = work[W_MU, 0, c] / (h * stretch)
+        sl = acc[R_SN, c]
+        stretch = 1.0 - 0.5 * sl * sl
+        nu = sl / stretch
+        work[W_NU, n - 1, c] = nu
+        work[W_V0, n - 1, c] = -work[W_MU, n - 1, c] / (h * stretch)
+        work[W_G, n - 1, c] = 1.0 / (1.0 + nu * work[W_SL, n - 1, c])
+    for k in range(1, n):
+        for c in range(B):
+            h = 2.0 * p[c, P_L]
+            sl = work[W_SL, k, c]
+            stretch = 1.0 - 0.5 * sl * sl
             nu = sl / stretch
-            M_right = work[W_MU, i, c] if i < n else 0.0
-            M_left = work[W_MU, i - 1, c] if i > 0 else 0.0
-            dmdx = (M_right - M_left) / (h * stretch)
-            if i < n:
-                work[W_X, i, c] = (2.0 * i + 1.0) * p[c, P_L] - acc[R_U, c]
-                work[W_DU, i, c] = acc[R_DU, c]
-                work[W_EL, i, c] = h * sd * sd
-                work[W_SL, i, c] = sl
-            if i > 0:
-                work[W_NU, i - 1, c] = nu
-                work[W_V0, i - 1, c] = dmdx  # DM/DX until the march (W_MU holds M_i)
-                work[W_G, i - 1, c] = 1.0 / (1.0 + nu * work[W_SL, i - 1, c])
-            else:
-                acc[R_NU0, c] = nu
-                acc[R_MU0, c] = dmdx
-            if i == n:
-                acc[R_SN, c] = sl
-                acc[R_EN, c] = h * sd * sd
+            work[W_NU, k - 1, c] = nu
+            work[W_V0, k - 1, c] = (work[W_MU, k, c] - work[W_MU, k - 1, c]) / (h * stretch)
+            work[W_G, k - 1, c] = 1.0 / (1.0 + nu * work[W_SL, k - 1, c])
     for i in range(n):
         for c in range(B):
             work[W_MU, i, c] = work[W_V0, i, c]
@@ -267,61 +459,21 @@ def response(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
     # give d2v_i = g_i ((S_{i-1} - DM_i/DX_i - nu_i A') / m - R_i), g_i = 1/(1 + nu_i s).
     # Three lanes: the value (A_0 = d2delta = 0), and the responses to a unit A_0 and to a
     # unit d2delta/dt2 (which enters through alpha3 = alpha3(0) + kappa d2delta).
+    # The march's state and two of its three outputs in arrays of their own: loads and
+    # stores of one array's rows in a loop over the cases keep it from vectorising.
+    state = np.empty((12, B))
+    lanes = np.empty((2, n, B))
     for c in range(B):
-        acc[L_A, c], acc[L_S, c], acc[L_U, c], acc[L_W, c] = 0.0, acc[R_MU0, c], 0.0, 0.0
-        acc[L_A + 4, c], acc[L_S + 4, c] = 1.0, acc[R_NU0, c]
-        acc[L_U + 4, c], acc[L_W + 4, c] = 0.0, 0.0
-        for k in range(L_A + 8, L_A + 12):
-            acc[k, c] = 0.0
         acc[L_M, c] = p[c, P_M]
         acc[L_M + 1, c] = 2.0 * acc[R_OM3, c]
-    for i in range(n):
-        for c in range(B):
-            m = acc[L_M, c]
-            inv_m = acc[A_INV_M, c]
-            om3_2 = acc[L_M + 1, c]
-            kappa = acc[R_KAPPA, c]
-            al3 = acc[R_AL3, c]
-            w3sq = acc[R_W3SQ, c]
-            vi = v[i, c]
-            X = work[W_X, i, c]
-            s = work[W_SL, i, c]
-            nu = work[W_NU, i, c]
-            mu = work[W_MU, i, c]
-            g = work[W_G, i, c]
-            Q = -m * (((acc[R_AX, c] - al3 * vi) - w3sq * X) - om3_2 * vd[i, c])
-            R = ((acc[R_AY, c] + al3 * X) - w3sq * vi) - om3_2 * work[W_DU, i, c]
-            P = (acc[L_U, c] + work[W_EL, i, c]) - s * acc[L_W, c]
-            Ap = (acc[L_A, c] + Q) + m * P
-            W = g * (((acc[L_S, c] - mu) - nu * Ap) * inv_m - R)
-            acc[L_U, c] = P + s * W
-            A = Ap + m * (s * W)
-            acc[L_A, c] = A
-            acc[L_S, c] = mu + nu * A
-            acc[L_W, c] = W
-            work[W_V0, i, c] = W
-            P = acc[L_U + 4, c] - s * acc[L_W + 4, c]
-            Ap = acc[L_A + 4, c] + m * P
-            W = g * ((acc[L_S + 4, c] - nu * Ap) * inv_m)
-            acc[L_U + 4, c] = P + s * W
-            A = Ap + m * (s * W)
-            acc[L_A + 4, c] = A
-            acc[L_S + 4, c] = nu * A
-            acc[L_W + 4, c] = W
-            work[W_VA, i, c] = W
-            P = acc[L_U + 8, c] - s * acc[L_W + 8, c]
-            Ap = (acc[L_A + 8, c] + (m * kappa) * vi) + m * P
-            W = g * ((acc[L_S + 8, c] - nu * Ap) * inv_m - kappa * X)
-            acc[L_U + 8, c] = P + s * W
-            A = Ap + m * (s * W)
-            acc[L_A + 8, c] = A
-            acc[L_S + 8, c] = nu * A
-            acc[L_W + 8, c] = W
-            work[W_VD, i, c] = W
+    if B < VECTOR_BLOCK:
+        _march_cases(v, vd, work, acc, state, vdd, lanes)
+    else:
+        _march_lanes(v, vd, work, acc, state, vdd, lanes)
     for c in range(B):
-        A, S, U, W = acc[L_A, c], acc[L_S, c], acc[L_U, c], acc[L_W, c]
-        A_a, S_a, U_a, W_a = acc[L_A + 4, c], acc[L_S + 4, c], acc[L_U + 4, c], acc[L_W + 4, c]
-        A_d, S_d, U_d, W_d = acc[L_A + 8, c], acc[L_S + 8, c], acc[L_U + 8, c], acc[L_W + 8, c]
+        A, S, U, W = state[L_A, c], state[L_S, c], state[L_U, c], state[L_W, c]
+        A_a, S_a, U_a, W_a = state[4, c], state[5, c], state[6, c], state[7, c]
+        A_d, S_d, U_d, W_d = state[8, c], state[9, c], state[10, c], state[11, c]
         # The two end conditions: the slider, F43_x cos theta3 - F43_y sin theta3 = F43_X
         # with (F43_x, F43_y) = -(A_n, S_n); and d2delta/dt2 = d2u/dt2 at B (the last
         # segment: slope s_n, d2v = 0 at the pin).
@@ -344,10 +496,10 @@ def response(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
         forces[c, 3] = F43y
         acc[R_MARCH, c] = A0
         acc[R_MARCH + 1, c] = ddelta
-    # d2v/dt2: the three lanes combined.
+    # d2v/dt2: the three lanes combined (the value lane is in vdd already).
     for i in range(n):
         for c in range(B):
-            a = work[W_V0, i, c] + work[W_VA, i, c] * acc[R_MARCH, c]
-            vdd[i, c] = a + work[W_VD, i, c] * acc[R_MARCH + 1, c]
+            a = vdd[i, c] + lanes[0, i, c] * acc[R_MARCH, c]
+            vdd[i, c] = a + lanes[1, i, c] * acc[R_MARCH + 1, c]
 
     rayleigh_damping(vd, p, work, acc, vdd)
