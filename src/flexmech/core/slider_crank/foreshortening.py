@@ -173,6 +173,29 @@ def _lane(A, S, U, W, m, inv_m, s, nu, mu, g, el, Q, R):
 
 
 @njit(cache=True, inline="always")
+def _lane_in_rows(state, k, i, c, work, acc, mu, el, Q, R):
+    """``_lane`` at mass i of case c on the lane held in rows k..k+3 of ``state``, which it
+    updates; returns the lane's d2v_i/dt2."""
+    A, S, U, W = _lane(
+        state[k, c],
+        state[k + 1, c],
+        state[k + 2, c],
+        state[k + 3, c],
+        acc[L_M, c],
+        acc[A_INV_M, c],
+        work[W_SL, i, c],
+        work[W_NU, i, c],
+        mu,
+        work[W_G, i, c],
+        el,
+        Q,
+        R,
+    )
+    state[k, c], state[k + 1, c], state[k + 2, c], state[k + 3, c] = A, S, U, W
+    return W
+
+
+@njit(cache=True, inline="always")
 def _loads(i, c, v, vd, work, acc):
     """Q_i and R_i of the value lane, and the d2delta/dt2 lane's, of mass i, case c."""
     m = acc[L_M, c]
@@ -254,62 +277,15 @@ def _march_lanes(v, vd, work, acc, state, vdd, lanes):
     for i in range(n):
         for c in range(B):
             Q, R, _, _ = _loads(i, c, v, vd, work, acc)
-            A, S, U, W = _lane(
-                state[0, c],
-                state[1, c],
-                state[2, c],
-                state[3, c],
-                acc[L_M, c],
-                acc[A_INV_M, c],
-                work[W_SL, i, c],
-                work[W_NU, i, c],
-                work[W_MU, i, c],
-                work[W_G, i, c],
-                work[W_EL, i, c],
-                Q,
-                R,
-            )
-            state[0, c], state[1, c], state[2, c], state[3, c] = A, S, U, W
-            vdd[i, c] = W
+            mu, el = work[W_MU, i, c], work[W_EL, i, c]
+            vdd[i, c] = _lane_in_rows(state, 0, i, c, work, acc, mu, el, Q, R)
     for i in range(n):
         for c in range(B):
-            A, S, U, W = _lane(
-                state[4, c],
-                state[5, c],
-                state[6, c],
-                state[7, c],
-                acc[L_M, c],
-                acc[A_INV_M, c],
-                work[W_SL, i, c],
-                work[W_NU, i, c],
-                0.0,
-                work[W_G, i, c],
-                0.0,
-                0.0,
-                0.0,
-            )
-            state[4, c], state[5, c], state[6, c], state[7, c] = A, S, U, W
-            lanes[0, i, c] = W
+            lanes[0, i, c] = _lane_in_rows(state, 4, i, c, work, acc, 0.0, 0.0, 0.0, 0.0)
     for i in range(n):
         for c in range(B):
             _, _, Q_d, R_d = _loads(i, c, v, vd, work, acc)
-            A, S, U, W = _lane(
-                state[8, c],
-                state[9, c],
-                state[10, c],
-                state[11, c],
-                acc[L_M, c],
-                acc[A_INV_M, c],
-                work[W_SL, i, c],
-                work[W_NU, i, c],
-                0.0,
-                work[W_G, i, c],
-                0.0,
-                Q_d,
-                R_d,
-            )
-            state[8, c], state[9, c], state[10, c], state[11, c] = A, S, U, W
-            lanes[1, i, c] = W
+            lanes[1, i, c] = _lane_in_rows(state, 8, i, c, work, acc, 0.0, 0.0, Q_d, R_d)
 
 
 # error_model="numpy": a float division raises nothing (an impossible state gives inf or
