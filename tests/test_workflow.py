@@ -199,6 +199,10 @@ def test_sweep_summary_histories_and_design_map(runs):
     )
     hist = xr.open_dataset(results / "sweeps" / "design" / "histories.nc")
     assert hist.sizes["case"] == 1 and float(hist["omega2"]) == 40.0
+    # Each file's title says what it holds (the histories once carried the summary's).
+    summary = xr.open_dataset(results / "sweeps" / "design" / "summary.nc")
+    assert "summary measures" in summary.attrs["title"]
+    assert "histories" in hist.attrs["title"] and "summary" not in hist.attrs["title"]
     for ext in ("png", "pdf"):
         assert (results / "figures" / f"design_map_design.{ext}").stat().st_size > 1000
         assert (results / "figures" / f"stability_speed.{ext}").stat().st_size > 1000

@@ -423,8 +423,21 @@ def chunk_summary(sweep: Sweep, index: int) -> xr.Dataset:
     return ds
 
 
-def sweep_attributes(sweep: Sweep) -> dict:
-    """Global attributes of a sweep's datasets: provenance, and the sweep as JSON."""
+def sweep_attributes(sweep: Sweep, content: str = "summary measures") -> dict:
+    """Global attributes of a sweep's datasets: provenance, and the sweep as JSON.
+
+    Parameters
+    ----------
+    sweep : Sweep
+        The sweep.
+    content : str
+        What the dataset holds, for its title: "summary measures" or "histories".
+
+    Returns
+    -------
+    dict
+        The attributes, ACDD ones included (``flexmech.io.provenance``).
+    """
     spec = {
         "parameters": {k: [float(x) for x in v] for k, v in sweep.axes.items()},
         "mechanism": sweep.mechanism,
@@ -434,7 +447,7 @@ def sweep_attributes(sweep: Sweep) -> dict:
     }
     return {
         **global_attributes(
-            f"flexmech sweep {sweep.name!r}: summary measures of the elastic slider-crank coupler",
+            f"flexmech sweep {sweep.name!r}: {content} of the elastic slider-crank coupler",
             f"The design-space sweep {sweep.name!r} of the elastic slider-crank coupler over "
             f"{', '.join(sweep.axes)}, one case per point of their product: per case the peak "
             "and RMS midpoint deflection, the peak bending stress and where it occurs, the "
@@ -487,7 +500,7 @@ def histories(sweep: Sweep) -> xr.Dataset | None:
     if not parts:
         return None
     ds = label(xr.concat(parts, dim="case", join="outer", combine_attrs="override"))
-    ds.attrs.update(sweep_attributes(sweep))
+    ds.attrs.update(sweep_attributes(sweep, "histories"))
     return ds
 
 
