@@ -170,7 +170,9 @@ def case_rigid(rigid_tables, table_of_case, row, p, acc):
         acc[6, c] = rigid_tables[t, row, 6]
 
 
-@njit(cache=True)
+# Inlined: called as a function, once a right-hand side, it cost the thesis model 14 % of
+# an RK4 step at n = 9 (make bench, 2126 against 1866 ns).
+@njit(cache=True, inline="always")
 def rayleigh_damping(vd, p, work, acc, vdd):
     """Subtract Rayleigh damping from the accelerations of a block: ddv -= (alpha + beta S) dv.
 
