@@ -131,8 +131,9 @@ def test_date_created_is_the_source_commits_date_in_utc(monkeypatch):
         capture_output=True,
         text=True,
     )
-    if head.returncode != 0:
-        pytest.skip("not a git checkout")
+    # The suite runs from a checkout (make test, CI on a clone; the rest of this test reads
+    # the history too): without one this would check nothing, so it fails instead.
+    assert head.returncode == 0, f"tests/ must run from a git checkout: {head.stderr.strip()}"
     committed = datetime.fromisoformat(head.stdout.strip()).astimezone(UTC)
     assert provenance.source_date() == committed.strftime("%Y-%m-%dT%H:%M:%SZ")
     # Outside a checkout (an installed wheel): the date recorded with the version, which

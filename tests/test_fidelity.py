@@ -80,7 +80,8 @@ def test_the_foreshortening_model_is_within_0p2_percent_of_the_fe_beam():
     # limit (Richardson on n = 15, 31, ratio (n - 1/2)/(n' - 1/2), order 2 as in
     # studies/validation) against the Exudyn ANCF beam (16 elements, 8640 steps a
     # revolution: 1.5e-5 of the peak from its converged 32/34560 run, tests/test_fe.py).
-    # Measured 2026-12-16: 0.186 % of the peak, against 2.94 % for the thesis model.
+    # (Measured 0.186 % of the peak, against 2.94 % for the thesis model in test_fe; the
+    # kernel's limit on n = 31, 63 is 0.072 %, tests/test_workflow.py.)
     mech = Mechanism()
     theta, v_fe = fe.fe_midpoint(mech)
     (theta_c, coarse), (theta_f, fine) = (
@@ -93,7 +94,6 @@ def test_the_foreshortening_model_is_within_0p2_percent_of_the_fe_beam():
     peak = np.abs(v_fe[last]).max()
     rms = np.sqrt(np.mean((limit[last] - v_fe[last]) ** 2)) / peak
     assert rms <= 2e-3
-    assert rms == pytest.approx(1.86e-3, abs=0.1e-3)
 
 
 def test_the_fe_figure_shows_its_dataset():

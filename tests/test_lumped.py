@@ -22,7 +22,7 @@ from flexmech.verification import reference
 
 
 def kernel(mech, theta2, v, vd, nonlinear=True):
-    return response(mech, theta2, v, vd, nonlinear)
+    return response(mech, theta2, v, vd, "nonlinear" if nonlinear else "linear")
 
 
 def T_times(columns, l):

@@ -47,7 +47,7 @@ def free_decay(mech, v0, steps, n_steps):
         p,
         table,
         np.zeros(B, np.int64),
-        True,
+        layout.MODEL_NONLINEAR,
         np.ascontiguousarray(v0),
         np.zeros((n, B)),
         steps,

@@ -76,12 +76,12 @@ def test_the_iteration_matrix_is_unchanged_without_damping_and_is_the_jacobian_w
     # of the linear model at a crawling crank (its crank-angle terms vanish).
     damped = Mechanism(n_masses=7, omega2=1e-3, rayleigh_alpha=300.0, rayleigh_beta=2e-4)
     zero = np.zeros(n)
-    f0 = drivers.response(damped, 0.3, zero, zero, nonlinear=False)[0]
+    f0 = drivers.response(damped, 0.3, zero, zero, model="linear")[0]
     J = np.eye(n)
     for k in range(n):
         e = np.zeros(n)
         e[k] = 1e-6
-        f = drivers.response(damped, 0.3, bp * e, gp * e, nonlinear=False)[0]
+        f = drivers.response(damped, 0.3, bp * e, gp * e, model="linear")[0]
         J[:, k] -= (f - f0) / 1e-6
     L = drivers.iteration_matrix(damped, dt, coeffs)
     lower = np.diag(L[:, 0]) + np.diag(L[1:, 1], -1) + np.diag(L[2:, 2], -2)

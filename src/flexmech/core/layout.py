@@ -35,6 +35,5 @@ MATHIEU = 1
 #: The models of the elastic coupler, by code (``flexmech.solve.settings.MODELS`` by
 #: name): the thesis model linearised in v, the thesis model with all its terms (eq.
 #: 2.79), and the foreshortening model (the chord shortens as the coupler bends,
-#: ``flexmech.core.slider_crank.foreshortening``). Linear and nonlinear are 0 and 1, so
-#: that False and True, the flag of the kernels before the third model, keep their meaning.
+#: ``flexmech.core.slider_crank.foreshortening``).
 MODEL_LINEAR, MODEL_NONLINEAR, MODEL_FORESHORTENING = 0, 1, 2

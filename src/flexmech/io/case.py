@@ -64,7 +64,7 @@ def case_dataset(
         Section 5); doubts go to the ``warnings`` attribute, not issued.
     """
     n = mech.n_masses
-    forces, moments = histories(mech, run, model=settings.model)
+    forces, moments = histories(mech, run, settings.model)
     hist = ("crank_angle",)
     per_station = ("crank_angle", "station")
     data = {

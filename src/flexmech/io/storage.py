@@ -429,7 +429,7 @@ def write_dataset(ds: xr.Dataset, path, case_dims: tuple[str, ...] = (), inputs=
     return atomic_write(path, lambda tmp: _write_netcdf(ds, tmp, encoding), inputs)
 
 
-def write_text(path, text: str) -> Path:
+def write_text(path, text: str, inputs=()) -> Path:
     """Write a small text file (a CSV, a YAML record), atomically, in UTF-8.
 
     Parameters
@@ -438,6 +438,8 @@ def write_text(path, text: str) -> Path:
         The file.
     text : str
         Its whole content.
+    inputs : iterable of str or Path
+        The files the same run reads, which ``path`` may not be (``check_output``).
 
     Returns
     -------
@@ -449,7 +451,7 @@ def write_text(path, text: str) -> Path:
     DatasetError
         If ``path`` may not be written (``check_output``) or writing failed.
     """
-    return atomic_write(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
+    return atomic_write(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"), inputs)
 
 
 def manifest(paths, root) -> str:
@@ -521,11 +523,8 @@ def write_manifest(path, files) -> Path:
         As ``manifest``, or if ``path`` may not be written (``check_output``).
     """
     files = list(files)
-    path = check_output(path, inputs=files)
-    text = manifest(files, path.parent)
-    return atomic_write(
-        path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"), inputs=files
-    )
+    path = check_output(path, inputs=files)  # before the files are read
+    return write_text(path, manifest(files, path.parent), inputs=files)
 
 
 #: Coordinates that can only lie in a range: (lowest, highest, lowest allowed itself,

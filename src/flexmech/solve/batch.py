@@ -42,9 +42,8 @@ def summaries(
     steps : ndarray of int, shape (cases,)
         RK4 steps per revolution of each case (below its stability limit: not checked
         here).
-    model : int or bool
-        The model's code (``settings.model_code``); True and False, the flag this took
-        before the third model, are the codes of "nonlinear" and "linear".
+    model : int
+        The model's code (``settings.model_code``).
     cycles : float
         Revolutions from rest [1].
 
@@ -87,7 +86,7 @@ def summaries(
             table_of_case[idx],
             starts,
             block_steps,
-            int(model),
+            model,
             int(key[0]),
             float(cycles),
             s_status,

@@ -43,11 +43,6 @@ MESSAGES = {
 MAX_NEWTON_ITERATIONS = 50
 
 
-def _code(nonlinear: bool, model: str | None) -> int:
-    """The kernels' model code: of ``model`` if given, else of the flag ``nonlinear``."""
-    return model_code(bool(nonlinear) if model is None else model)
-
-
 @dataclass(frozen=True)
 class Run:
     """Raw result of one case: the stored states on the sample angles.
@@ -426,9 +421,8 @@ def revolution(
     v0: np.ndarray,
     vd0: np.ndarray,
     steps: int,
-    nonlinear: bool = True,
+    model: str = "nonlinear",
     bound: float | None = None,
-    model: str | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """States after one revolution of RK4 from many starts of one case, in lockstep.
 
@@ -440,12 +434,10 @@ def revolution(
         B starts [m, m/s], stepped together in one kernel call.
     steps : int
         Steps per revolution.
-    nonlinear : bool
-        All terms, or the linearised variant (when ``model`` is not given).
+    model : str
+        A name of ``settings.MODELS``.
     bound : float, optional
         Overrides the |v| > L3 stop [m].
-    model : str, optional
-        A name of ``settings.MODELS``; overrides ``nonlinear``.
 
     Returns
     -------
@@ -476,7 +468,7 @@ def revolution(
         p,
         rigid_tables(mech, steps),
         np.zeros(B, np.int64),
-        _code(nonlinear, model),
+        model_code(model),
         v0,
         vd0,
         steps,
@@ -495,7 +487,7 @@ def revolution(
 
 
 def response(
-    mech: Mechanism, theta2: float, v, vd, nonlinear: bool = True, model: str | None = None
+    mech: Mechanism, theta2: float, v, vd, model: str = "nonlinear"
 ) -> tuple[np.ndarray, np.ndarray]:
     """The equation of motion of one case at one crank angle, from Python.
 
@@ -507,10 +499,8 @@ def response(
         Crank angle [rad].
     v, vd : array_like, shape (n,)
         Deflections [m] and rates [m/s].
-    nonlinear : bool
-        All terms, or the linearised variant (when ``model`` is not given).
-    model : str, optional
-        A name of ``settings.MODELS``; overrides ``nonlinear``.
+    model : str
+        A name of ``settings.MODELS``.
 
     Returns
     -------
@@ -535,7 +525,7 @@ def response(
         v2,
         vd2,
         case_constants(mech),
-        _code(nonlinear, model),
+        model_code(model),
         vdd,
         work,
         acc,
@@ -544,9 +534,7 @@ def response(
     return vdd[:, 0].copy(), forces[0].copy()
 
 
-def histories(
-    mech: Mechanism, run: Run, nonlinear: bool = True, model: str | None = None
-) -> tuple[np.ndarray, np.ndarray]:
+def histories(mech: Mechanism, run: Run, model: str) -> tuple[np.ndarray, np.ndarray]:
     """Joint forces and bending moments along a run, from its stored states.
 
     Parameters
@@ -555,11 +543,8 @@ def histories(
         The case.
     run : Run
         Its stored states.
-    nonlinear : bool
-        The model the run was integrated with: all terms, or the linearised variant
-        (when ``model`` is not given).
-    model : str, optional
-        That model, a name of ``settings.MODELS``; overrides ``nonlinear``.
+    model : str
+        The model the run was integrated with, a name of ``settings.MODELS``.
 
     Returns
     -------
@@ -577,7 +562,7 @@ def histories(
         run.V[:, :, None],
         run.VD[:, :, None],
         case_constants(mech),
-        _code(nonlinear, model),
+        model_code(model),
         forces,
         moments,
     )

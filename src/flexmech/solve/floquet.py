@@ -175,7 +175,7 @@ def monodromy(
             budget.notice(f"RK4 monodromy, {2 * mech.n_masses + 1} runs in lockstep", work)
         v0, vd0, ev, evd = _unit_starts(mech)
         try:
-            end_v, end_vd = revolution(mech, v0, vd0, steps, nonlinear=False, bound=np.inf)
+            end_v, end_vd = revolution(mech, v0, vd0, steps, model="linear", bound=np.inf)
         except SolverError as exc:
             raise SolverError(
                 f"the RK4 monodromy failed: {MESSAGES[exc.status]}", exc.status, math.nan
@@ -374,14 +374,14 @@ def state_matrix(mech: Mechanism, theta2: float) -> np.ndarray:
     n = mech.n_masses
     sv, svd = mech.L3, mech.L3 * mech.omega1
     zero = np.zeros(n)
-    f0, _ = response(mech, theta2, zero, zero, nonlinear=False)
+    f0, _ = response(mech, theta2, zero, zero, model="linear")
     A = np.zeros((2 * n, 2 * n))
     A[:n, n:] = np.eye(n) * (svd / sv)
     for k in range(n):
         e = np.zeros(n)
         e[k] = 1.0
-        A[n:, k] = (response(mech, theta2, e * sv, zero, nonlinear=False)[0] - f0) * (sv / svd) / sv
-        A[n:, n + k] = (response(mech, theta2, zero, e * svd, nonlinear=False)[0] - f0) / svd
+        A[n:, k] = (response(mech, theta2, e * sv, zero, model="linear")[0] - f0) * (sv / svd) / sv
+        A[n:, n + k] = (response(mech, theta2, zero, e * svd, model="linear")[0] - f0) / svd
     return A
 
 

@@ -150,14 +150,13 @@ class Settings:
         return asdict(self)
 
 
-def model_code(model: str | bool) -> int:
+def model_code(model: str) -> int:
     """The kernels' code of a model (``MODEL_CODES``).
 
     Parameters
     ----------
-    model : str or bool
-        A name of ``MODELS``; or, as the drivers took it before the third model, a flag:
-        True for ``"nonlinear"``, False for ``"linear"``.
+    model : str
+        A name of ``MODELS``.
 
     Returns
     -------
@@ -170,8 +169,6 @@ def model_code(model: str | bool) -> int:
     ParameterError
         For a name not in ``MODELS``.
     """
-    if isinstance(model, bool | np.bool_):
-        return layout.MODEL_NONLINEAR if model else layout.MODEL_LINEAR
     if model not in MODEL_CODES:
         raise ParameterError(f"model = {model!r} is not allowed: choose one of {', '.join(MODELS)}")
     return MODEL_CODES[model]

@@ -7,7 +7,7 @@ import numpy as np
 from ..model.mechanism import Mechanism
 from .batch import summaries
 from .drivers import case_constants, histories, run_case
-from .settings import INTEGRATORS, Settings
+from .settings import INTEGRATORS, Settings, model_code
 
 
 def warm_up() -> None:
@@ -21,8 +21,13 @@ def warm_up() -> None:
         settings = Settings(
             cycles=0.05, integrator=integrator, samples_per_cycle=20, steps_per_cycle=200
         )
-        histories(mech, run_case(mech, settings), True)
+        histories(mech, run_case(mech, settings), settings.model)
     steps = np.array([64])
     summaries(
-        case_constants(mech), np.array([3]), np.array([[mech.length_ratio]]), steps, True, 0.05
+        case_constants(mech),
+        np.array([3]),
+        np.array([[mech.length_ratio]]),
+        steps,
+        model_code("nonlinear"),
+        0.05,
     )
