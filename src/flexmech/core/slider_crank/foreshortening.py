@@ -27,20 +27,17 @@ import math
 import numpy as np
 from numba import njit
 
-from ..beam import apply_T
 from ..layout import P_EI, P_L, P_L3, P_M, P_M4, P_OMEGA2
 from .coupler import A_INV2L, A_INV_L3, A_INV_M, rayleigh_damping
 
 #: Rows of the per-station scratch ``work`` (N_WORK, n, B). Row 1 holds z = T v, as in
-#: ``coupler_response``, for ``coupler.bending_moments``; rows 0, 2 and 4 are spent
-#: before the damping, which reuses them. Per mass i (0-based): W_X its chord
-#: coordinate X_i [m], W_DU du_i/dt [m/s], W_EL h ds/dt^2 of the segment left of it
-#: [m/s^2], W_SL that segment's slope [1], W_NU and W_MU the slope Dv/DX [1] and
-#: DM/DX [N] of the segment right of it (W_MU holds M_i [N m] until the next mass),
-#: W_G 1/(1 + nu s) [1]; W_V0, W_VA, W_VD d2v/dt2 as value [m/s^2] and coefficients
-#: of A_0 [m/s^2/N] and of d2delta/dt2 [1].
-W_V0, W_Z, W_X, W_DU, W_EL, W_SL, W_NU, W_MU, W_G, W_VA, W_VD = range(11)
-N_WORK = 11
+#: ``coupler_response``, for ``coupler.bending_moments``; row 0 is not used, and rows 2
+#: and 4 are spent before the damping, which reuses rows 0, 2 and 4. Per mass i
+#: (0-based): W_X its chord coordinate X_i [m], W_DU du_i/dt [m/s], W_EL h ds/dt^2 of
+#: the segment left of it [m/s^2], W_SL that segment's slope [1], W_NU and W_MU the
+#: slope Dv/DX [1] and DM/DX [N] of the segment right of it, W_G 1/(1 + nu s) [1].
+W_Z, W_X, W_DU, W_EL, W_SL, W_NU, W_MU, W_G = range(1, 9)
+N_WORK = 9
 
 #: Rows of the per-case scratch ``acc`` (N_ACC, B); 15-17 hold 1/(2l), 1/m and 1/L3 as
 #: in ``coupler`` (``A_INV2L``, ``A_INV_M``, ``A_INV_L3``: the damping and the bending
@@ -62,9 +59,14 @@ L_A, L_S, L_U, L_W = 0, 1, 2, 3
 #: Rows of ``acc`` with m [kg] and 2 omega3 [rad/s], so that the march reads rows only.
 L_M = R_MARCH + 2
 N_ACC = L_M + 2
+#: Rows of ``acc`` that hold, before the rows they share are written, l [m] and EI
+#: [N m^2] (pass 1), and omega2 [rad/s], L3 [m] and M4 [kg] (``_chord_terms``): loops
+#: over the cases that read rows only vectorise, ``p``'s columns are strided.
+T_L, T_EI = R_AX, R_AY
+T_OMEGA2, T_L3, T_M4 = R_MARCH, R_MARCH + 1, L_M
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _chord_terms(rigid_tables, table_of_case, row, p, acc):
     """The crank-angle terms of each case on the chord c = L3 - delta, into acc rows 0-8.
 
@@ -86,25 +88,35 @@ def _chord_terms(rigid_tables, table_of_case, row, p, acc):
         Constants of each case: omega2, L3 and M4 are read.
     acc : ndarray, shape (N_ACC, B)
         Per-case scratch: delta [m] and ddelta/dt [m/s] are read from the rows ``R_U``
-        and ``R_DU``; the rows ``R_AX`` .. ``R_KF`` are written (units at ``R_AX``).
+        and ``R_DU``; the rows ``R_AX`` .. ``R_KF`` are written (units at ``R_AX``), and
+        the rows ``T_OMEGA2``, ``T_L3``, ``T_M4`` overwritten.
     """
+    # The table's terms (into rows 0-6, which the results replace) and the constants
+    # gathered first, so that the loop that computes reads rows only and vectorises.
     for c in range(p.shape[0]):
         t = table_of_case[c]
-        aAx_r = rigid_tables[t, row, 0]
-        aAy_r = rigid_tables[t, row, 1]
-        w33_r = rigid_tables[t, row, 2]
-        al3_r = rigid_tables[t, row, 3]
-        om3_r = rigid_tables[t, row, 4]
-        fsec_r = rigid_tables[t, row, 5]
-        tan3_r = rigid_tables[t, row, 6]
+        for k in range(7):
+            acc[k, c] = rigid_tables[t, row, k]
+        acc[T_OMEGA2, c] = p[c, P_OMEGA2]
+        acc[T_L3, c] = p[c, P_L3]
+        acc[T_M4, c] = p[c, P_M4]
+    for c in range(p.shape[0]):
+        aAx_r = acc[0, c]
+        aAy_r = acc[1, c]
+        w33_r = acc[2, c]
+        al3_r = acc[3, c]
+        om3_r = acc[4, c]
+        fsec_r = acc[5, c]
+        tan3_r = acc[6, c]
         # The rigid coupler's direction from its tangent (cos theta3 > 0); only its
         # accuracy matters here, not its bits: every term below that must be the rigid
         # one at delta = 0 uses it on both sides of a difference, or as c3_r/c3 = 1.
         c3_r = 1.0 / math.sqrt(1.0 + tan3_r * tan3_r)
         s3_r = tan3_r * c3_r
-        om = p[c, P_OMEGA2]
+        om = acc[T_OMEGA2, c]
         w2 = om * om
-        L3 = p[c, P_L3]
+        L3 = acc[T_L3, c]
+        M4 = acc[T_M4, c]
         a = L3 * w2
         delta = acc[R_U, c]
         ddelta = acc[R_DU, c]
@@ -143,8 +155,8 @@ def _chord_terms(rigid_tables, table_of_case, row, p, acc):
         sigma = chord / L3
         cd = -ddelta / (L3 * om)
         dF = sigma * (w33 * c3 + al3 * s3) - (w33_r * c3_r + al3_r * s3_r) + 2.0 * cd * om3 * s3
-        acc[R_FSEC, c] = (fsec_r * cr + dF / c3) * p[c, P_M4] * a
-        acc[R_KF, c] = p[c, P_M4] / (c3 * c3)
+        acc[R_FSEC, c] = (fsec_r * cr + dF / c3) * M4 * a
+        acc[R_KF, c] = M4 / (c3 * c3)
 
 
 #: Blocks of at least this many cases march lane by lane over the cases (vectorised);
@@ -288,6 +300,113 @@ def _march_lanes(v, vd, work, acc, state, vdd, lanes):
             lanes[1, i, c] = _lane_in_rows(state, 8, i, c, work, acc, 0.0, 0.0, Q_d, R_d)
 
 
+@njit(cache=True, inline="always")
+def _t_row(i, n):
+    """Row i of T = G^-1 (``flexmech.core.beam``) as the factors (a, b_left, b_right) of
+    v_i, v_{i-1} and v_{i+1}, in units of 1/(2l); a factor 0 stands for a pin."""
+    if n == 1:
+        return 4.0, 0.0, 0.0
+    if i == 0:
+        return 3.0, 0.0, 1.0
+    if i == n - 1:
+        return 3.0, 1.0, 0.0
+    return 2.0, 1.0, 1.0
+
+
+@njit(cache=True, error_model="numpy")
+def _pass1(v, vd, p, work, acc, state):
+    """Pass 1 of ``response``: the deformed geometry and the moments, from A.
+
+    Per mass i: z_i = (T v)_i (row ``W_Z``, as the thesis kernel), the slope s_i and
+    h ds_i^2 of the segment left of it (``W_SL``, ``W_EL``), its chord coordinate X_i =
+    x_i - u_i and du_i/dt (``W_X``, ``W_DU``), u_i the running sum of h s^2 / 2 from A;
+    for the segment right of it (chord length DX = h (1 - s^2/2)) its nu = Dv/DX =
+    s/(1 - s^2/2) and DM/DX (``W_NU``, ``W_MU``; M_i = EI (K v)_i = -EI z_i / W_i, M = 0 at
+    the pins), and g_i = 1/(1 + nu s_i) (``W_G``). Then the segments at the pins (rows
+    ``R_NU0``, ``R_MU0`` at A, ``R_SN``, ``R_EN`` at B) and delta, ddelta/dt (``R_U``,
+    ``R_DU``). Each loop over the cases reads rows of its own and has no branch, so
+    that it vectorises; the factors that differ at the pins come from outside it.
+
+    Parameters
+    ----------
+    v, vd : ndarray, shape (n, B)
+        Deflections [m] and rates [m/s].
+    p : ndarray, shape (B, N_CONSTANTS)
+        Constants of each case.
+    work, acc : ndarray
+        The scratch of ``response``: the rows named above are written, and ``acc``'s
+        ``A_INV2L``, ``A_INV_M``, ``A_INV_L3`` (and ``T_L``, ``T_EI``, spent here).
+    state : ndarray, shape (>= 2, B)
+        Scratch: the running u and du/dt in rows 0 and 1.
+    """
+    n, B = v.shape
+    end_weight = 2.0 if n == 1 else 4.0 / 3.0
+    for c in range(B):
+        acc[A_INV2L, c] = 0.5 / p[c, P_L]
+        acc[A_INV_M, c] = 1.0 / p[c, P_M]
+        acc[A_INV_L3, c] = 1.0 / p[c, P_L3]
+        acc[T_L, c] = p[c, P_L]
+        acc[T_EI, c] = p[c, P_EI]
+        state[0, c] = 0.0
+        state[1, c] = 0.0
+    for i in range(n):
+        # Neighbours past a pin are read at a clamped index with the factor 0; segment
+        # lengths h = l at the pins, 2l between masses.
+        im, ip, ipp = max(i - 1, 0), min(i + 1, n - 1), min(i + 2, n - 1)
+        a0, bm0, bp0 = _t_row(i, n)
+        w0 = end_weight if (i == 0 or i == n - 1) else 1.0
+        a1, bm1, bp1 = _t_row(i + 1, n) if i + 1 < n else (0.0, 0.0, 0.0)
+        w1 = end_weight if i + 1 == n - 1 else 1.0
+        cl, fl, hl = (0.0, 2.0, 1.0) if i == 0 else (1.0, 1.0, 2.0)
+        cr, fr, hr = (0.0, 2.0, 1.0) if i == n - 1 else (1.0, 1.0, 2.0)
+        xf = 2.0 * i + 1.0
+        # Two loops, each with few rows to write: more, and the vectoriser gives up on the
+        # checks that the rows do not overlap.
+        for c in range(B):
+            inv2l = acc[A_INV2L, c]
+            l = acc[T_L, c]
+            vm, v0, vp = v[im, c], v[i, c], v[ip, c]
+            sl = (v0 - cl * vm) * (fl * inv2l)
+            sd = (vd[i, c] - cl * vd[im, c]) * (fl * inv2l)
+            h = hl * l
+            u = state[0, c] + 0.5 * h * sl * sl
+            du = state[1, c] + h * sl * sd
+            state[0, c] = u
+            state[1, c] = du
+            work[W_Z, i, c] = inv2l * (a0 * v0 - bm0 * vm - bp0 * vp)
+            work[W_SL, i, c] = sl
+            work[W_X, i, c] = xf * l - u
+            work[W_DU, i, c] = du
+            work[W_EL, i, c] = h * sd * sd
+        for c in range(B):
+            inv2l = acc[A_INV2L, c]
+            ei = acc[T_EI, c]
+            vm, v0, vp, vpp = v[im, c], v[i, c], v[ip, c], v[ipp, c]
+            m0 = -ei * (inv2l * (a0 * v0 - bm0 * vm - bp0 * vp)) * (w0 * inv2l)
+            m1 = -ei * (inv2l * (a1 * vp - bm1 * v0 - bp1 * vpp)) * (w1 * inv2l)
+            sl = (v0 - cl * vm) * (fl * inv2l)
+            sr = (cr * vp - v0) * (fr * inv2l)
+            stretch = 1.0 - 0.5 * sr * sr
+            nu = sr / stretch
+            work[W_NU, i, c] = nu
+            work[W_MU, i, c] = (m1 - m0) / ((hr * acc[T_L, c]) * stretch)
+            work[W_G, i, c] = 1.0 / (1.0 + nu * sl)
+    for c in range(B):
+        inv2l = acc[A_INV2L, c]
+        l = acc[T_L, c]
+        sl = work[W_SL, 0, c]
+        stretch = 1.0 - 0.5 * sl * sl
+        acc[R_NU0, c] = sl / stretch
+        m0 = -acc[T_EI, c] * work[W_Z, 0, c] * (end_weight * inv2l)
+        acc[R_MU0, c] = m0 / (l * stretch)
+        sn = -v[n - 1, c] * (2.0 * inv2l)
+        sdn = -vd[n - 1, c] * (2.0 * inv2l)
+        acc[R_SN, c] = sn
+        acc[R_U, c] = state[0, c] + 0.5 * l * sn * sn
+        acc[R_DU, c] = state[1, c] + l * sn * sdn
+        acc[R_EN, c] = l * sdn * sdn
+
+
 # error_model="numpy": a float division raises nothing (an impossible state gives inf or
 # nan, which the integrators report as NONFINITE), so that the loops over the cases
 # vectorise; numba's default checks every divisor for zero, a branch that keeps them scalar.
@@ -341,89 +460,9 @@ def response(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
     """
     n = v.shape[0]
     B = v.shape[1]
-    for c in range(B):
-        acc[A_INV2L, c] = 0.5 / p[c, P_L]
-        acc[A_INV_M, c] = 1.0 / p[c, P_M]
-        acc[A_INV_L3, c] = 1.0 / p[c, P_L3]
-        acc[R_U, c] = 0.0
-        acc[R_DU, c] = 0.0
-    end_weight = 2.0 if n == 1 else 4.0 / 3.0
-
-    # Pass 1, from A, in loops over the cases without branches (they vectorise): z = T v
-    # (as the thesis kernel), the moments M_i = EI (K v)_i = -EI z_i / W_i, the slope of
-    # the segment left of each mass, the running u and du/dt (X_i, du_i/dt), and for each
-    # segment its nu = Dv/DX = s/(1 - s^2/2) and DM/DX, DX = h (1 - s^2/2) its chord
-    # length (rows W_NU, W_MU, W_G of the mass left of it; at A the rows R_NU0, R_MU0).
-    for i in range(n):
-        for c in range(B):
-            work[W_V0, i, c] = v[i, c]
-    apply_T(work, W_V0, W_Z, acc, A_INV2L)
-    for i in range(n):
-        w_factor = end_weight if (i == 0 or i == n - 1) else 1.0
-        for c in range(B):
-            work[W_MU, i, c] = -p[c, P_EI] * work[W_Z, i, c] * (w_factor * acc[A_INV2L, c])
-    # Segment k joins mass k - 1 and mass k (the pins at k = 0 and k = n); h = l at the
-    # pins, 2l between masses. Its slope and rate go to the row of mass k (W_SL, and W_EL
-    # for the rate until it is squared), those of the segment at B to R_SN, R_EN; the
-    # pins' segments and the inner ones in loops of their own, without branches.
-    for c in range(B):
-        inv_h = 2.0 * acc[A_INV2L, c]
-        work[W_SL, 0, c] = v[0, c] * inv_h
-        work[W_EL, 0, c] = vd[0, c] * inv_h
-        acc[R_SN, c] = -v[n - 1, c] * inv_h
-        acc[R_EN, c] = -vd[n - 1, c] * inv_h
-    for k in range(1, n):
-        for c in range(B):
-            inv_h = acc[A_INV2L, c]
-            work[W_SL, k, c] = (v[k, c] - v[k - 1, c]) * inv_h
-            work[W_EL, k, c] = (vd[k, c] - vd[k - 1, c]) * inv_h
-    # The running u and du/dt from A (X_i, du_i/dt), and h ds^2 of each mass's segment.
-    for i in range(n):
-        h_factor = 1.0 if i == 0 else 2.0
-        for c in range(B):
-            h = h_factor * p[c, P_L]
-            sl = work[W_SL, i, c]
-            sd = work[W_EL, i, c]
-            acc[R_U, c] += 0.5 * h * sl * sl
-            acc[R_DU, c] += h * sl * sd
-            work[W_X, i, c] = (2.0 * i + 1.0) * p[c, P_L] - acc[R_U, c]
-            work[W_DU, i, c] = acc[R_DU, c]
-            work[W_EL, i, c] = h * sd * sd
-    for c in range(B):
-        l = p[c, P_L]
-        sl = acc[R_SN, c]
-        sd = acc[R_EN, c]
-        acc[R_U, c] += 0.5 * l * sl * sl
-        acc[R_DU, c] += l * sl * sd
-        acc[R_EN, c] = l * sd * sd
-    # Per segment, nu = Dv/DX = s/(1 - s^2/2) and DM/DX, DX = h (1 - s^2/2) its chord
-    # length (to the row of the mass left of it, W_V0 for DM/DX while W_MU holds M), and
-    # that mass's g = 1/(1 + nu s_left).
-    for c in range(B):
-        h = p[c, P_L]
-        sl = work[W_SL, 0, c]
-        stretch = 1.0 - 0.5 * sl * sl
-        acc[R_NU0, c] = sl / stretch
-        acc[R_MU0, c] = work[W_MU, 0, c] / (h * stretch)
-        sl = acc[R_SN, c]
-        stretch = 1.0 - 0.5 * sl * sl
-        nu = sl / stretch
-        work[W_NU, n - 1, c] = nu
-        work[W_V0, n - 1, c] = -work[W_MU, n - 1, c] / (h * stretch)
-        work[W_G, n - 1, c] = 1.0 / (1.0 + nu * work[W_SL, n - 1, c])
-    for k in range(1, n):
-        for c in range(B):
-            h = 2.0 * p[c, P_L]
-            sl = work[W_SL, k, c]
-            stretch = 1.0 - 0.5 * sl * sl
-            nu = sl / stretch
-            work[W_NU, k - 1, c] = nu
-            work[W_V0, k - 1, c] = (work[W_MU, k, c] - work[W_MU, k - 1, c]) / (h * stretch)
-            work[W_G, k - 1, c] = 1.0 / (1.0 + nu * work[W_SL, k - 1, c])
-    for i in range(n):
-        for c in range(B):
-            work[W_MU, i, c] = work[W_V0, i, c]
-
+    # The march's state, and pass 1's running sums before it.
+    state = np.empty((12, B))
+    _pass1(v, vd, p, work, acc, state)
     _chord_terms(rigid_tables, table_of_case, row, p, acc)
 
     # Pass 2, the march from A. It is sequential in the masses, so the cases are the inner
@@ -437,7 +476,6 @@ def response(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
     # unit d2delta/dt2 (which enters through alpha3 = alpha3(0) + kappa d2delta).
     # The march's state and two of its three outputs in arrays of their own: loads and
     # stores of one array's rows in a loop over the cases keep it from vectorising.
-    state = np.empty((12, B))
     lanes = np.empty((2, n, B))
     for c in range(B):
         acc[L_M, c] = p[c, P_M]
