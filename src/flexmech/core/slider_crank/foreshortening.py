@@ -359,6 +359,7 @@ def _pass1(v, vd, p, work, acc, state):
         w1 = end_weight if i + 1 == n - 1 else 1.0
         cl, fl, hl = (0.0, 2.0, 1.0) if i == 0 else (1.0, 1.0, 2.0)
         cr, fr, hr = (0.0, 2.0, 1.0) if i == n - 1 else (1.0, 1.0, 2.0)
+        inv_hr = 2.0 / hr  # 1/h of the right segment in units of 1/(2l)
         xf = 2.0 * i + 1.0
         # Two loops, each with few rows to write: more, and the vectoriser gives up on the
         # checks that the rows do not overlap.
@@ -386,11 +387,15 @@ def _pass1(v, vd, p, work, acc, state):
             m1 = -ei * (inv2l * (a1 * vp - bm1 * v0 - bp1 * vpp)) * (w1 * inv2l)
             sl = (v0 - cl * vm) * (fl * inv2l)
             sr = (cr * vp - v0) * (fr * inv2l)
+            # One division for three quotients (they cost more than the rest of the loop):
+            # with d = stretch + s_r s_l = stretch (1 + nu s_l), r = 1/(stretch d) gives
+            # 1/stretch = d r and g = stretch/d = stretch^2 r (exactly 1 at rest).
             stretch = 1.0 - 0.5 * sr * sr
-            nu = sr / stretch
-            work[W_NU, i, c] = nu
-            work[W_MU, i, c] = (m1 - m0) / ((hr * acc[T_L, c]) * stretch)
-            work[W_G, i, c] = 1.0 / (1.0 + nu * sl)
+            d = stretch + sr * sl
+            r = 1.0 / (stretch * d)
+            work[W_NU, i, c] = sr * (d * r)
+            work[W_MU, i, c] = (m1 - m0) * (d * r) * (inv_hr * inv2l)
+            work[W_G, i, c] = stretch * (stretch * r)
     for c in range(B):
         inv2l = acc[A_INV2L, c]
         l = acc[T_L, c]
@@ -500,16 +505,18 @@ def response(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
         a22 = (U_d - sn * W_d) - 1.0
         b2 = -((U + acc[R_EN, c]) - sn * W)
         det = a11 * a22 - a12 * a21
-        A0 = (b1 * a22 - a12 * b2) / det
-        ddelta = (a11 * b2 - a21 * b1) / det
-        # Joint forces: F23 = (A_0, S_0), F43_y = -S_n, F43_x from the slider's balance.
-        F43y = -((S + S_a * A0) + S_d * ddelta)
+        acc[R_MARCH, c] = (b1 * a22 - a12 * b2) / det
+        acc[R_MARCH + 1, c] = (a11 * b2 - a21 * b1) / det
+    # Joint forces: F23 = (A_0, S_0), F43_y = -S_n, F43_x from the slider's balance; in a
+    # loop of its own, as the strided stores to ``forces`` keep a loop scalar.
+    for c in range(B):
+        A0 = acc[R_MARCH, c]
+        ddelta = acc[R_MARCH + 1, c]
+        F43y = -((state[L_S, c] + state[L_S + 4, c] * A0) + state[L_S + 8, c] * ddelta)
         forces[c, 0] = A0
         forces[c, 1] = acc[R_MU0, c] + acc[R_NU0, c] * A0
-        forces[c, 2] = (acc[R_FSEC, c] + acc[R_KF, c] * ddelta) + F43y * tan3
+        forces[c, 2] = (acc[R_FSEC, c] + acc[R_KF, c] * ddelta) + F43y * acc[R_TAN, c]
         forces[c, 3] = F43y
-        acc[R_MARCH, c] = A0
-        acc[R_MARCH + 1, c] = ddelta
     # d2v/dt2: the three lanes combined (the value lane is in vdd already).
     for i in range(n):
         for c in range(B):
