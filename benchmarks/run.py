@@ -84,7 +84,7 @@ def per_mass_cost():
         )
         v = 1e-3 * np.sin(np.linspace(0.3, 3.0, n))[:, None]
         table = np.empty((1, 1, eom.table_width(SLIDER_CRANK)))
-        eom.rigid_table(SLIDER_CRANK, 0.7, 0.0, np.array([0.5]), table[0])
+        eom.rigid_table(SLIDER_CRANK, 0.7, 0.0, np.array([0.5, 0.0]), table[0])
         vdd = np.empty((n, 1))
         work, acc, forces = eom.scratch(SLIDER_CRANK, n, 1)
         reps = 20000

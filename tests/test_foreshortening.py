@@ -23,7 +23,7 @@ def kernel(mech, theta2, v, vd, model="foreshortening"):
     """Accelerations [m/s^2], joint forces [N] and bending moments [N m] of the kernel."""
     n, code = mech.n_masses, SLIDER_CRANK.code
     table = np.empty((1, 1, eom.table_width(code)))
-    eom.rigid_table(code, theta2, 0.0, np.array([mech.length_ratio]), table[0])
+    eom.rigid_table(code, theta2, 0.0, SLIDER_CRANK.geometry(mech.as_dict()), table[0])
     vdd, moments = np.zeros((n, 1)), np.zeros((n, 1))
     work, acc, forces = eom.scratch(code, n, 1)
     p = drivers.case_constants(mech)
@@ -185,7 +185,7 @@ def test_a_batch_runs_the_model_it_is_given():
         _, _, summary = batch.summaries(
             drivers.case_constants(mech),
             np.array([7]),
-            np.array([[mech.length_ratio]]),
+            SLIDER_CRANK.geometry(mech.as_dict())[None],
             np.array([steps]),
             model_code(model),
             0.5,
@@ -260,7 +260,7 @@ def test_a_block_gives_each_case_what_it_gets_alone(n):
     theta2 = 1.3
     tables = np.empty((B, 1, eom.table_width(code)))
     for k, m in enumerate(cases):
-        eom.rigid_table(code, theta2, 0.0, np.array([m.length_ratio]), tables[k])
+        eom.rigid_table(code, theta2, 0.0, SLIDER_CRANK.geometry(m.as_dict()), tables[k])
     p = np.concatenate([drivers.case_constants(m) for m in cases])
     v = np.ascontiguousarray(np.array([s[0] for s in states]).T)
     vd = np.ascontiguousarray(np.array([s[1] for s in states]).T)

@@ -36,7 +36,7 @@ def free_decay(mech, v0, steps, n_steps):
     """
     n, B = v0.shape
     table = np.empty((1, 2 * steps, eom.table_width(SLIDER_CRANK.code)))
-    eom.rigid_table(SLIDER_CRANK.code, 0.0, math.pi / steps, np.array([0.0]), table[0])
+    eom.rigid_table(SLIDER_CRANK.code, 0.0, math.pi / steps, np.zeros(2), table[0])
     assert not table.any()
     p = np.repeat(case_constants(mech), B, axis=0)
     V, VD = np.zeros((2, n_steps + 1, n, B))

@@ -14,8 +14,8 @@ properties:
   mechanism:
     type: object
     description: >-
-      Fixed properties of the coupler (a uniform elastic beam); omega2, mass_ratio,
-      length_ratio and n_masses come from the grid.
+      Fixed properties of the coupler (a uniform elastic beam) and the slider's offset;
+      omega2, mass_ratio, length_ratio and n_masses come from the grid.
     additionalProperties: false
     required: [L3, E, rho, b, h]
     properties:
@@ -39,6 +39,12 @@ properties:
         type: number
         exclusiveMinimum: 0
         description: height of the rectangular section, in the plane of bending [m]
+      offset_ratio:
+        type: number
+        default: 0.0
+        description: >-
+          slider offset ratio e/L3 [1], the slider's line at Y = e (0 is the thesis's
+          in-line linkage); every length ratio L2/L3 used with it needs L2/L3 + |e/L3| < 1
       rayleigh_alpha:
         type: number
         minimum: 0
@@ -158,6 +164,7 @@ properties:
             omega2: {$ref: "#/$defs/axis", description: "crank speeds omega2 [rad/s]"}
             mass_ratio: {$ref: "#/$defs/axis", description: "mass ratios M4/M3 [1]"}
             length_ratio: {$ref: "#/$defs/axis", description: "length ratios L2/L3 [1]"}
+            offset_ratio: {$ref: "#/$defs/axis", description: "slider offset ratios e/L3 [1]"}
             n_masses: {$ref: "#/$defs/axis", description: "numbers of lumped masses n [1]"}
             L3: {$ref: "#/$defs/axis", description: "coupler lengths [m]"}
             E: {$ref: "#/$defs/axis", description: "Young's moduli [Pa]"}
@@ -206,6 +213,11 @@ properties:
               uniqueItems: true
               items: {type: number}
               description: length ratios L2/L3 [1]
+            offset_ratio:
+              type: array
+              uniqueItems: true
+              items: {type: number}
+              description: slider offset ratios e/L3 [1]
             n_masses:
               type: array
               uniqueItems: true

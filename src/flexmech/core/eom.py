@@ -84,13 +84,13 @@ def rigid_table(linkage, theta0, dtheta, geometry, table):
     theta0, dtheta : float
         First crank angle and spacing [rad].
     geometry : ndarray, shape (g,)
-        The linkage's dimensionless geometry (slider-crank: [L2/L3]) [1].
+        The linkage's dimensionless geometry (slider-crank: [L2/L3, e/L3]) [1].
     table : ndarray, shape (rows, N_RIGID)
         Output: row k holds the terms at theta0 + k dtheta, in the scaled units of the
         linkage (slider-crank: ``coupler.rigid_terms``).
     """
     if linkage == SLIDER_CRANK:
-        coupler.rigid_table(theta0, dtheta, geometry[0], table)
+        coupler.rigid_table(theta0, dtheta, geometry[0], geometry[1], table)
     elif linkage == MATHIEU:
         mathieu.rigid_table(theta0, dtheta, geometry[0], geometry[1], table)
 

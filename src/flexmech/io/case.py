@@ -76,6 +76,7 @@ def case_dataset(
     data.update({name: (hist, forces[:, k]) for k, name in enumerate(JOINT_FORCES)})
     data.update(
         coupler_length=((), mech.L3),
+        slider_offset=((), mech.e),
         youngs_modulus=((), mech.E),
         density=((), mech.rho),
         section_width=((), mech.b),
@@ -174,8 +175,9 @@ def simulate(
     cycles, integrator, steps_per_cycle, dt, samples_per_cycle, model, rho_inf
         How the case is integrated: see ``flexmech.Settings``.
     **mechanism
-        L3 [m], E [Pa], rho [kg/m^3], b [m], h [m], rayleigh_alpha [1/s],
-        rayleigh_beta [s]; defaults: the thesis example mechanism.
+        offset_ratio e/L3 [1], L3 [m], E [Pa], rho [kg/m^3], b [m], h [m],
+        rayleigh_alpha [1/s], rayleigh_beta [s]; defaults: the thesis example mechanism
+        (offset_ratio 0: in-line).
 
     Returns
     -------

@@ -539,6 +539,7 @@ _RANGES = {
     "h": (0.0, math.inf, False, False),
     "mass_ratio": (0.0, math.inf, True, False),
     "length_ratio": (0.0, 1.0, False, False),
+    "offset_ratio": (-1.0, 1.0, False, False),
     "speed_ratio": (0.0, math.inf, True, False),
     "axial_load": (0.0, math.inf, True, False),
     "case": (0, math.inf, True, True),

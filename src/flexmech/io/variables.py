@@ -54,6 +54,7 @@ VARIABLES: dict[str, Variable] = {
         "omega2": ("rad/s", "crank speed omega2"),
         "mass_ratio": ("1", "slider to coupler mass ratio M4/M3"),
         "length_ratio": ("1", "crank to coupler length ratio L2/L3"),
+        "offset_ratio": ("1", "slider offset ratio e/L3, the slider's line at Y = e"),
         "n_masses": ("1", "number of lumped masses n"),
         "L3": ("m", "coupler length L3"),
         "E": ("Pa", "Young's modulus E of the coupler"),
@@ -91,6 +92,7 @@ VARIABLES: dict[str, Variable] = {
         ),
         # The case's mechanism and run.
         "coupler_length": ("m", "coupler length L3"),
+        "slider_offset": ("m", "offset e of the slider's line from the crank pivot O, along Y"),
         "youngs_modulus": ("Pa", "Young's modulus E of the coupler"),
         "density": ("kg m-3", "density rho of the coupler"),
         "section_width": ("m", "width b of the coupler's rectangular section"),
@@ -242,6 +244,7 @@ COVERAGE_CONTENT = {
     **dict.fromkeys(
         (
             "coupler_length",
+            "slider_offset",
             "youngs_modulus",
             "density",
             "section_width",

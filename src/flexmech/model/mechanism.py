@@ -1,4 +1,4 @@
-"""Typed, validated description of the flexible slider-crank mechanism.
+"""Typed, validated description of the flexible slider-crank mechanism (in-line or offset).
 
 Every field is in SI units, named as in ``docs/conventions.md``. The defaults are the
 example mechanism of Çömen (2011), Section 3.3.1 (after Sadler & Sandor 1973).
@@ -10,7 +10,7 @@ import math
 from dataclasses import asdict, dataclass, fields
 
 from ..errors import ParameterError
-from .checks import in_open_unit_interval, non_negative, positive, positive_int
+from .checks import in_open_unit_interval, non_negative, positive, positive_int, real
 
 THESIS_EXAMPLE_SOURCE = (
     "Çömen, D. (2011), Dynamic Analysis of Planar Flexible Mechanisms, MSc thesis, "
@@ -21,6 +21,7 @@ THESIS_EXAMPLE_SOURCE = (
 FIELD_DESCRIPTIONS = {
     "L3": "coupler length L3 [m]",
     "length_ratio": "length ratio L2/L3 [1]",
+    "offset_ratio": "slider offset ratio e/L3 [1]",
     "mass_ratio": "mass ratio M4/M3 [1]",
     "E": "Young's modulus E [Pa]",
     "rho": "density rho [kg/m^3]",
@@ -35,7 +36,7 @@ FIELD_DESCRIPTIONS = {
 
 @dataclass(frozen=True)
 class Mechanism:
-    """In-line slider-crank with a rigid crank and an elastic pin-ended coupler.
+    """Slider-crank with a rigid crank and an elastic pin-ended coupler, in-line or offset.
 
     Every field is checked on construction (``flexmech.model.checks``) and stored as a
     float (``n_masses``: an int). Defaults: the thesis example mechanism, see
@@ -47,6 +48,10 @@ class Mechanism:
         Coupler length [m], > 0.
     length_ratio : float
         Crank to coupler length ratio L2/L3 [1], in (0, 1).
+    offset_ratio : float
+        Offset e of the slider's line from the crank pivot O, along Y, over L3 [1];
+        default 0 (the thesis's in-line linkage). The crank turns through a full
+        revolution only if L2/L3 + abs(e/L3) < 1.
     mass_ratio : float
         Slider to coupler mass ratio M4/M3 [1], > 0.
     E : float
@@ -69,11 +74,14 @@ class Mechanism:
     Raises
     ------
     ParameterError
-        If a field is outside its range (the message names the field and the range).
+        If a field is outside its range (the message names the field and the range), or
+        the crank cannot turn through a full revolution (the message names the lengths,
+        the rule and the crank angles).
     """
 
     L3: float = 0.3048
     length_ratio: float = 0.5
+    offset_ratio: float = 0.0
     mass_ratio: float = 0.25
     E: float = 6.9e10
     rho: float = 2770.0
@@ -94,10 +102,49 @@ class Mechanism:
                 checked = non_negative(f.name, value, what)
             elif f.name == "n_masses":
                 checked = positive_int(f.name, value, what)
+            elif f.name == "offset_ratio":
+                checked = real(f.name, value, what)
             else:
                 checked = positive(f.name, value, what)
             object.__setattr__(self, f.name, checked)
+        self._check_geometry()
         self._check_derived()
+
+    def _check_geometry(self) -> None:
+        """Refuse a linkage whose crank cannot turn through a full revolution.
+
+        The loop closes as L2 sin theta2 + L3 sin theta3 = e (``docs/conventions.md``): a
+        coupler of length L3 reaches the slider's line at every crank angle only if
+        L2 + |e| < L3. At L2 + |e| = L3 it stands perpendicular to that line (a toggle:
+        theta3 = -90 or +90 degrees, transmission angle 0) at theta2 = 270 degrees (e > 0)
+        or 90 degrees (e < 0); beyond, it cannot reach the line over an arc of crank
+        angles about that one.
+        """
+        lam, eps = self.length_ratio, self.offset_ratio
+        reach = lam + abs(eps)
+        if reach < 1.0:
+            return
+        toggle = 270.0 if eps > 0 else 90.0
+        lengths = (
+            f"L2/L3 = {lam:g} and e/L3 = {eps:g} (L2 + |e| = {reach:g} L3)"
+            if eps
+            else f"L2/L3 = {lam:g}"
+        )
+        if reach == 1.0:
+            where = (
+                "the coupler is perpendicular to the slider's line (a toggle) at crank "
+                f"angle {toggle:g} degrees"
+            )
+        else:
+            half = math.degrees(math.acos((1.0 - abs(eps)) / lam))
+            where = (
+                f"the coupler cannot reach the slider's line for crank angles "
+                f"{toggle - half:.4g} to {toggle + half:.4g} degrees"
+            )
+        raise ParameterError(
+            f"the slider-crank with {lengths} cannot turn its crank through a full "
+            f"revolution: {where}; it needs L2 + |e| < L3"
+        )
 
     def _check_derived(self) -> None:
         """Refuse fields whose derived quantities overflow or underflow (e.g. rho = 1e-300):
@@ -208,6 +255,11 @@ class Mechanism:
     def L2(self) -> float:
         """Crank length L2 = length_ratio L3 [m]."""
         return self.length_ratio * self.L3
+
+    @property
+    def e(self) -> float:
+        """Offset of the slider's line e = offset_ratio L3 [m]."""
+        return self.offset_ratio * self.L3
 
     @property
     def A(self) -> float:

@@ -38,7 +38,7 @@ def summaries(
     n : ndarray of int, shape (cases,)
         Masses of each case.
     geometry : ndarray, shape (cases, g)
-        The linkage's dimensionless geometry of each case (slider-crank: L2/L3) [1].
+        The linkage's dimensionless geometry of each case (slider-crank: L2/L3, e/L3) [1].
     steps : ndarray of int, shape (cases,)
         RK4 steps per revolution of each case (below its stability limit: not checked
         here).

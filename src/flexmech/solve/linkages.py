@@ -28,7 +28,7 @@ class Linkage:
         The code the kernels dispatch on (``flexmech.core.eom``).
     geometry_fields : tuple of str
         The mechanism fields of its dimensionless geometry, in the order of the kernels'
-        geometry row (slider-crank: ``("length_ratio",)``).
+        geometry row (slider-crank: ``("length_ratio", "offset_ratio")``).
     """
 
     name: str
@@ -52,7 +52,9 @@ class Linkage:
         return np.array([float(columns[k]) for k in self.geometry_fields], dtype=np.float64)
 
 
-LINKAGES = {"slider-crank": Linkage("slider-crank", layout.SLIDER_CRANK, ("length_ratio",))}
+LINKAGES = {
+    "slider-crank": Linkage("slider-crank", layout.SLIDER_CRANK, ("length_ratio", "offset_ratio"))
+}
 #: The linkage of ``flexmech.Mechanism`` (the only one so far).
 SLIDER_CRANK = LINKAGES["slider-crank"]
 

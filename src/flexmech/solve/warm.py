@@ -7,6 +7,7 @@ import numpy as np
 from ..model.mechanism import Mechanism
 from .batch import summaries
 from .drivers import case_constants, histories, run_case
+from .linkages import SLIDER_CRANK
 from .settings import INTEGRATORS, Settings, model_code
 
 
@@ -26,7 +27,7 @@ def warm_up() -> None:
     summaries(
         case_constants(mech),
         np.array([3]),
-        np.array([[mech.length_ratio]]),
+        SLIDER_CRANK.geometry(mech.as_dict())[None],
         steps,
         model_code("nonlinear"),
         0.05,

@@ -39,7 +39,18 @@ from . import chunks
 from .axes import axis, check_selection
 
 #: Parameters a sweep may range over: the case coordinates and the mechanism fields.
-SWEEP_PARAMETERS = ("omega2", "mass_ratio", "length_ratio", "n_masses", "L3", "E", "rho", "b", "h")
+SWEEP_PARAMETERS = (
+    "omega2",
+    "mass_ratio",
+    "length_ratio",
+    "offset_ratio",
+    "n_masses",
+    "L3",
+    "E",
+    "rho",
+    "b",
+    "h",
+)
 #: Default sweep step as a fraction of the RK4 limit: keeps the peak midpoint deflection
 #: within 1e-4 of its converged value (benchmarks/sweep.py measures it).
 STEP_FRACTION = 0.5
@@ -126,6 +137,14 @@ class Sweep:
         for name, values in self.axes.items():
             for value in values:
                 self.mechanism_of({name: value})
+        # The crank turns fully for every case if it does for the longest crank with the
+        # largest offset (the rule L2 + |e| < L3 grows with both).
+        corner = {}
+        if "length_ratio" in self.axes:
+            corner["length_ratio"] = max(self.axes["length_ratio"])
+        if "offset_ratio" in self.axes:
+            corner["offset_ratio"] = max(self.axes["offset_ratio"], key=abs)
+        self.mechanism_of(corner)
 
     @property
     def names(self) -> list[str]:

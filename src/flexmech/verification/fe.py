@@ -12,11 +12,12 @@ Exudyn (optional dependency, extra ``fe``) integrates the same mechanism with
   velocity-level coordinate constraint (x and y of O held at 0), so theta2 = omega2 t;
 - pin A: a revolute joint between the crank at (L2, 0) and the coupler's first node (its
   slope is free); pin B: a revolute joint between the last node and a point mass M4, whose
-  y is held at 0 (the slider on the X axis through O, frictionless); no gravity, no
+  Y is held at e (the slider's line, frictionless; e = 0 in-line); no gravity, no
   bending damping (``docs/conventions.md``, Section 2), the axial modes lightly damped
   (``AXIAL_DAMPING_RATIO``);
-- the start of ``flexmech.simulate``: theta2 = 0, the coupler straight along X and every
-  node moving as the rigid linkage does (v = dv/dt = 0 in the coupler frame, 2.84, 2.85);
+- the start of ``flexmech.simulate``: theta2 = 0, the coupler straight from A = (L2, 0)
+  at theta3 = asin(e/L3), and every node moving as the rigid linkage does (v = dv/dt = 0
+  in the coupler frame, 2.84, 2.85);
 - Exudyn's generalized-alpha (Chung & Hulbert; index-3 constraints, Newton at every step)
   with a fixed step, a whole number of steps per output sample.
 
@@ -60,7 +61,11 @@ def _build(mech: Mechanism, n_elements: int, axial_damping_ratio: float):
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     L2, L3, w = mech.L2, mech.L3, mech.omega2
-    omega3 = -mech.length_ratio * w  # 2.19 at theta2 = 0
+    # The rigid linkage at theta2 = 0 (docs/conventions.md): the coupler at theta3 =
+    # asin(e/L3) from A = (L2, 0) to B on the slider's line Y = e; omega3 = -lam omega2 /
+    # cos theta3 (2.19), and B moves along X at ds4/dt = L2 omega2 tan theta3 (2.20).
+    c3, s3 = math.cos(math.asin(mech.offset_ratio)), mech.offset_ratio
+    omega3 = -mech.length_ratio * w / c3
     ground = mbs.AddNode(item.NodePointGround())
     fixed = mbs.AddMarker(item.MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
 
@@ -90,10 +95,15 @@ def _build(mech: Mechanism, n_elements: int, axial_damping_ratio: float):
     nodes = [
         mbs.AddNode(
             item.NodePoint2DSlope1(
-                referenceCoordinates=[L2 + k * le, 0.0, 1.0, 0.0],
-                # Rigid-body velocity at theta2 = 0: A moves at L2 omega2 along Y, B is at
-                # rest (ds4/dt = 0), the slope turns at omega3.
-                initialVelocities=[0.0, L2 * w * (1.0 - k / n_elements), 0.0, omega3],
+                referenceCoordinates=[L2 + k * le * c3, k * le * s3, c3, s3],
+                # Rigid-body velocity at theta2 = 0: A moves at L2 omega2 along Y, the
+                # chord turns at omega3 about A, and so does the slope.
+                initialVelocities=[
+                    -omega3 * k * le * s3,
+                    L2 * w + omega3 * k * le * c3,
+                    -omega3 * s3,
+                    omega3 * c3,
+                ],
             )
         )
         for k in range(n_elements + 1)
@@ -115,7 +125,12 @@ def _build(mech: Mechanism, n_elements: int, axial_damping_ratio: float):
             markerNumbers=[pin_a, mbs.AddMarker(item.MarkerNodePosition(nodeNumber=nodes[0]))]
         )
     )
-    slider = mbs.AddNode(item.NodePoint2D(referenceCoordinates=[L2 + L3, 0.0]))
+    slider = mbs.AddNode(
+        item.NodePoint2D(
+            referenceCoordinates=[L2 + L3 * c3, L3 * s3],
+            initialVelocities=[L2 * w * s3 / c3, 0.0],
+        )
+    )
     mbs.AddObject(item.ObjectMassPoint2D(nodeNumber=slider, mass=mech.M4))
     mbs.AddObject(
         item.ObjectJointRevolute2D(

@@ -8,8 +8,9 @@ coupler bends. A bent inextensible coupler is shorter between its pins, by
 and each material point x moves towards A by u(x) = 1/2 int_0^x v'^2. Here both are
 taken in, in the free-body equations of the thesis itself, written out literally:
 
-- the chord c = L3 - delta closes the loop, L2 sin theta2 + c sin theta3 = 0, so theta3,
-  omega3 and alpha3 follow the deformed coupler and depend on dc/dt, d2c/dt2;
+- the chord c = L3 - delta closes the loop, L2 sin theta2 + c sin theta3 = e (the
+  slider's offset), so theta3, omega3 and alpha3 follow the deformed coupler and depend on
+  dc/dt, d2c/dt2;
 - mass i sits at (X_i, v_i) = (x_i - u_i, v_i) in the chord frame, and its acceleration
   carries the relative terms -d2u_i/dt2 (axial) and -2 omega3 du_i/dt (Coriolis);
 - the slider at B = (c, 0) has the acceleration of that point;
@@ -83,8 +84,9 @@ def kinematics(mech: Mechanism, theta2: float, v, vd, vdd, foreshortening: bool 
     else:
         u = ud = udd = np.zeros((n + 1, k))
     c, cd, cdd = L3 - u[-1], -ud[-1], -udd[-1]
-    # Loop closure with the chord c (Y of A + c i = 0) and its first two time derivatives.
-    s3 = -L2 * np.sin(theta2) / c
+    # Loop closure with the chord c (Y of A + c i = e, the slider's line) and its first
+    # two time derivatives.
+    s3 = (mech.e - L2 * np.sin(theta2)) / c
     c3 = np.sqrt(1.0 - s3 * s3)
     om3 = -(L2 * w2 * np.cos(theta2) + cd * s3) / (c * c3)
     al3 = (L2 * w2**2 * np.sin(theta2) + c * om3**2 * s3 - 2.0 * cd * om3 * c3 - cdd * s3) / (

@@ -30,7 +30,7 @@ from ..model.mechanism import Mechanism
 
 def _rigid(mech: Mechanism, theta2: float):
     L2, L3, w = mech.L2, mech.L3, mech.omega2
-    th3 = math.asin(-L2 * math.sin(theta2) / L3)
+    th3 = math.asin((mech.e - L2 * math.sin(theta2)) / L3)  # L2 sin th2 + L3 sin th3 = e
     om3 = -L2 * w * math.cos(theta2) / (L3 * math.cos(th3))
     al3 = (L2 * w**2 * math.sin(theta2) + L3 * om3**2 * math.sin(th3)) / (L3 * math.cos(th3))
     aAx = -L2 * w**2 * math.cos(theta2 - th3)

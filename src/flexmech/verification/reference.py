@@ -59,7 +59,7 @@ def difference_matrix(n: int, L3: float) -> np.ndarray:
 
 def _rigid_state(mech: Mechanism, theta2: float):
     L2, L3, w = mech.L2, mech.L3, mech.omega2
-    th3 = np.arcsin(-L2 * np.sin(theta2) / L3)  # from 2.13
+    th3 = np.arcsin((mech.e - L2 * np.sin(theta2)) / L3)  # 2.13 with the offset e
     # First and second time derivatives of 2.13, solved for omega3 and alpha3.
     om3 = -L2 * w * np.cos(theta2) / (L3 * np.cos(th3))
     al3 = (L2 * w**2 * np.sin(theta2) + L3 * om3**2 * np.sin(th3)) / (L3 * np.cos(th3))

@@ -71,10 +71,11 @@ N_FORCES = 4
 
 
 @njit(cache=True)
-def rigid_terms(theta2, lam):
+def rigid_terms(theta2, lam, eps):
     """The crank-angle dependent terms of the equation of motion, at theta2 [rad].
 
-    For length ratio lam = L2/L3, in units of omega2 = 1 rad/s, L3 = 1 m, M4 = 1 kg:
+    For length ratio lam = L2/L3 and offset ratio eps = e/L3 (the slider's line at Y = e,
+    ``kinematics``), in units of omega2 = 1 rad/s, L3 = 1 m, M4 = 1 kg:
     (aA_x, aA_y, omega3^2, alpha3, omega3, F43_X sec theta3, tan theta3), i.e. the
     crank-pin acceleration in the coupler frame (first terms of 2.69, 2.70), the coupler's
     rates (2.19, 2.25), and the slider force F43_X = -M4 dds4 (2.77 corrected) divided by
@@ -89,6 +90,8 @@ def rigid_terms(theta2, lam):
         Crank angle [rad].
     lam : float
         Length ratio L2/L3 [1], in (0, 1).
+    eps : float
+        Offset ratio e/L3 [1], lam + abs(eps) < 1.
 
     Returns
     -------
@@ -105,7 +108,7 @@ def rigid_terms(theta2, lam):
     tan_theta3 : float
         tan theta3 [1].
     """
-    th3, om3, al3 = coupler_angle(theta2, lam, 1.0)
+    th3, om3, al3 = coupler_angle(theta2, lam, 1.0, eps)
     c2 = math.cos(theta2)
     s2 = math.sin(theta2)
     c3 = math.cos(th3)
@@ -118,20 +121,20 @@ def rigid_terms(theta2, lam):
 
 
 @njit(cache=True)
-def rigid_table(theta0, dtheta, lam, table):
+def rigid_table(theta0, dtheta, lam, eps, table):
     """Tabulate ``rigid_terms`` on a uniform grid of crank angles.
 
     Parameters
     ----------
     theta0, dtheta : float
         First crank angle and spacing of the grid [rad].
-    lam : float
-        Length ratio L2/L3 [1].
+    lam, eps : float
+        Length ratio L2/L3 and offset ratio e/L3 [1].
     table : ndarray, shape (rows, N_RIGID)
-        Output: table[k] = rigid_terms(theta0 + k dtheta, lam).
+        Output: table[k] = rigid_terms(theta0 + k dtheta, lam, eps).
     """
     for k in range(table.shape[0]):
-        terms = rigid_terms(theta0 + k * dtheta, lam)
+        terms = rigid_terms(theta0 + k * dtheta, lam, eps)
         for c in range(N_RIGID):
             table[k, c] = terms[c]
 

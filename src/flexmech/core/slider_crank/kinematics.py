@@ -1,8 +1,11 @@
-"""Rigid in-line slider-crank: kinematics and kinetics of Çömen (2011), Section 2.1.
+"""Rigid slider-crank: kinematics and kinetics of Çömen (2011), Section 2.1, with an offset.
 
 Numba kernels on floats. Frames, signs and names: ``docs/conventions.md``. The crank
-turns at constant omega2 (alpha2 = 0), theta2 = omega2 t. Every function returns its
-results in SI units: angles [rad], rates [rad/s], [rad/s^2], lengths [m], forces [N].
+turns at constant omega2 (alpha2 = 0), theta2 = omega2 t. The slider's line is parallel
+to X at Y = e (the offset; e = 0 is the thesis's in-line linkage), so the loop closes as
+L2 sin theta2 + L3 sin theta3 = e; e enters theta3 only, its rates are those of the
+thesis's equations (e is constant). Every function returns its results in SI units:
+angles [rad], rates [rad/s], [rad/s^2], lengths [m], forces [N].
 """
 
 from __future__ import annotations
@@ -13,22 +16,25 @@ from numba import njit
 
 
 @njit(cache=True)
-def coupler_angle(theta2, lam, omega2):
+def coupler_angle(theta2, lam, omega2, eps=0.0):
     """theta3, omega3, alpha3 of the coupler for crank angle theta2 [rad].
 
-    theta3 = asin(-lam sin theta2)                                   (2.14, 2.48)
+    theta3 = asin(eps - lam sin theta2)                              (2.14, 2.48 with e)
     omega3 = -lam omega2 cos theta2 / cos theta3                     (2.19)
     alpha3 = (lam omega2^2 sin theta2 + omega3^2 sin theta3)/cos theta3  (2.25, alpha2 = 0)
-    with lam = L2/L3.
+    with lam = L2/L3 and eps = e/L3.
 
     Parameters
     ----------
     theta2 : float
         Crank angle from the X axis [rad].
     lam : float
-        Length ratio L2/L3 [1], in (0, 1) (so that cos theta3 > 0).
+        Length ratio L2/L3 [1], in (0, 1).
     omega2 : float
         Constant crank speed [rad/s].
+    eps : float
+        Offset ratio e/L3 [1], with lam + abs(eps) < 1 (so that cos theta3 > 0 at every
+        crank angle); 0, the default, is the in-line linkage of the thesis.
 
     Returns
     -------
@@ -41,7 +47,9 @@ def coupler_angle(theta2, lam, omega2):
     """
     s2 = math.sin(theta2)
     c2 = math.cos(theta2)
-    theta3 = math.asin(-lam * s2)
+    # -(lam s2 - eps), not eps - lam s2: at eps = 0 the same bits as the thesis's -lam s2,
+    # the sign of a zero included.
+    theta3 = math.asin(-(lam * s2 - eps))
     c3 = math.cos(theta3)
     s3 = math.sin(theta3)
     omega3 = -lam * omega2 * c2 / c3
@@ -50,7 +58,7 @@ def coupler_angle(theta2, lam, omega2):
 
 
 @njit(cache=True)
-def slider_motion(theta2, L2, L3, omega2):
+def slider_motion(theta2, L2, L3, omega2, e=0.0):
     """Slider position s4 [m], velocity [m/s], acceleration [m/s^2] along X.
 
     s4 = L2 cos theta2 + L3 cos theta3                                (2.12)
@@ -62,9 +70,11 @@ def slider_motion(theta2, L2, L3, omega2):
     theta2 : float
         Crank angle [rad].
     L2, L3 : float
-        Crank and coupler lengths [m], L2 < L3.
+        Crank and coupler lengths [m], L2 + abs(e) < L3.
     omega2 : float
         Constant crank speed [rad/s].
+    e : float
+        Offset of the slider's line from O along Y [m] (default 0, in-line).
 
     Returns
     -------
@@ -75,7 +85,7 @@ def slider_motion(theta2, L2, L3, omega2):
     dds4 : float
         Slider acceleration [m/s^2].
     """
-    theta3, omega3, alpha3 = coupler_angle(theta2, L2 / L3, omega2)
+    theta3, omega3, alpha3 = coupler_angle(theta2, L2 / L3, omega2, e / L3)
     s4 = L2 * math.cos(theta2) + L3 * math.cos(theta3)
     ds4 = -L2 * omega2 * math.sin(theta2 - theta3) / math.cos(theta3)
     dds4 = (
@@ -112,7 +122,7 @@ def crank_point_acceleration(theta2, omega2, g2):
 
 
 @njit(cache=True)
-def coupler_centre_acceleration(theta2, L2, L3, omega2, g3):
+def coupler_centre_acceleration(theta2, L2, L3, omega2, g3, e=0.0):
     """Global (X, Y) acceleration of the coupler point at distance g3 from A (2.30, 2.31).
 
     Parameters
@@ -126,13 +136,15 @@ def coupler_centre_acceleration(theta2, L2, L3, omega2, g3):
     g3 : float
         Distance of the point from the crank pin A along the rigid coupler [m] (L3/2:
         its mass centre).
+    e : float
+        Offset of the slider's line [m] (default 0).
 
     Returns
     -------
     aX, aY : float
         Acceleration along the global X and Y axes [m/s^2].
     """
-    theta3, omega3, alpha3 = coupler_angle(theta2, L2 / L3, omega2)
+    theta3, omega3, alpha3 = coupler_angle(theta2, L2 / L3, omega2, e / L3)
     c2 = math.cos(theta2)
     s2 = math.sin(theta2)
     c3 = math.cos(theta3)
@@ -144,7 +156,7 @@ def coupler_centre_acceleration(theta2, L2, L3, omega2, g3):
 
 
 @njit(cache=True)
-def rigid_joint_forces(theta2, L2, L3, omega2, M3, M4, IG):
+def rigid_joint_forces(theta2, L2, L3, omega2, M3, M4, IG, e=0.0):
     """Joint forces on a rigid coupler by Newton-Euler (Section 2.1.3), coupler frame.
 
     The coupler (mass M3, centroidal inertia IG [kg m^2], centre at L3/2) carries the
@@ -166,6 +178,8 @@ def rigid_joint_forces(theta2, L2, L3, omega2, M3, M4, IG):
     IG : float
         Centroidal moment of inertia of the coupler about z [kg m^2] (M3 L3^2/12 for a
         slender bar).
+    e : float
+        Offset of the slider's line [m] (default 0).
 
     Returns
     -------
@@ -174,11 +188,11 @@ def rigid_joint_forces(theta2, L2, L3, omega2, M3, M4, IG):
     F43_x, F43_y : float
         Force on the coupler by the slider at B, along and across the coupler [N].
     """
-    theta3, omega3, alpha3 = coupler_angle(theta2, L2 / L3, omega2)
+    theta3, omega3, alpha3 = coupler_angle(theta2, L2 / L3, omega2, e / L3)
     c3 = math.cos(theta3)
     s3 = math.sin(theta3)
-    agx, agy = coupler_centre_acceleration(theta2, L2, L3, omega2, 0.5 * L3)
-    _, _, dds4 = slider_motion(theta2, L2, L3, omega2)
+    agx, agy = coupler_centre_acceleration(theta2, L2, L3, omega2, 0.5 * L3, e)
+    _, _, dds4 = slider_motion(theta2, L2, L3, omega2, e)
     f43X = -M4 * dds4
     f23X = M3 * agx - f43X
     # Moment about the centre G: (rA-rG) x F23 + (rB-rG) x F43 = IG alpha3, with
