@@ -1,10 +1,11 @@
 """Content digests of NetCDF datasets, independent of flexmech's own code.
 
 A digest covers every variable (name, dimensions, dtype, raw stored values, attributes,
-read undecoded) and the global attributes, except those that record provenance rather
-than results (the commit, the versions, the config as given) and the discovery metadata
-of ACDD-1.3 added since: a dataset that hashes the same holds the same numbers, bit for
-bit, under the same names, units and labels.
+read undecoded; those added since must hold their neutral value, ``ADDED_VARIABLES``) and
+the global attributes, except those that record provenance rather than results (the
+commit, the versions, the config as given) and the discovery metadata of ACDD-1.3 added
+since: a dataset that hashes the same holds the same numbers, bit for bit, under the same
+names, units and labels.
 """
 
 from __future__ import annotations
@@ -45,6 +46,11 @@ ACDD_CONVENTION = "ACDD-1.3"
 #: (flexmech.io.variables.label), metadata added after the redesign.
 VARIABLE_METADATA = {"coverage_content_type"}
 
+#: Variables added since, each with the value it must hold in a dataset written before it
+#: existed: the slider's offset of the offset slider-crank (0 m: in-line). The digest
+#: leaves them out and ``dataset_digest`` checks that value instead.
+ADDED_VARIABLES = {"slider_offset": 0.0}
+
 
 def _plain(value):
     if isinstance(value, np.ndarray):
@@ -58,7 +64,10 @@ def dataset_digest(path) -> str:
     """SHA-256 (first 16 hex digits) of the dataset's content, provenance excluded."""
     h = hashlib.sha256()
     with xr.open_dataset(path, decode_cf=False, mask_and_scale=False, decode_times=False) as ds:
-        for name in sorted(ds.variables):
+        for name, value in ADDED_VARIABLES.items():
+            if name in ds.variables:
+                assert np.all(ds.variables[name].values == value), (path, name)
+        for name in sorted(set(ds.variables) - set(ADDED_VARIABLES)):
             var = ds.variables[name]
             values = np.ascontiguousarray(var.values)
             h.update(

@@ -109,10 +109,11 @@ def case_file(tmp_path_factory):
 
 def test_a_case_dataset_has_what_acdd_asks(case_file):
     # Before the ACDD attributes: 30 of 100 points (title alone of the highly recommended
-    # globals; no coverage_content_type). Now 42 of 84: every point but the standard_name
-    # of each of the 17 variables (3 points each; possible points count 1 of 3 for a
-    # missing one) and the recommended attributes that do not apply (NOT_WRITTEN).
-    assert check_acdd(case_file) == (42, 84)
+    # globals; no coverage_content_type). Now 43 of 86: every point but the standard_name
+    # of each of the 18 variables (3 points each; possible points count 1 of 3 for a
+    # missing one) and the recommended attributes that do not apply (NOT_WRITTEN). (17
+    # variables, 42 of 84, before the slider's offset, slider_offset.)
+    assert check_acdd(case_file) == (43, 86)
     attrs = read_dataset(case_file).attrs
     assert attrs["Conventions"] == "CF-1.11, ACDD-1.3"
     assert attrs["date_created"] == provenance.source_date()

@@ -69,11 +69,14 @@ def rate_term(mech, vd):
     omega2=st.floats(1.0, 200.0),
     kind=st.sampled_from(["both", "both", "rates only", "deflections only"]),
     seed=st.integers(0, 2**32 - 1),
+    reach=st.one_of(st.just(0.0), st.floats(-0.95, 0.95)),
 )
-@example(n=1, theta2=0.7, lam=0.5, mu=0.25, omega2=50.0, kind="both", seed=1)
-@example(n=2, theta2=2.0, lam=0.9, mu=2.0, omega2=200.0, kind="both", seed=2)
-@example(n=40, theta2=4.0, lam=0.5, mu=0.25, omega2=150.0, kind="rates only", seed=3)
-def test_kernel_equals_the_dense_reference(n, theta2, lam, mu, omega2, kind, seed):
+@example(n=1, theta2=0.7, lam=0.5, mu=0.25, omega2=50.0, kind="both", seed=1, reach=0.0)
+@example(n=2, theta2=2.0, lam=0.9, mu=2.0, omega2=200.0, kind="both", seed=2, reach=0.0)
+@example(n=40, theta2=4.0, lam=0.5, mu=0.25, omega2=150.0, kind="rates only", seed=3, reach=0.0)
+@example(n=9, theta2=4.5, lam=0.3, mu=0.25, omega2=50.0, kind="both", seed=4, reach=0.9)
+@example(n=9, theta2=1.5, lam=0.3, mu=0.25, omega2=50.0, kind="both", seed=5, reach=-0.9)
+def test_kernel_equals_the_dense_reference(n, theta2, lam, mu, omega2, kind, seed, reach):
     """The O(n) march and the dense solve of the same affine residual agree to rounding:
     1e-12 of the largest term in the balance, the bending acceleration omega_max^2 |v|, the
     rigid-body (L2 + L3) omega2^2 (as in test_lumped) or the foreshortening term
@@ -81,8 +84,13 @@ def test_kernel_equals_the_dense_reference(n, theta2, lam, mu, omega2, kind, see
     the reference's residual at its solution). Observed over 400 random cases: below 1e-13
     (accelerations) and 2e-15 (forces); where above 2e-14, the kernel's solution has the
     smaller residual in the reference's own equations. "rates only" (v = 0, dv != 0)
-    leaves that sum alone of the foreshortening terms."""
-    mech = Mechanism(n_masses=n, length_ratio=lam, mass_ratio=mu, omega2=omega2)
+    leaves that sum alone of the foreshortening terms. In-line, and with the slider's line
+    offset (reach: e/L3 over its range 0.95 - lam; the reference closes its own loop,
+    L2 sin theta2 + c sin theta3 = e)."""
+    offset = reach * max(0.0, 0.95 - lam)
+    mech = Mechanism(
+        n_masses=n, length_ratio=lam, offset_ratio=offset, mass_ratio=mu, omega2=omega2
+    )
     v, vd = vibrating_state(mech, np.random.default_rng(seed), kind)
     a_ref = fs.accelerations(mech, theta2, v, vd, foreshortening=True)
     _, f_ref = fs.residual(mech, theta2, v, vd, a_ref[:, None], True, forces=True)

@@ -67,12 +67,18 @@ def modal_state(mech, rng):
     omega2=st.floats(1.0, 200.0),
     nonlinear=st.booleans(),
     seed=st.integers(0, 2**32 - 1),
+    reach=st.one_of(st.just(0.0), st.floats(-0.95, 0.95)),
 )
-def test_fast_kernel_equals_dense_reference(n, theta2, lam, mu, omega2, nonlinear, seed):
+def test_fast_kernel_equals_dense_reference(n, theta2, lam, mu, omega2, nonlinear, seed, reach):
     """Two implementations of 2.65-2.85 agree to rounding: 1e-12 (~5000 ulps) of the largest
     term in the balance, the bending acceleration omega_max^2 |v| or the rigid-body
-    L omega2^2 (observed: below 1e-13 over many hypothesis seeds)."""
-    mech = Mechanism(n_masses=n, length_ratio=lam, mass_ratio=mu, omega2=omega2)
+    L omega2^2 (observed: below 1e-13 over many hypothesis seeds); in-line, and with the
+    slider's line offset by e (reach: e/L3 over its range 0.95 - lam, the reference's own
+    loop closure L2 sin theta2 + L3 sin theta3 = e)."""
+    offset = reach * max(0.0, 0.95 - lam)
+    mech = Mechanism(
+        n_masses=n, length_ratio=lam, offset_ratio=offset, mass_ratio=mu, omega2=omega2
+    )
     v, vd = modal_state(mech, np.random.default_rng(seed))
     a_ref, f_ref = reference.accelerations(mech, theta2, v, vd, linear=not nonlinear)
     a, f = kernel(mech, theta2, v, vd, nonlinear)

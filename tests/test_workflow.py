@@ -147,8 +147,10 @@ def test_every_dataset_has_what_acdd_asks(runs):
     assert len(paths) == 6 + 6 + 2 + 3 + 2 + 1, paths
     scores = {p.relative_to(results).as_posix(): check_acdd(p) for p in paths}
     # Before the ACDD attributes chapter3.nc scored 35 of 107; now all but the standard
-    # names and what cannot apply (tests/test_archive.py, check_acdd).
-    assert scores["datasets/chapter3.nc"] == (47, 90)
+    # names and what cannot apply (tests/test_archive.py, check_acdd). The slider's offset
+    # (the variable slider_offset, since the offset slider-crank) adds two checks, of which
+    # it passes one: 48 of 92, from 47 of 90.
+    assert scores["datasets/chapter3.nc"] == (48, 92)
 
 
 def test_the_manifest_lists_every_file_written_and_sha256sum_accepts_it(runs):
