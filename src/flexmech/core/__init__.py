@@ -10,4 +10,5 @@ from .cache import kernel_cache_dir
 
 with kernel_cache_dir():  # the kernels bind their numba cache folder as they are defined
     from . import banded, beam, eom, generalized_alpha, rk4, status  # noqa: F401
+    from .four_bar import kinematics as four_bar_kinematics  # noqa: F401
     from .slider_crank import coupler, foreshortening, kinematics  # noqa: F401

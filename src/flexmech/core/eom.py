@@ -20,7 +20,8 @@ import numpy as np
 from numba import njit
 
 from . import mathieu
-from .layout import MATHIEU, MODEL_FORESHORTENING, SLIDER_CRANK
+from .four_bar import kinematics as four_bar
+from .layout import FOUR_BAR, MATHIEU, MODEL_FORESHORTENING, SLIDER_CRANK
 from .slider_crank import coupler, foreshortening
 
 
@@ -84,13 +85,16 @@ def rigid_table(linkage, theta0, dtheta, geometry, table):
     theta0, dtheta : float
         First crank angle and spacing [rad].
     geometry : ndarray, shape (g,)
-        The linkage's dimensionless geometry (slider-crank: [L2/L3, e/L3]) [1].
+        The linkage's dimensionless geometry (slider-crank: [L2/L3, e/L3]; four-bar: the
+        row of ``four_bar.kinematics``, ``G_*``) [1].
     table : ndarray, shape (rows, N_RIGID)
         Output: row k holds the terms at theta0 + k dtheta, in the scaled units of the
         linkage (slider-crank: ``coupler.rigid_terms``).
     """
     if linkage == SLIDER_CRANK:
         coupler.rigid_table(theta0, dtheta, geometry[0], geometry[1], table)
+    elif linkage == FOUR_BAR:
+        four_bar.rigid_table(theta0, dtheta, geometry, table)
     elif linkage == MATHIEU:
         mathieu.rigid_table(theta0, dtheta, geometry[0], geometry[1], table)
 
@@ -130,7 +134,8 @@ def response(linkage, rigid_tables, table_of_case, row, v, vd, p, model, vdd, wo
         and keep what ``moments`` reads; ``forces`` (B, components) is an output: the
         joint forces on the elastic link in its own frame [N].
     """
-    if linkage == SLIDER_CRANK:
+    if linkage == SLIDER_CRANK or linkage == FOUR_BAR:
+        # The foreshortening kernel is the slider-crank's (solve refuses it for others).
         if model == MODEL_FORESHORTENING:
             foreshortening.response(
                 rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces
@@ -158,7 +163,7 @@ def moments(linkage, work, p, acc, out):
     out : ndarray, shape (n, B)
         Output: the bending moments M_i = EI (d2v/dx2)_i [N m], sagging positive.
     """
-    if linkage == SLIDER_CRANK:
+    if linkage == SLIDER_CRANK or linkage == FOUR_BAR:
         coupler.bending_moments(work, p, acc, out)
 
 
@@ -185,7 +190,7 @@ def summarise(linkage, v, forces, p, c, last, summary, moments):
     moments : ndarray, shape (n, B)
         Bending moments of the same evaluation [N m] (``moments``).
     """
-    if linkage == SLIDER_CRANK:
+    if linkage == SLIDER_CRANK or linkage == FOUR_BAR:
         coupler.summarise(v, forces, p, c, last, summary, moments)
 
 
@@ -205,7 +210,7 @@ def finish_summary(linkage, summary, c, rms_samples):
     rms_samples : int
         Number of samples summed into the RMS column (>= 1).
     """
-    if linkage == SLIDER_CRANK:
+    if linkage == SLIDER_CRANK or linkage == FOUR_BAR:
         coupler.finish_summary(summary, c, rms_samples)
 
 

@@ -15,6 +15,7 @@ from numba import njit
 from . import eom, mathieu
 from .banded import band_solve
 from .layout import (
+    FOUR_BAR,
     MATHIEU,
     MODEL_FORESHORTENING,
     NEWTON_FAILED,
@@ -115,7 +116,7 @@ def generalized_alpha(
     vd = vd0.copy()
     acc = np.empty((n, 1))
     eom.rigid_table(linkage, 0.0, 0.0, geometry, rigid[0])
-    if linkage == SLIDER_CRANK:  # linkage dispatch: see eom.response
+    if linkage == SLIDER_CRANK or linkage == FOUR_BAR:  # linkage dispatch: eom.response
         if model == MODEL_FORESHORTENING:
             foreshortening.response(rigid, tab, 0, v, vd, p, acc, work, accs, forces)
         else:
@@ -149,7 +150,7 @@ def generalized_alpha(
             for i in range(n):
                 vt[i, 0] = vhat[i] + bp * x[i]
                 vdt[i, 0] = vdhat[i] + gp * x[i]
-            if linkage == SLIDER_CRANK:  # linkage dispatch: see eom.response
+            if linkage == SLIDER_CRANK or linkage == FOUR_BAR:  # linkage dispatch: eom.response
                 if model == MODEL_FORESHORTENING:
                     foreshortening.response(rigid, tab, 0, vt, vdt, p, f, work, accs, forces)
                 else:

@@ -31,6 +31,9 @@ SLIDER_CRANK = 0
 #: Not a linkage: the Mathieu equation (``flexmech.core.mathieu``), stepped by
 #: ``generalized_alpha`` only, to check the stability charts' monodromy on a known chart.
 MATHIEU = 1
+#: The four-bar with an elastic coupler and a rigid rocker (``flexmech.core.four_bar``):
+#: the slider-crank's coupler kernels on crank-angle tables of its own.
+FOUR_BAR = 2
 
 #: The models of the elastic coupler, by code (``flexmech.solve.settings.MODELS`` by
 #: name): the thesis model linearised in v, the thesis model with all its terms (eq.

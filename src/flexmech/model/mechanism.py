@@ -93,7 +93,7 @@ class Mechanism:
     rayleigh_beta: float = 0.0
 
     def __post_init__(self):
-        for f in fields(self):
+        for f in fields(Mechanism):  # a subclass checks its own fields first
             what = FIELD_DESCRIPTIONS[f.name]
             value = getattr(self, f.name)
             if f.name == "length_ratio":
@@ -238,7 +238,7 @@ class Mechanism:
                 f"unknown mechanism parameter {unknown[0]!r}: allowed are "
                 f"{', '.join(self.field_names())}"
             )
-        return Mechanism(**{**asdict(self), **changes})
+        return type(self)(**{**asdict(self), **changes})
 
     def as_dict(self) -> dict:
         """The fields as a dict, name to value (SI units).

@@ -14,6 +14,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core import layout
+from ..model.four_bar import BRANCHES
+
+#: Geometry fields given as text, and the number each stands for in the geometry row.
+TEXT_FIELDS = {"branch": BRANCHES}
 
 
 @dataclass(frozen=True)
@@ -49,14 +53,29 @@ class Linkage:
         ndarray of float64, shape (g,)
             The values of ``geometry_fields`` [1], g = len(geometry_fields).
         """
-        return np.array([float(columns[k]) for k in self.geometry_fields], dtype=np.float64)
+        return np.array(
+            [
+                TEXT_FIELDS[k][columns[k]] if k in TEXT_FIELDS else float(columns[k])
+                for k in self.geometry_fields
+            ],
+            dtype=np.float64,
+        )
 
 
 LINKAGES = {
-    "slider-crank": Linkage("slider-crank", layout.SLIDER_CRANK, ("length_ratio", "offset_ratio"))
+    "slider-crank": Linkage("slider-crank", layout.SLIDER_CRANK, ("length_ratio", "offset_ratio")),
+    # The columns G_* of flexmech.core.four_bar.kinematics, in their order.
+    "four-bar": Linkage(
+        "four-bar",
+        layout.FOUR_BAR,
+        ("length_ratio", "ground_ratio", "rocker_ratio", "branch", "rocker_inertia_ratio"),
+    ),
 }
-#: The linkage of ``flexmech.Mechanism`` (the only one so far).
+#: The linkage of ``flexmech.Mechanism``: the one the drivers run so far.
 SLIDER_CRANK = LINKAGES["slider-crank"]
+#: The linkage of ``flexmech.model.four_bar.FourBar``: its kernels and tables are in place
+#: (``flexmech.core.four_bar``); the drivers, datasets and workflow do not take it yet.
+FOUR_BAR = LINKAGES["four-bar"]
 
 
 def kernel_constants(columns: Mapping, count: int) -> np.ndarray:

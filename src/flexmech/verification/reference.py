@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..model.four_bar import BRANCHES, FourBar
 from ..model.mechanism import Mechanism
 
 
@@ -57,7 +58,42 @@ def difference_matrix(n: int, L3: float) -> np.ndarray:
     return K
 
 
+def _four_bar_state(mech: FourBar, theta2: float):
+    """The rigid four-bar at theta2, solved here on its own: B where the circles about A
+    (radius L3) and O4 (L4) meet, on the branch's side of the line A -> O4; the rates and
+    accelerations from the loop's derivatives as 2x2 linear solves; the rocker's moment
+    balance about O4, I4 alpha4 = L4 (F34 . n4), as the condition F43 . n4 = -I4 alpha4/L4
+    on the force the coupler gets at B (n4 = e^{i theta4} turned +90 degrees)."""
+    L1, L2, L3, L4 = mech.lengths
+    w = mech.omega2
+    e2 = np.array([np.cos(theta2), np.sin(theta2)])
+    A = L2 * e2
+    D = np.array([L1, 0.0]) - A
+    d = np.hypot(*D)
+    a = (L3**2 - L4**2 + d**2) / (2 * d)
+    h = np.sqrt(L3**2 - a**2)
+    B = A + a * D / d + BRANCHES[mech.branch] * h * np.array([-D[1], D[0]]) / d
+    th3 = np.arctan2(*(B - A)[::-1])
+    th4 = np.arctan2(*(B - np.array([L1, 0.0]))[::-1])
+    e3 = np.array([np.cos(th3), np.sin(th3)])
+    e4 = np.array([np.cos(th4), np.sin(th4)])
+    perp = np.array([[0.0, -1.0], [1.0, 0.0]])  # turns a vector +90 degrees
+    # d/dt of L2 e2 + L3 e3 = L1 + L4 e4: L3 om3 (perp e3) - L4 om4 (perp e4) = -L2 w perp e2.
+    J = np.column_stack([L3 * perp @ e3, -L4 * perp @ e4])
+    om3, om4 = np.linalg.solve(J, -L2 * w * perp @ e2)
+    # d2/dt2: the same matrix on (al3, al4), the centripetal terms on the right.
+    al3, al4 = np.linalg.solve(J, L2 * w**2 * e2 + L3 * om3**2 * e3 - L4 * om4**2 * e4)
+    aA = -L2 * w**2 * e2
+    ex, ey = e3, perp @ e3
+    return th3, om3, al3, aA @ ex, aA @ ey, (perp @ e4, -mech.I4 * al4 / L4)
+
+
 def _rigid_state(mech: Mechanism, theta2: float):
+    """(theta3, omega3, alpha3, aA_x, aA_y, (n, F_n)): the rigid linkage at theta2, and
+    what the body at B imposes on the force F43 on the coupler there: F43 . n = F_n
+    (n a global unit vector; the slider: n = X, F_n = F43_X = -M4 dds4, 2.77)."""
+    if isinstance(mech, FourBar):
+        return _four_bar_state(mech, theta2)
     L2, L3, w = mech.L2, mech.L3, mech.omega2
     th3 = np.arcsin((mech.e - L2 * np.sin(theta2)) / L3)  # 2.13 with the offset e
     # First and second time derivatives of 2.13, solved for omega3 and alpha3.
@@ -69,7 +105,7 @@ def _rigid_state(mech: Mechanism, theta2: float):
     dds4 = (
         -L2 * w**2 * np.cos(theta2) - L3 * al3 * np.sin(th3) - L3 * om3**2 * np.cos(th3)
     )  # d2/dt2 of 2.12
-    return th3, om3, al3, aA @ ex, aA @ ey, dds4
+    return th3, om3, al3, aA @ ex, aA @ ey, (np.array([1.0, 0.0]), -mech.M4 * dds4)
 
 
 def _moment(mech: Mechanism, theta2, v, vd, vdd, linear=False, damping=None):
@@ -81,7 +117,9 @@ def _moment(mech: Mechanism, theta2, v, vd, vdd, linear=False, damping=None):
     n, L3 = mech.n_masses, mech.L3
     m = mech.M3 / n
     x = (2.0 * np.arange(1, n + 1) - 1.0) * L3 / (2 * n)
-    th3, om3, al3, aAx, aAy, dds4 = _rigid_state(mech, theta2)
+    th3, om3, al3, aAx, aAy, (normal, F_n) = _rigid_state(mech, theta2)
+    ex = np.array([np.cos(th3), np.sin(th3)])
+    ey = np.array([-np.sin(th3), np.cos(th3)])
 
     def dalembert(v, vd, vdd):
         """D'Alembert forces (D_x, D_y) [N] of the masses for the state (v, vd, vdd)."""
@@ -94,8 +132,8 @@ def _moment(mech: Mechanism, theta2, v, vd, vdd, linear=False, damping=None):
         """(F23x, F23y, F43x, F43y) [N] from the D'Alembert forces (2.73-2.77, corrected)."""
         F43y = -np.sum(x * Dy) / L3 + np.sum(v * Dx_v) / L3  # 2.73
         F23y = -F43y - np.sum(Dy)  # 2.74
-        F43X = -mech.M4 * dds4  # 2.77: the force on the coupler
-        F43x = F43X / np.cos(th3) + F43y * np.tan(th3)  # 2.75, corrected
+        # F43 . n = F_n with F43 = F43x ex + F43y ey (2.75 corrected, for the slider).
+        F43x = (F_n - F43y * (ey @ normal)) / (ex @ normal)
         F23x = -F43x - np.sum(Dx)  # 2.76
         return F23x, F23y, F43x, F43y
 

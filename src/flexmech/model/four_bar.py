@@ -1,0 +1,194 @@
+"""Typed, validated description of a four-bar with an elastic coupler and a rigid rocker.
+
+Frames and names: ``docs/conventions.md``, Section 2 (the four-bar); the equations:
+``docs/model.md``, Section 11. Lengths are given as ratios to the coupler length L3, as
+the slider-crank's crank is (``length_ratio``): ground L1 (O2 to O4), rocker L4 (O4 to B).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..errors import ParameterError
+from .checks import positive
+from .mechanism import FIELD_DESCRIPTIONS, Mechanism
+
+#: The meaning and unit of each field the four-bar adds to ``Mechanism``'s.
+FOUR_BAR_FIELDS = {
+    "ground_ratio": "ground to coupler length ratio L1/L3 [1]",
+    "rocker_ratio": "rocker to coupler length ratio L4/L3 [1]",
+    "branch": "assembly branch, open or crossed",
+    "rocker_inertia_ratio": "rocker inertia about O4 over M4 L4^2, I4/(M4 L4^2) [1]",
+}
+
+#: The assembly branches and their sign in ``flexmech.core.four_bar.kinematics``.
+BRANCHES = {"open": 1.0, "crossed": -1.0}
+
+#: Sources of the defaults: a crank-rocker of the thesis coupler's proportions, the
+#: rocker a uniform bar (I4 = M4 L4^2/3) of the thesis slider's mass ratio.
+FOUR_BAR_SOURCE = (
+    "flexmech's own example: the coupler, crank and masses of Çömen (2011), Section 3.3.1, "
+    "with ground L1 = 1.2 L3 and a uniform-bar rocker L4 = 0.9 L3"
+)
+
+
+def grashof_class(L1: float, L2: float, L3: float, L4: float) -> str:
+    """The four-bar's class by Grashof's rule, s + l against p + q.
+
+    Parameters
+    ----------
+    L1, L2, L3, L4 : float
+        Ground, crank, coupler and rocker lengths [m].
+
+    Returns
+    -------
+    str
+        ``"crank-rocker"`` (Grashof, the crank shortest), ``"double-crank"`` (Grashof,
+        the ground shortest), ``"double-rocker"`` (Grashof, the coupler or the rocker
+        shortest), ``"change-point"`` (s + l = p + q) or ``"triple-rocker"``
+        (non-Grashof, s + l > p + q).
+    """
+    lengths = sorted((L1, L2, L3, L4))
+    excess = (lengths[0] + lengths[3]) - (lengths[1] + lengths[2])
+    if abs(excess) <= 1e-12 * lengths[3]:
+        return "change-point"
+    if excess > 0:
+        return "triple-rocker"
+    shortest = min(L1, L2, L3, L4)
+    if L2 == shortest:
+        return "crank-rocker"
+    if L1 == shortest:
+        return "double-crank"
+    return "double-rocker"
+
+
+def full_rotation_problem(L1: float, L2: float, L3: float, L4: float) -> str | None:
+    """Why the crank cannot turn through a full revolution, or None if it can.
+
+    The distance d from A to O4 runs over [|L1 - L2|, L1 + L2] as the crank turns
+    (d^2 = L1^2 + L2^2 - 2 L1 L2 cos theta2); the loop closes where |L3 - L4| <= d <=
+    L3 + L4, and at either end the coupler and the rocker are in line (transmission angle
+    180 or 0 degrees: a toggle). The crank turns fully iff L1 + L2 < L3 + L4 and
+    |L1 - L2| > |L3 - L4| (Grashof's crank-rockers and double-cranks).
+
+    Parameters
+    ----------
+    L1, L2, L3, L4 : float
+        Ground, crank, coupler and rocker lengths [m], each > 0.
+
+    Returns
+    -------
+    str or None
+        The toggle's crank angle, or the arc of crank angles where the loop cannot close.
+    """
+    c_far = (L1 * L1 + L2 * L2 - (L3 + L4) ** 2) / (2.0 * L1 * L2)  # d = L3 + L4
+    c_near = (L1 * L1 + L2 * L2 - (L3 - L4) ** 2) / (2.0 * L1 * L2)  # d = |L3 - L4|
+    tol = 1e-12  # lengths given as ratios round: a toggle is within rounding of cos = -1, 1
+    if c_far >= 1.0 - tol or c_near <= -1.0 + tol or c_far >= c_near:
+        return "it cannot be assembled at any crank angle"
+    reach = "the coupler and the rocker cannot reach each other for crank angles"
+    if c_far > -1.0 - tol:  # d reaches L3 + L4 about theta2 = 180 degrees
+        if c_far < -1.0 + tol:
+            return "the coupler and the rocker are in line (a toggle) at crank angle 180 degrees"
+        edge = math.degrees(math.acos(c_far))
+        return f"{reach} {edge:.4g} to {360.0 - edge:.4g} degrees"
+    if c_near < 1.0 + tol:  # d falls to |L3 - L4| about theta2 = 0
+        if c_near > 1.0 - tol:
+            return "the coupler and the rocker are folded (a toggle) at crank angle 0 degrees"
+        edge = math.degrees(math.acos(c_near))
+        return f"{reach} {-edge:.4g} to {edge:.4g} degrees"
+    return None
+
+
+@dataclass(frozen=True)
+class FourBar(Mechanism):
+    """Four-bar O2 A B O4 with a rigid crank, an elastic pin-ended coupler, a rigid rocker.
+
+    The coupler, its material and section, the crank, the speed, the masses and damping are
+    the fields of ``Mechanism`` (``mass_ratio`` is the rocker's mass over M3); the fields
+    below add the ground, the rocker and the assembly branch. ``offset_ratio`` is the
+    slider-crank's and must stay 0. Defaults: ``FOUR_BAR_SOURCE``.
+
+    Parameters
+    ----------
+    ground_ratio : float
+        Ground length over the coupler's, L1/L3 [1], > 0 (O2 to O4 along X).
+    rocker_ratio : float
+        Rocker length over the coupler's, L4/L3 [1], > 0.
+    branch : str
+        ``"open"`` (B to the left of the line from A to O4) or ``"crossed"``.
+    rocker_inertia_ratio : float
+        I4/(M4 L4^2) [1], > 0: the rocker's moment of inertia about O4 over that of its
+        mass at B; 1/3 (default) is a uniform bar, 1 a point mass at B.
+
+    Raises
+    ------
+    ParameterError
+        If a field is outside its range, or the crank cannot turn through a full
+        revolution (the message names the lengths, the Grashof class and the crank angles).
+    """
+
+    ground_ratio: float = 1.2
+    rocker_ratio: float = 0.9
+    branch: str = "open"
+    rocker_inertia_ratio: float = 1.0 / 3.0
+
+    def __post_init__(self):
+        for name in ("ground_ratio", "rocker_ratio", "rocker_inertia_ratio"):
+            value = positive(name, getattr(self, name), FOUR_BAR_FIELDS[name])
+            object.__setattr__(self, name, value)
+        if self.branch not in BRANCHES:
+            raise ParameterError(
+                f"branch = {self.branch!r} is not allowed: the assembly branch is "
+                f"{' or '.join(repr(b) for b in BRANCHES)}"
+            )
+        if self.offset_ratio != 0:
+            raise ParameterError(
+                f"offset_ratio = {self.offset_ratio!r} is not allowed for a four-bar: the "
+                "offset is the slider-crank's (the four-bar's ground is ground_ratio)"
+            )
+        super().__post_init__()
+
+    def _check_geometry(self) -> None:
+        L1, L2, L3, L4 = self.lengths
+        problem = full_rotation_problem(L1, L2, L3, L4)
+        if problem is None:
+            return
+        raise ParameterError(
+            f"the four-bar with L1/L3 = {self.ground_ratio:g}, L2/L3 = {self.length_ratio:g}, "
+            f"L4/L3 = {self.rocker_ratio:g} (a {grashof_class(L1, L2, L3, L4)}) cannot turn "
+            f"its crank through a full revolution: {problem}; it needs L1 + L2 < L3 + L4 "
+            "and |L1 - L2| > |L3 - L4| (a Grashof crank-rocker or double-crank)"
+        )
+
+    @classmethod
+    def describe(cls, name: str) -> str:
+        """The field's meaning with its unit (``FOUR_BAR_FIELDS``, else ``Mechanism``'s).
+
+        Parameters
+        ----------
+        name : str
+            A field name.
+
+        Returns
+        -------
+        str
+            Its description.
+        """
+        return FOUR_BAR_FIELDS.get(name) or FIELD_DESCRIPTIONS[name]
+
+    @property
+    def lengths(self) -> tuple[float, float, float, float]:
+        """(L1, L2, L3, L4) [m]: ground, crank, coupler, rocker."""
+        return (self.ground_ratio * self.L3, self.L2, self.L3, self.rocker_ratio * self.L3)
+
+    @property
+    def grashof(self) -> str:
+        """The class by Grashof's rule (``grashof_class``)."""
+        return grashof_class(*self.lengths)
+
+    @property
+    def I4(self) -> float:
+        """The rocker's moment of inertia about O4, rocker_inertia_ratio M4 L4^2 [kg m^2]."""
+        return self.rocker_inertia_ratio * self.M4 * self.lengths[3] ** 2

@@ -1,0 +1,218 @@
+"""The four-bar with an elastic coupler and a rigid rocker (``flexmech.core.four_bar``,
+``flexmech.model.four_bar``): kinematics against finite differences and the loop, both
+branches; Grashof's classes of known linkages; the geometry's rule; the slider-crank as
+its limit; the kernel against the dense reference, which solves the linkage on its own."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from flexmech.core import eom, layout
+from flexmech.core.four_bar.kinematics import angles, rates, rigid_terms
+from flexmech.core.rk4 import rk4
+from flexmech.core.slider_crank.coupler import rigid_terms as slider_crank_terms
+from flexmech.errors import ParameterError
+from flexmech.model.four_bar import BRANCHES, FourBar, full_rotation_problem, grashof_class
+from flexmech.solve import drivers
+from flexmech.solve.linkages import FOUR_BAR
+from flexmech.verification import reference
+
+from .test_lumped import highest_frequency, modal_state
+
+#: Lengths L1, L2, L4 over L3 of crank-rockers and double-cranks, kept away from their
+#: toggles: L1 + L2 <= L3 + L4 - 0.15 and |L1 - L2| >= |L3 - L4| + 0.15.
+lengths = st.tuples(st.floats(0.2, 2.5), st.floats(0.05, 0.8), st.floats(0.2, 2.5))
+branches = st.sampled_from(sorted(BRANCHES))
+
+
+def turning(L1, L2, L4):
+    return L1 + L2 <= 1.0 + L4 - 0.15 and abs(L1 - L2) >= abs(1.0 - L4) + 0.15
+
+
+def closed(theta2, L1, L2, L4, branch):
+    th3, th4 = angles(theta2, L1, L2, 1.0, L4, BRANCHES[branch])
+    return th3, th4
+
+
+@settings(max_examples=80, deadline=None)
+@given(theta2=st.floats(0.0, 2 * math.pi), lengths=lengths, branch=branches)
+def test_the_loop_closes_on_the_branch_asked_for(theta2, lengths, branch):
+    L1, L2, L4 = lengths
+    assume(turning(L1, L2, L4))
+    th3, th4 = closed(theta2, L1, L2, L4, branch)
+    A = L2 * np.array([math.cos(theta2), math.sin(theta2)])
+    B = A + np.array([math.cos(th3), math.sin(th3)])
+    assert np.allclose(B, [L1 + L4 * math.cos(th4), L4 * math.sin(th4)], atol=1e-13)
+    D = np.array([L1, 0.0]) - A  # open: B to the left of the line from A to O4
+    side = D[0] * (B - A)[1] - D[1] * (B - A)[0]
+    assert math.copysign(1.0, side) == BRANCHES[branch]
+
+
+@settings(max_examples=80, deadline=None)
+@given(theta2=st.floats(0.0, 2 * math.pi), lengths=lengths, branch=branches)
+def test_rates_are_the_central_differences_of_the_angles(theta2, lengths, branch):
+    L1, L2, L4 = lengths
+    assume(turning(L1, L2, L4))
+    w, h = 40.0, 1e-5
+    th3, th4 = closed(theta2, L1, L2, L4, branch)
+    om3, om4, al3, al4 = rates(theta2, th3, th4, L2, 1.0, L4, w)
+    (a3, a4), (c3, c4) = (closed(theta2 + k * h, L1, L2, L4, branch) for k in (-1, 1))
+
+    def wrap(x):
+        return (x + math.pi) % (2 * math.pi) - math.pi
+
+    # d/dt = omega2 d/dtheta2; second differences carry rounding ~ eps/h^2.
+    assert om3 == pytest.approx(w * wrap(c3 - a3) / (2 * h), rel=1e-6, abs=1e-6 * w)
+    assert om4 == pytest.approx(w * wrap(c4 - a4) / (2 * h), rel=1e-6, abs=1e-6 * w)
+    d3 = (wrap(c3 - th3) - wrap(th3 - a3)) / h**2
+    d4 = (wrap(c4 - th4) - wrap(th4 - a4)) / h**2
+    assert al3 == pytest.approx(w * w * d3, rel=1e-3, abs=1e-3 * w * w)
+    assert al4 == pytest.approx(w * w * d4, rel=1e-3, abs=1e-3 * w * w)
+
+
+@pytest.mark.parametrize(
+    "L1, L2, L3, L4, kind",
+    [
+        # s + l against p + q, the shortest link named (hand-checked):
+        (7.0, 2.0, 6.0, 5.0, "crank-rocker"),  # 2 + 7 < 6 + 5, the crank shortest
+        (2.0, 7.0, 6.0, 5.0, "double-crank"),  # the ground shortest
+        (7.0, 5.0, 2.0, 6.0, "double-rocker"),  # the coupler shortest
+        (7.0, 6.0, 5.0, 2.0, "double-rocker"),  # the rocker shortest
+        (7.0, 4.0, 5.0, 6.0, "change-point"),  # 4 + 7 = 5 + 6
+        (7.0, 4.5, 5.0, 6.0, "triple-rocker"),  # 4.5 + 7 > 5 + 6
+    ],
+)
+def test_grashof_classes_of_known_linkages(L1, L2, L3, L4, kind):
+    assert grashof_class(L1, L2, L3, L4) == kind
+    # The crank turns fully exactly for Grashof's crank-rockers and double-cranks.
+    turns = full_rotation_problem(L1, L2, L3, L4) is None
+    assert turns == (kind in ("crank-rocker", "double-crank"))
+
+
+def test_a_four_bar_whose_crank_cannot_turn_is_refused_naming_class_and_angles():
+    # L1 = 2, L2 = 0.5, L3 = 1, L4 = 0.9 (over L3): d = |O4 - A| reaches L3 + L4 = 1.9 where
+    # 4 + 0.25 - 2 cos theta2 = 3.61, cos theta2 = 0.32: from 71.34 to 288.66 degrees.
+    with pytest.raises(ParameterError) as exc:
+        FourBar(ground_ratio=2.0, rocker_ratio=0.9)
+    message = str(exc.value)
+    assert "\n" not in message and "(a triple-rocker)" in message
+    assert "crank angles 71.34 to 288.7 degrees" in message
+    # In line at 180 degrees: L1 + L2 = L3 + L4 (a change-point).
+    with pytest.raises(ParameterError, match="a toggle\\) at crank angle 180 degrees"):
+        FourBar(ground_ratio=1.2, rocker_ratio=0.7)
+    with pytest.raises(ParameterError, match="branch = 'up' is not allowed"):
+        FourBar(branch="up")
+    with pytest.raises(ParameterError, match="offset_ratio = 0.1 is not allowed for a four-bar"):
+        FourBar(offset_ratio=0.1)
+    assert FourBar().grashof == "crank-rocker"
+    assert FourBar(ground_ratio=0.3, length_ratio=0.6, rocker_ratio=0.8).grashof == "double-crank"
+
+
+def limit_geometry(L4):
+    """A four-bar whose rocker, a point mass M4 at B (I4 = M4 L4^2), swings about O4 a
+    distance L4 below the point (1, 0) of the slider's line (lengths over L3, crank 0.5):
+    B's circle touches that line there, so B's path tends to the line as 1/L4. The
+    four-bar's X runs from O2 to O4, turned by beta from the slider-crank's X."""
+    beta = math.atan2(-L4, 1.0)
+    return np.array([0.5, math.hypot(1.0, L4), L4, 1.0, 1.0]), beta
+
+
+def test_the_four_bar_tends_to_the_slider_crank_like_one_over_the_rocker_length():
+    # Every one of the seven crank-angle terms is a quantity of the coupler's own frame,
+    # so the four-bar's at theta2 - beta are compared with the slider-crank's at theta2.
+    theta = np.linspace(0.0, 2 * math.pi, 73)
+    slider = np.array([slider_crank_terms(t, 0.5, 0.0) for t in theta])
+    errors = []
+    for L4 in (10.0, 20.0, 40.0, 80.0, 160.0):
+        geometry, beta = limit_geometry(L4)
+        four = np.array([rigid_terms(t - beta, geometry) for t in theta])
+        errors.append(np.abs(four - slider).max() / np.abs(slider).max())
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all(np.abs(orders[1:] - 1.0) < 0.05), orders
+
+
+def test_the_coupler_response_tends_to_the_slider_cranks_like_one_over_the_rocker_length():
+    # The same limit on the coupler's midpoint history over one revolution from rest, both
+    # run by the package's RK4 kernel on their own crank-angle tables.
+    mech = FourBar()
+    n, steps = mech.n_masses, 720
+    p = drivers.case_constants(mech)
+    status, stop = np.zeros(1, np.int64), np.zeros(1, np.int64)
+
+    def midpoint(code, theta0, geometry):
+        table = np.zeros((1, 2 * steps, eom.table_width(code)))
+        eom.rigid_table(code, theta0, math.pi / steps, geometry, table[0])
+        V, VD = np.zeros((steps + 1, n, 1)), np.zeros((steps + 1, n, 1))
+        zero = np.zeros((n, 1))
+        args = (zero, zero, steps, steps, 1, V, VD, status, stop, np.zeros((1, 6)))
+        rk4(code, p, table, np.zeros(1, np.int64), layout.MODEL_NONLINEAR, *args)
+        assert status[0] == layout.OK
+        return V[:, n // 2, 0]
+
+    slider = midpoint(layout.SLIDER_CRANK, 0.0, np.array([0.5, 0.0]))
+    errors = []
+    for L4 in (20.0, 40.0, 80.0):
+        geometry, beta = limit_geometry(L4)
+        four = midpoint(layout.FOUR_BAR, -beta, geometry)
+        errors.append(np.abs(four - slider).max() / np.abs(slider).max())
+    order = math.log2(errors[1] / errors[2])
+    # Measured: 4.75 %, 2.36 %, 1.18 % of the peak; order 1.005.
+    assert errors[0] > errors[1] > errors[2] and abs(order - 1.0) < 0.1, (errors, order)
+
+
+def kernel(mech, theta2, v, vd, model):
+    n = mech.n_masses
+    code = FOUR_BAR.code
+    table = np.empty((1, 1, eom.table_width(code)))
+    eom.rigid_table(code, theta2, 0.0, FOUR_BAR.geometry(mech.as_dict()), table[0])
+    vdd = np.zeros((n, 1))
+    work, acc, forces = eom.scratch(code, n, 1)
+    state = [np.ascontiguousarray(np.asarray(q, float)[:, None]) for q in (v, vd)]
+    p = drivers.case_constants(mech)
+    eom.response(code, table, np.zeros(1, np.int64), 0, *state, p, model, vdd, work, acc, forces)
+    return vdd[:, 0], forces[0]
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    n=st.integers(1, 24),
+    theta2=st.floats(0.0, 2 * math.pi),
+    lengths=lengths,
+    branch=branches,
+    inertia=st.floats(0.05, 1.0),
+    mu=st.floats(0.01, 2.0),
+    omega2=st.floats(1.0, 200.0),
+    nonlinear=st.booleans(),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_the_kernel_equals_the_dense_reference(
+    n, theta2, lengths, branch, inertia, mu, omega2, nonlinear, seed
+):
+    """The slider-crank's coupler kernel on the four-bar's crank-angle table, against the
+    dense reference with its own four-bar (circle intersection, 2x2 solves for the rates,
+    the rocker's moment balance as a condition on F43): equal to rounding, 1e-12 of the
+    largest term as in test_lumped, for the accelerations and the joint forces."""
+    L1, L2, L4 = lengths
+    assume(turning(L1, L2, L4))
+    mech = FourBar(
+        n_masses=n,
+        length_ratio=L2,
+        ground_ratio=L1,
+        rocker_ratio=L4,
+        branch=branch,
+        rocker_inertia_ratio=inertia,
+        mass_ratio=mu,
+        omega2=omega2,
+    )
+    v, vd = modal_state(mech, np.random.default_rng(seed))
+    a_ref, f_ref = reference.accelerations(mech, theta2, v, vd, linear=not nonlinear)
+    model = layout.MODEL_NONLINEAR if nonlinear else layout.MODEL_LINEAR
+    a, f = kernel(mech, theta2, v, vd, model)
+    # The rigid scale: the crank pin's and the rocker tip's accelerations.
+    rigid = (mech.L2 + mech.L3 + mech.lengths[3]) * omega2**2
+    acc_scale = highest_frequency(mech) ** 2 * np.max(np.abs(v)) + rigid
+    assert np.max(np.abs(a - a_ref)) <= 1e-12 * acc_scale
+    assert np.max(np.abs(f - np.array(f_ref))) <= 1e-12 * (mech.M3 + mech.M4) * acc_scale
