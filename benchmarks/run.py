@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 import sys
 import time
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -25,7 +26,9 @@ from flexmech.core.layout import (  # noqa: E402
     SLIDER_CRANK,
 )
 from flexmech.core.rk4 import rk4  # noqa: E402
+from flexmech.model import FourBar  # noqa: E402
 from flexmech.solve.drivers import case_constants, midpoint, response, rigid_tables, run_case  # noqa: E402
+from flexmech.solve.linkages import linkage_of  # noqa: E402
 from flexmech.solve.settings import resolve_steps, rk4_step_limit  # noqa: E402
 from flexmech.studies.sweep import Sweep, run_summary  # noqa: E402
 from numpy_baseline import make_rhs  # noqa: E402
@@ -107,37 +110,41 @@ def per_mass_cost():
     return rows
 
 
-def foreshortening_cost(repeat=7):
-    """RK4 ns per step (summary only) of the thesis and the foreshortening models, one case
-    and per case in a lockstep block of 64, the two measured in turn in the same run."""
+def paired_cost(baseline, other, ns=(9, 31, 127), repeat=7):
+    """RK4 ns per step (summary only) of two kernels on the same coupler, one case and per
+    case in a lockstep block of 64, the two measured in turn in the same run.
+
+    ``baseline`` and ``other`` are (mechanism class, model code); both run the step of the
+    baseline mechanism (80 % of its RK4 limit: the same coupler, the same highest frequency).
+    """
     rows = []
-    for n in (9, 31, 127):
-        mech = Mechanism(n_masses=n)
-        period = math.ceil(mech.cycle_time / (0.8 * rk4_step_limit(mech)))
-        tables = rigid_tables(mech, period)
+    for n in ns:
+        kinds = [(kind(n_masses=n), model) for kind, model in (baseline, other)]
+        period = math.ceil(kinds[0][0].cycle_time / (0.8 * rk4_step_limit(kinds[0][0])))
         row = [n]
         for B, steps in ((1, 20000), (64, 1000)):
-            p = np.repeat(case_constants(mech), B, axis=0)
             zero = np.zeros((n, B))
             none = np.empty((0, n, B))
             status, stop = np.empty(B, np.int64), np.empty(B, np.int64)
             summary = np.empty((B, N_SUMMARY))
             tab = np.zeros(B, np.int64)
-
-            def run(model):
+            runs = []
+            for mech, model in kinds:
+                p = np.repeat(case_constants(mech), B, axis=0)
+                tables = rigid_tables(mech, period)
+                code = linkage_of(mech).code
                 args = (zero, zero, period, steps, 1, none, none, status, stop, summary)
-                rk4(SLIDER_CRANK, p, tables, tab, model, *args)
-
-            best = {MODEL_NONLINEAR: math.inf, MODEL_FORESHORTENING: math.inf}
-            for model in best:
-                run(model)
+                runs.append(partial(rk4, code, p, tables, tab, model, *args))
+            best = [math.inf, math.inf]
+            for run in runs:
+                run()
             for _ in range(repeat):  # in turn, so that both see the same machine load
-                for model in best:
+                for k, run in enumerate(runs):
                     t0 = time.perf_counter()
-                    run(model)
-                    best[model] = min(best[model], time.perf_counter() - t0)
-            thesis, fore = (best[m] / (steps * B) * 1e9 for m in best)
-            row += [f"{thesis:.0f}", f"{fore:.0f}", f"{fore / thesis:.2f}"]
+                    run()
+                    best[k] = min(best[k], time.perf_counter() - t0)
+            base, cost = (b / (steps * B) * 1e9 for b in best)
+            row += [f"{base:.0f}", f"{cost:.0f}", f"{cost / base:.2f}"]
         rows.append(tuple(row))
     return rows
 
@@ -279,7 +286,22 @@ if __name__ == "__main__":
             "foreshortening",
             "ratio",
         ],
-        foreshortening_cost(),
+        paired_cost((Mechanism, MODEL_NONLINEAR), (Mechanism, MODEL_FORESHORTENING)),
+    )
+    table(
+        "RK4 cost per step, summary only, thesis model: the slider-crank against the four-bar "
+        "with a rigid rocker (the same coupler kernel on its own crank-angle table; same run, "
+        "in turn): one case, and per case in a lockstep block of 64",
+        [
+            "n",
+            "slider-crank ns/step",
+            "four-bar ns/step",
+            "ratio",
+            "block: slider-crank ns/step/case",
+            "four-bar",
+            "ratio",
+        ],
+        paired_cost((Mechanism, MODEL_NONLINEAR), (FourBar, MODEL_NONLINEAR), ns=(5, 9, 31, 127)),
     )
     scipy_comparison()
     implicit_vs_explicit()

@@ -10,6 +10,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
+import flexmech
 from flexmech.core import eom, layout
 from flexmech.core.four_bar.kinematics import angles, rates, rigid_terms
 from flexmech.core.rk4 import rk4
@@ -96,13 +97,13 @@ def test_a_four_bar_whose_crank_cannot_turn_is_refused_naming_class_and_angles()
     # L1 = 2, L2 = 0.5, L3 = 1, L4 = 0.9 (over L3): d = |O4 - A| reaches L3 + L4 = 1.9 where
     # 4 + 0.25 - 2 cos theta2 = 3.61, cos theta2 = 0.32: from 71.34 to 288.66 degrees.
     with pytest.raises(ParameterError) as exc:
-        FourBar(ground_ratio=2.0, rocker_ratio=0.9)
+        FourBar(length_ratio=0.5, ground_ratio=2.0, rocker_ratio=0.9)
     message = str(exc.value)
     assert "\n" not in message and "(a triple-rocker)" in message
     assert "crank angles 71.34 to 288.7 degrees" in message
     # In line at 180 degrees: L1 + L2 = L3 + L4 (a change-point).
     with pytest.raises(ParameterError, match="a toggle\\) at crank angle 180 degrees"):
-        FourBar(ground_ratio=1.2, rocker_ratio=0.7)
+        FourBar(length_ratio=0.5, ground_ratio=1.2, rocker_ratio=0.7)
     with pytest.raises(ParameterError, match="branch = 'up' is not allowed"):
         FourBar(branch="up")
     with pytest.raises(ParameterError, match="offset_ratio = 0.1 is not allowed for a four-bar"):
@@ -137,7 +138,7 @@ def test_the_four_bar_tends_to_the_slider_crank_like_one_over_the_rocker_length(
 def test_the_coupler_response_tends_to_the_slider_cranks_like_one_over_the_rocker_length():
     # The same limit on the coupler's midpoint history over one revolution from rest, both
     # run by the package's RK4 kernel on their own crank-angle tables.
-    mech = FourBar()
+    mech = FourBar(length_ratio=0.5)  # the crank of limit_geometry
     n, steps = mech.n_masses, 720
     p = drivers.case_constants(mech)
     status, stop = np.zeros(1, np.int64), np.zeros(1, np.int64)
@@ -216,3 +217,89 @@ def test_the_kernel_equals_the_dense_reference(
     acc_scale = highest_frequency(mech) ** 2 * np.max(np.abs(v)) + rigid
     assert np.max(np.abs(a - a_ref)) <= 1e-12 * acc_scale
     assert np.max(np.abs(f - np.array(f_ref))) <= 1e-12 * (mech.M3 + mech.M4) * acc_scale
+
+
+def rigid_four_bar_forces(mech, theta2, IG):
+    """Joint forces on a rigid coupler (mass M3, inertia IG about its centre) by
+    Newton-Euler, in the coupler frame: F23 + F43 = M3 aG, the moments about G, and the
+    rigid rocker's moment about O4, L4 e4 x (-F43) = I4 alpha4 (no gravity)."""
+    L1, L2, L3, L4 = mech.lengths
+    w = mech.omega2
+    th3, th4 = angles(theta2, L1, L2, L3, L4, BRANCHES[mech.branch])
+    om3, om4, al3, al4 = rates(theta2, th3, th4, L2, L3, L4, w)
+    e3 = np.array([math.cos(th3), math.sin(th3)])
+    n3 = np.array([-e3[1], e3[0]])
+    e4 = np.array([math.cos(th4), math.sin(th4)])
+    aA = -L2 * w * w * np.array([math.cos(theta2), math.sin(theta2)])
+    aG = aA + 0.5 * L3 * (al3 * n3 - om3 * om3 * e3)
+    rA, rB = -0.5 * L3 * e3, 0.5 * L3 * e3  # from G
+
+    def cross(r):  # r x F = [-r_y, r_x] . F
+        return np.array([-r[1], r[0]])
+
+    # Unknowns (F23_X, F23_Y, F43_X, F43_Y).
+    A = np.array(
+        [
+            [1.0, 0.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0, 1.0],
+            [*cross(rA), *cross(rB)],
+            [0.0, 0.0, *(-L4 * cross(e4))],
+        ]
+    )
+    b = np.array([mech.M3 * aG[0], mech.M3 * aG[1], IG * al3, mech.I4 * al4])
+    F23, F43 = np.split(np.linalg.solve(A, b), 2)
+    return np.array([F23 @ e3, F23 @ n3, F43 @ e3, F43 @ n3])
+
+
+def test_a_stiff_coupler_carries_the_rigid_linkages_newton_euler_forces():
+    # As tests/test_limits.py for the slider-crank: E x 1e6 leaves the rigid linkage, whose
+    # joint forces are those of Newton-Euler on the rigid coupler and rocker, solved here
+    # as a linear system (the lumped bar's inertia, M3 L3^2 (1 - 1/n^2)/12).
+    from flexmech.io.case import JOINT_FORCES
+
+    with pytest.warns(flexmech.FlexmechWarning, match="does not resolve the first mode"):
+        stiff = flexmech.simulate(
+            linkage="four-bar", E=6.9e16, cycles=1, integrator="generalized-alpha", rho_inf=0.5
+        )
+    mech = FourBar()
+    n = mech.n_masses
+    IG = mech.M3 * mech.L3**2 * (1 - 1 / n**2) / 12
+    theta = np.radians(stiff["crank_angle"].values)
+    rigid = np.array([rigid_four_bar_forces(mech, t, IG) for t in theta])
+    got = np.stack([stiff[k].values for k in JOINT_FORCES], axis=1)
+    scale = np.abs(rigid).max()
+    # Unlike the in-line slider-crank's, the rigid transverse forces at theta2 = 0 are not
+    # zero: the coupler, undeformed at rest at the start, takes them up through a stiff
+    # transient that generalized-alpha (rho_inf 0.5, 12 steps a sample) damps out within
+    # 3 samples (measured: 0.21, 1.3e-3, 4.6e-5 of the scale at samples 0, 1, 2). From
+    # there on: the deviation of order v/L3 ~ 1e-8, as the slider-crank's.
+    assert np.abs(got - rigid)[5:].max() / scale < 1e-6
+    flexible = flexmech.simulate(linkage="four-bar", cycles=1)
+    flex = np.stack([flexible[k].values for k in JOINT_FORCES], axis=1)
+    assert np.abs(flex - rigid).max() / scale > 1e-2  # the elastic coupler does differ
+
+
+def test_simulate_and_the_command_line_run_the_four_bar(tmp_path, capsys):
+    from flexmech.cli import main
+    from flexmech.io.storage import read_dataset
+
+    ds = flexmech.simulate(linkage="four-bar", cycles=0.5, ground_ratio=1.3, rocker_ratio=1.0)
+    assert ds.attrs["linkage"] == "four-bar" and ds.attrs["branch"] == "open"
+    assert float(ds["ground_length"]) == pytest.approx(1.3 * 0.3048)
+    assert float(ds["rocker_inertia"]) == pytest.approx(FourBar(rocker_ratio=1.0).I4)
+    assert "by the rocker at B" in ds["joint_force_B_axial"].attrs["long_name"]
+    assert "slider_offset" not in ds
+    out = tmp_path / "fb.nc"
+    args = ["simulate", "--linkage", "four-bar", "--ground-ratio", "1.3", "--rocker-ratio", "1"]
+    assert main([*args, "--cycles", "0.5", "-o", str(out)]) == 0
+    got = read_dataset(out)
+    assert np.array_equal(got["midpoint_deflection"].values, ds["midpoint_deflection"].values)
+    capsys.readouterr()
+    # The foreshortening kernel closes the slider-crank's loop: refused for the four-bar.
+    assert main([*args, "--model", "foreshortening", "-o", str(tmp_path / "x.nc")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "not allowed for the four-bar" in err
+    with pytest.raises(ParameterError, match="linkage = 'six-bar' is not allowed"):
+        flexmech.simulate(linkage="six-bar")
+    with pytest.raises(ParameterError, match="unknown keyword 'ground_ratio'"):
+        flexmech.simulate(ground_ratio=1.2)  # the slider-crank has no ground link

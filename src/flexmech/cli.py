@@ -17,7 +17,9 @@ from .errors import DatasetError, ParameterError, SolverError
 from .io.case import simulate
 from .io.provenance import LIBRARIES
 from .io.storage import check_output, read_dataset, write_dataset
+from .model import LINKAGE_CLASSES, FourBar
 from .model.checks import NUMBER_FORM, WHOLE_FORM, positive_int, real
+from .model.four_bar import FOUR_BAR_FIELDS
 from .model.mechanism import FIELD_DESCRIPTIONS, Mechanism
 from .solve.settings import INTEGRATORS, MODELS
 from .studies import grid, stability, sweep
@@ -48,31 +50,60 @@ NUMBERS_HELP = (
 )
 
 
+#: The command-line flag of each mechanism field (``Mechanism`` and ``FourBar``).
+CASE_FLAGS = {
+    "omega2": "--omega2",
+    "mass_ratio": "--mass-ratio",
+    "length_ratio": "--length-ratio",
+    "offset_ratio": "--offset-ratio",
+    "n_masses": "--n-masses",
+    "L3": "--L3",
+    "E": "--E",
+    "rho": "--rho",
+    "b": "--b",
+    "h": "--h",
+    "rayleigh_alpha": "--rayleigh-alpha",
+    "rayleigh_beta": "--rayleigh-beta",
+    "ground_ratio": "--ground-ratio",
+    "rocker_ratio": "--rocker-ratio",
+    "branch": "--branch",
+    "rocker_inertia_ratio": "--rocker-inertia-ratio",
+}
+
+
 def _add_case_options(parser: argparse.ArgumentParser) -> None:
-    case = parser.add_argument_group("case (defaults: the thesis example mechanism)")
-    flags = {
-        "omega2": "--omega2",
-        "mass_ratio": "--mass-ratio",
-        "length_ratio": "--length-ratio",
-        "offset_ratio": "--offset-ratio",
-        "n_masses": "--n-masses",
-        "L3": "--L3",
-        "E": "--E",
-        "rho": "--rho",
-        "b": "--b",
-        "h": "--h",
-        "rayleigh_alpha": "--rayleigh-alpha",
-        "rayleigh_beta": "--rayleigh-beta",
-    }
-    for field, flag in flags.items():
-        default = getattr(DEFAULTS, field)
+    case = parser.add_argument_group(
+        "case (defaults: the thesis example mechanism; the four-bar's in flexmech.model.FourBar)"
+    )
+    case.add_argument(
+        "--linkage",
+        default="slider-crank",
+        choices=sorted(LINKAGE_CLASSES),
+        help="the linkage (default slider-crank); --mass-ratio is then the slider's or the "
+        "rigid rocker's mass over M3",
+    )
+    four_bar = FourBar()
+    for field, flag in CASE_FLAGS.items():
+        # Not given: the linkage's own default (FourBar has a crank of its own).
+        if field in FOUR_BAR_FIELDS:
+            value = getattr(four_bar, field)
+            shown = f"four-bar only; default {value if isinstance(value, str) else f'{value:.4g}'}"
+        elif getattr(four_bar, field) != getattr(DEFAULTS, field):
+            shown = f"default {getattr(DEFAULTS, field):g}, four-bar {getattr(four_bar, field):g}"
+        else:
+            shown = f"default {getattr(DEFAULTS, field):g}"
         case.add_argument(
             flag,
             dest=field,
-            default=default,
+            default=None,
             metavar="N" if field == "n_masses" else "X",
-            help=f"{FIELD_DESCRIPTIONS[field]} (default {default:g})",
+            help=f"{FourBar.describe(field)} ({shown})",
         )
+
+
+def _case_fields(args) -> dict:
+    """The mechanism fields given on the command line (the others keep their defaults)."""
+    return {f: getattr(args, f) for f in CASE_FLAGS if getattr(args, f) is not None}
 
 
 def _add_integration_options(parser: argparse.ArgumentParser) -> None:
@@ -255,18 +286,8 @@ def build_parser() -> argparse.ArgumentParser:
 def _simulate(args) -> int:
     check_output(args.output)  # before computing
     ds = simulate(
-        omega2=args.omega2,
-        mass_ratio=args.mass_ratio,
-        length_ratio=args.length_ratio,
-        offset_ratio=args.offset_ratio,
-        n_masses=args.n_masses,
-        L3=args.L3,
-        E=args.E,
-        rho=args.rho,
-        b=args.b,
-        h=args.h,
-        rayleigh_alpha=args.rayleigh_alpha,
-        rayleigh_beta=args.rayleigh_beta,
+        linkage=args.linkage,
+        **_case_fields(args),
         cycles=args.cycles,
         integrator=args.integrator,
         steps_per_cycle=args.steps_per_cycle,
@@ -401,7 +422,7 @@ def _sweep(args) -> int:
 
 def _stability(args) -> int:
     out = check_output(args.output)
-    mech = Mechanism(**{f: getattr(args, f) for f in Mechanism.field_names()})
+    mech = LINKAGE_CLASSES[args.linkage](**_case_fields(args))
     # A monodromy that fails raises SolverError: "flexmech: failed: ...", status 1, no file.
     ds = stability.stability_dataset(mech, args.steps_per_cycle)
     stability.issue_warnings(ds)

@@ -7,6 +7,8 @@ import xarray as xr
 
 from ..core.layout import OK
 from ..errors import ParameterError, SolverError
+from ..model import LINKAGE_CLASSES
+from ..model.four_bar import FOUR_BAR_SOURCE
 from ..model.lumped import stations
 from ..model.mechanism import THESIS_EXAMPLE_SOURCE, Mechanism
 from ..model.validity import input_warnings, issue, response_warnings, step_warnings
@@ -29,11 +31,57 @@ JOINT_FORCES = (
 #: The ``title`` and ``summary`` global attributes (ACDD) of a case dataset.
 TITLE = "flexmech case: elastic slider-crank coupler, one case"
 SUMMARY = (
-    "One case of the in-line slider-crank with an elastic coupler of Çömen (2011), lumped-"
-    "mass model: over crank angle, the coupler's transverse deflection, bending moment and "
-    "bending stress at each lumped mass, its midpoint deflection, and the joint forces on it "
-    "at the crank pin A and the slider pin B, with the case's mechanism and integration step."
+    "One case of the slider-crank (in-line or offset) with an elastic coupler of Çömen "
+    "(2011), lumped-mass model: over crank angle, the coupler's transverse deflection, "
+    "bending moment and bending stress at each lumped mass, its midpoint deflection, and the "
+    "joint forces on it at the crank pin A and the slider pin B, with the case's mechanism "
+    "and integration step."
 )
+#: The same of a four-bar's case dataset.
+FOUR_BAR_TITLE = "flexmech case: four-bar with an elastic coupler and a rigid rocker, one case"
+FOUR_BAR_SUMMARY = (
+    "One case of the four-bar O2 A B O4 with an elastic coupler AB (the lumped-mass model of "
+    "Çömen 2011) and a rigid rocker O4B: over crank angle, the coupler's transverse "
+    "deflection, bending moment and bending stress at each lumped mass, its midpoint "
+    "deflection, and the joint forces on it at the crank pin A and the rocker pin B, with "
+    "the case's mechanism and integration step."
+)
+
+
+def linkage_part(mech: Mechanism) -> tuple[dict, dict, tuple[str, str]]:
+    """What a dataset of one mechanism records of its linkage.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case (``Mechanism`` or ``FourBar``).
+
+    Returns
+    -------
+    data : dict
+        Scalar variables, name -> ((), value): the slider's offset e [m]; for the four-bar
+        the ground and rocker lengths [m] and the rocker's inertia about O4 [kg m^2].
+    attrs : dict
+        Global attributes (the four-bar: ``linkage``, ``branch``).
+    text : tuple of str
+        The case dataset's ACDD title and summary.
+    """
+    if mech.LINKAGE == "four-bar":
+        L1, _, _, L4 = mech.lengths
+        data = {
+            "ground_length": ((), L1),
+            "rocker_length": ((), L4),
+            "rocker_inertia": ((), mech.I4),
+        }
+        return (
+            data,
+            {"linkage": "four-bar", "branch": mech.branch},
+            (
+                FOUR_BAR_TITLE,
+                FOUR_BAR_SUMMARY,
+            ),
+        )
+    return {"slider_offset": ((), mech.e)}, {}, (TITLE, SUMMARY)
 
 
 def case_dataset(
@@ -76,7 +124,6 @@ def case_dataset(
     data.update({name: (hist, forces[:, k]) for k, name in enumerate(JOINT_FORCES)})
     data.update(
         coupler_length=((), mech.L3),
-        slider_offset=((), mech.e),
         youngs_modulus=((), mech.E),
         density=((), mech.rho),
         section_width=((), mech.b),
@@ -87,6 +134,8 @@ def case_dataset(
         status=((), np.int8(OK if failure is None else failure.status)),
         failure_crank_angle=((), np.nan if failure is None else failure.crank_angle_deg),
     )
+    linkage_data, linkage_attrs, (title, summary) = linkage_part(mech)
+    data.update(linkage_data)
     coords = {
         "crank_angle": ("crank_angle", np.degrees(run.theta)),
         "time": ("crank_angle", run.theta / mech.omega2),
@@ -98,14 +147,15 @@ def case_dataset(
         "n_masses": np.int32(n),
     }
     ds = xr.Dataset(data, coords=coords)
-    ds.attrs.update(global_attributes(TITLE, SUMMARY))
+    ds.attrs.update(global_attributes(title, summary))
+    ds.attrs.update(linkage_attrs)
     ds.attrs.update(
         integrator=settings.integrator,
         model=settings.model,
         cycles=settings.cycles,
         samples_per_cycle=np.int32(settings.samples_per_cycle),
         initial_conditions="from rest, v = dv/dt = 0 at theta2 = 0 (eqs. 2.84, 2.85)",
-        mechanism_source=THESIS_EXAMPLE_SOURCE,
+        mechanism_source=FOUR_BAR_SOURCE if mech.LINKAGE == "four-bar" else THESIS_EXAMPLE_SOURCE,
     )
     if settings.integrator == "generalized-alpha":
         ds.attrs["rho_inf"] = settings.rho_inf
@@ -114,7 +164,12 @@ def case_dataset(
         doubts += response_warnings(mech, float(np.max(np.abs(run.V))))
     if doubts:
         ds.attrs["warnings"] = "; ".join(doubts)
-    return label(ds)
+    ds = label(ds)
+    if mech.LINKAGE == "four-bar":  # link 4 is the rocker: the registry names the slider
+        for name in JOINT_FORCES[2:]:
+            text = ds[name].attrs["long_name"]
+            ds[name].attrs["long_name"] = text.replace("the slider", "the rocker")
+    return ds
 
 
 def case_or_failure(mech: Mechanism, settings: Settings) -> xr.Dataset:
@@ -147,10 +202,10 @@ def case_or_failure(mech: Mechanism, settings: Settings) -> xr.Dataset:
 
 
 def simulate(
-    omega2: float = 50.0,
-    mass_ratio: float = 0.25,
-    length_ratio: float = 0.5,
-    n_masses: int = 9,
+    omega2: float | None = None,
+    mass_ratio: float | None = None,
+    length_ratio: float | None = None,
+    n_masses: int | None = None,
     cycles: float = 2.0,
     integrator: str = "rk4",
     steps_per_cycle: int | None = None,
@@ -158,26 +213,32 @@ def simulate(
     samples_per_cycle: int = 360,
     model: str = "nonlinear",
     rho_inf: float = 0.9,
+    linkage: str = "slider-crank",
     **mechanism,
 ) -> xr.Dataset:
-    """Simulate the flexible slider-crank from rest at theta2 = 0 and return its dataset.
+    """Simulate a linkage with an elastic coupler from rest at theta2 = 0; its dataset.
 
     Parameters
     ----------
-    omega2 : float
-        Crank speed [rad/s].
-    mass_ratio : float
-        Slider to coupler mass ratio M4/M3 [1].
-    length_ratio : float
-        Crank to coupler length ratio L2/L3 [1], in (0, 1).
-    n_masses : int
-        Lumped masses on the coupler [1].
+    omega2 : float, optional
+        Crank speed [rad/s]; default 50 (the linkage's default, as every field left out).
+    mass_ratio : float, optional
+        Slider (four-bar: rigid rocker) to coupler mass ratio M4/M3 [1]; default 0.25.
+    length_ratio : float, optional
+        Crank to coupler length ratio L2/L3 [1], in (0, 1); default 0.5 (four-bar 0.3).
+    n_masses : int, optional
+        Lumped masses on the coupler [1]; default 9.
     cycles, integrator, steps_per_cycle, dt, samples_per_cycle, model, rho_inf
         How the case is integrated: see ``flexmech.Settings``.
+    linkage : str
+        ``"slider-crank"`` (``flexmech.Mechanism``; default) or ``"four-bar"``
+        (``flexmech.model.FourBar``: ``mass_ratio`` is then the rigid rocker's mass over
+        M3); ``model="foreshortening"`` is the slider-crank's only.
     **mechanism
-        offset_ratio e/L3 [1], L3 [m], E [Pa], rho [kg/m^3], b [m], h [m],
-        rayleigh_alpha [1/s], rayleigh_beta [s]; defaults: the thesis example mechanism
-        (offset_ratio 0: in-line).
+        offset_ratio e/L3 [1] (slider-crank), ground_ratio L1/L3 [1], rocker_ratio L4/L3
+        [1], branch, rocker_inertia_ratio [1] (four-bar), L3 [m], E [Pa], rho [kg/m^3],
+        b [m], h [m], rayleigh_alpha [1/s], rayleigh_beta [s]; defaults: the thesis example
+        mechanism (offset_ratio 0: in-line; the four-bar's: ``FOUR_BAR_SOURCE``).
 
     Returns
     -------
@@ -195,19 +256,21 @@ def simulate(
     SolverError
         If the integration stopped early.
     """
-    allowed = set(Mechanism.field_names()) - {"omega2", "mass_ratio", "length_ratio", "n_masses"}
+    if linkage not in LINKAGE_CLASSES:
+        raise ParameterError(
+            f"linkage = {linkage!r} is not allowed: choose "
+            f"{' or '.join(repr(k) for k in LINKAGE_CLASSES)}"
+        )
+    kind = LINKAGE_CLASSES[linkage]
+    allowed = set(kind.field_names()) - {"omega2", "mass_ratio", "length_ratio", "n_masses"}
     unknown = sorted(set(mechanism) - allowed)
     if unknown:
         raise ParameterError(
-            f"unknown keyword {unknown[0]!r}: mechanism keywords are {', '.join(sorted(allowed))}"
+            f"unknown keyword {unknown[0]!r}: the {linkage}'s mechanism keywords are "
+            f"{', '.join(sorted(allowed))}"
         )
-    mech = Mechanism(
-        omega2=omega2,
-        mass_ratio=mass_ratio,
-        length_ratio=length_ratio,
-        n_masses=n_masses,
-        **mechanism,
-    )
+    grid = dict(omega2=omega2, mass_ratio=mass_ratio, length_ratio=length_ratio, n_masses=n_masses)
+    mech = kind(**{k: v for k, v in grid.items() if v is not None}, **mechanism)
     settings = Settings(
         cycles=cycles,
         integrator=integrator,

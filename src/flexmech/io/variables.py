@@ -93,6 +93,9 @@ VARIABLES: dict[str, Variable] = {
         # The case's mechanism and run.
         "coupler_length": ("m", "coupler length L3"),
         "slider_offset": ("m", "offset e of the slider's line from the crank pivot O, along Y"),
+        "ground_length": ("m", "four-bar ground length L1, from the crank pivot O2 to O4"),
+        "rocker_length": ("m", "four-bar rocker length L4, from O4 to the pin B"),
+        "rocker_inertia": ("kg m2", "four-bar rigid rocker's moment of inertia I4 about O4"),
         "youngs_modulus": ("Pa", "Young's modulus E of the coupler"),
         "density": ("kg m-3", "density rho of the coupler"),
         "section_width": ("m", "width b of the coupler's rectangular section"),
@@ -245,6 +248,9 @@ COVERAGE_CONTENT = {
         (
             "coupler_length",
             "slider_offset",
+            "ground_length",
+            "rocker_length",
+            "rocker_inertia",
             "youngs_modulus",
             "density",
             "section_width",

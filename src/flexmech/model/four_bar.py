@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 from ..errors import ParameterError
 from .checks import positive
@@ -25,11 +26,12 @@ FOUR_BAR_FIELDS = {
 #: The assembly branches and their sign in ``flexmech.core.four_bar.kinematics``.
 BRANCHES = {"open": 1.0, "crossed": -1.0}
 
-#: Sources of the defaults: a crank-rocker of the thesis coupler's proportions, the
-#: rocker a uniform bar (I4 = M4 L4^2/3) of the thesis slider's mass ratio.
+#: Source of the defaults: a crank-rocker with the thesis's coupler, the rocker a uniform
+#: bar (I4 = M4 L4^2/3) of the thesis slider's mass ratio.
 FOUR_BAR_SOURCE = (
-    "flexmech's own example: the coupler, crank and masses of Çömen (2011), Section 3.3.1, "
-    "with ground L1 = 1.2 L3 and a uniform-bar rocker L4 = 0.9 L3"
+    "flexmech's own example: the coupler, speed and mass ratio of Çömen (2011), Section "
+    "3.3.1, with crank L2 = 0.3 L3, ground L1 = 1.2 L3 and a uniform-bar rocker L4 = 0.9 L3 "
+    "(a crank-rocker; peak midpoint deflection 3.7 mm, as the thesis example's 3.9 mm)"
 )
 
 
@@ -112,6 +114,8 @@ class FourBar(Mechanism):
 
     Parameters
     ----------
+    length_ratio : float
+        Crank to coupler length ratio L2/L3 [1], default 0.3.
     ground_ratio : float
         Ground length over the coupler's, L1/L3 [1], > 0 (O2 to O4 along X).
     rocker_ratio : float
@@ -129,6 +133,9 @@ class FourBar(Mechanism):
         revolution (the message names the lengths, the Grashof class and the crank angles).
     """
 
+    LINKAGE: ClassVar[str] = "four-bar"
+
+    length_ratio: float = 0.3
     ground_ratio: float = 1.2
     rocker_ratio: float = 0.9
     branch: str = "open"

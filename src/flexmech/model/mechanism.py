@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, fields
+from typing import ClassVar
 
 from ..errors import ParameterError
 from .checks import in_open_unit_interval, non_negative, positive, positive_int, real
@@ -78,6 +79,9 @@ class Mechanism:
         the crank cannot turn through a full revolution (the message names the lengths,
         the rule and the crank angles).
     """
+
+    #: The linkage's name in ``flexmech.solve.linkages.LINKAGES`` (not a field).
+    LINKAGE: ClassVar[str] = "slider-crank"
 
     L3: float = 0.3048
     length_ratio: float = 0.5

@@ -22,7 +22,7 @@ from ..errors import SolverError
 from ..model.lumped import stiffness_operator
 from ..model.mechanism import Mechanism
 from . import budget
-from .linkages import SLIDER_CRANK, kernel_constants
+from .linkages import check_model, kernel_constants, linkage_of
 from .settings import (
     NEWTON_TOL,
     Settings,
@@ -118,10 +118,9 @@ def rigid_tables(mech: Mechanism, steps: int) -> np.ndarray:
         The table for ``flexmech.core.rk4.rk4`` [scaled units, see
         ``flexmech.core.slider_crank.coupler.rigid_terms``].
     """
-    table = np.empty((1, 2 * steps, eom.table_width(SLIDER_CRANK.code)))
-    eom.rigid_table(
-        SLIDER_CRANK.code, 0.0, math.pi / steps, SLIDER_CRANK.geometry(mech.as_dict()), table[0]
-    )
+    linkage = linkage_of(mech)
+    table = np.empty((1, 2 * steps, eom.table_width(linkage.code)))
+    eom.rigid_table(linkage.code, 0.0, math.pi / steps, linkage.geometry(mech.as_dict()), table[0])
     return table
 
 
@@ -131,7 +130,7 @@ def _rk4(mech, settings, p, start_v, start_vd, steps, n_steps, stride, V, VD):
     n = mech.n_masses
     if n_steps * n <= budget.PROGRESS_WORK:
         rk4(
-            SLIDER_CRANK.code,
+            linkage_of(mech).code,
             p,
             rigid_tables(mech, steps),
             np.zeros(1, np.int64),
@@ -165,7 +164,7 @@ def _rk4(mech, settings, p, start_v, start_vd, steps, n_steps, stride, V, VD):
             row = 2 * (done % steps)
             first = done // stride
             rk4(
-                SLIDER_CRANK.code,
+                linkage_of(mech).code,
                 p,
                 doubled[:, row : row + 2 * steps],
                 np.zeros(1, np.int64),
@@ -247,9 +246,9 @@ def _generalized_alpha(mech, settings, p, start_v, start_vd, steps, n_steps, str
         )
     coeffs = np.array(generalized_alpha_coefficients(settings.rho_inf))
     status, step = generalized_alpha(
-        SLIDER_CRANK.code,
+        linkage_of(mech).code,
         p,
-        SLIDER_CRANK.geometry(mech.as_dict()),
+        linkage_of(mech).geometry(mech.as_dict()),
         model_code(settings.model),
         start_v,
         start_vd,
@@ -338,9 +337,11 @@ def check_run(mech: Mechanism, settings: Settings) -> int:
     Raises
     ------
     ParameterError
-        If the step is refused, or the run's memory or work is above its limit
+        If the linkage has no kernel of the model (``linkages.check_model``), the step is
+        refused, or the run's memory or work is above its limit
         (``budget.require_memory``, ``budget.require_work``).
     """
+    check_model(mech, settings.model)
     n = mech.n_masses
     samples = round(settings.cycles * settings.samples_per_cycle) + 1
     article = "an RK4" if settings.integrator == "rk4" else f"a {settings.integrator}"
@@ -360,7 +361,8 @@ def check_run(mech: Mechanism, settings: Settings) -> int:
     table = 0.0
     if settings.integrator == "rk4":
         long_run = settings.cycles * steps * n > budget.PROGRESS_WORK
-        table = budget.table_bytes(steps, eom.table_width(SLIDER_CRANK.code), 3 if long_run else 1)
+        width = eom.table_width(linkage_of(mech).code)
+        table = budget.table_bytes(steps, width, 3 if long_run else 1)
     budget.require_memory(what, history + table)
     return steps
 
@@ -455,7 +457,7 @@ def revolution(
     what = f"a lockstep RK4 revolution of {B} runs of {n} masses at {steps} steps"
     budget.require_work(what, float(steps) * n * B)
     budget.require_memory(
-        what, budget.table_bytes(steps, eom.table_width(SLIDER_CRANK.code)) + 40.0 * n * B
+        what, budget.table_bytes(steps, eom.table_width(linkage_of(mech).code)) + 40.0 * n * B
     )
     p = np.repeat(case_constants(mech), B, axis=0)
     if bound is not None:
@@ -464,7 +466,7 @@ def revolution(
     status, stop_step = np.zeros(B, np.int64), np.zeros(B, np.int64)
     summary = np.zeros((B, layout.N_SUMMARY))
     rk4(
-        SLIDER_CRANK.code,
+        linkage_of(mech).code,
         p,
         rigid_tables(mech, steps),
         np.zeros(B, np.int64),
@@ -510,9 +512,9 @@ def response(
         F23_x, F23_y, F43_x, F43_y on the coupler in its frame (the chord's, for the
         foreshortening model) [N].
     """
-    code = SLIDER_CRANK.code
+    code = linkage_of(mech).code
     table = np.empty((1, 1, eom.table_width(code)))
-    eom.rigid_table(code, theta2, 0.0, SLIDER_CRANK.geometry(mech.as_dict()), table[0])
+    eom.rigid_table(code, theta2, 0.0, linkage_of(mech).geometry(mech.as_dict()), table[0])
     v2 = np.ascontiguousarray(np.asarray(v, float)[:, None])
     vd2 = np.ascontiguousarray(np.asarray(vd, float)[:, None])
     vdd = np.zeros((mech.n_masses, 1))
@@ -556,9 +558,9 @@ def histories(mech: Mechanism, run: Run, model: str) -> tuple[np.ndarray, np.nda
     forces = np.empty((run.theta.size, 4, 1))
     moments = np.empty((*run.V.shape, 1))
     eom.histories(
-        SLIDER_CRANK.code,
+        linkage_of(mech).code,
         run.theta,
-        SLIDER_CRANK.geometry(mech.as_dict()),
+        linkage_of(mech).geometry(mech.as_dict()),
         run.V[:, :, None],
         run.VD[:, :, None],
         case_constants(mech),

@@ -37,7 +37,7 @@ from .drivers import (
     response,
     revolution,
 )
-from .linkages import SLIDER_CRANK
+from .linkages import linkage_of
 from .settings import (
     MIN_STEPS_PER_CYCLE,
     NEWTON_TOL,
@@ -243,9 +243,9 @@ def _trapezoidal_monodromy(mech: Mechanism, steps: int) -> np.ndarray:
         )
     try:
         end_v, end_vd = _trapezoidal_runs(
-            SLIDER_CRANK.code,
+            linkage_of(mech).code,
             p,
-            SLIDER_CRANK.geometry(mech.as_dict()),
+            linkage_of(mech).geometry(mech.as_dict()),
             v0,
             vd0,
             dt,

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core import layout
+from ..errors import ParameterError
 from ..model.four_bar import BRANCHES
 
 #: Geometry fields given as text, and the number each stands for in the geometry row.
@@ -71,11 +72,55 @@ LINKAGES = {
         ("length_ratio", "ground_ratio", "rocker_ratio", "branch", "rocker_inertia_ratio"),
     ),
 }
-#: The linkage of ``flexmech.Mechanism``: the one the drivers run so far.
+#: The linkage of ``flexmech.Mechanism``, and of ``flexmech.model.four_bar.FourBar``.
 SLIDER_CRANK = LINKAGES["slider-crank"]
-#: The linkage of ``flexmech.model.four_bar.FourBar``: its kernels and tables are in place
-#: (``flexmech.core.four_bar``); the drivers, datasets and workflow do not take it yet.
 FOUR_BAR = LINKAGES["four-bar"]
+
+#: The models of the elastic coupler each linkage has kernels for (``settings.MODELS``).
+LINKAGE_MODELS = {
+    "slider-crank": ("nonlinear", "linear", "foreshortening"),
+    "four-bar": ("nonlinear", "linear"),
+}
+
+
+def linkage_of(mech) -> Linkage:
+    """The row of ``LINKAGES`` of a mechanism (its class's ``LINKAGE``).
+
+    Parameters
+    ----------
+    mech : Mechanism
+        A ``flexmech.Mechanism`` or a subclass (``FourBar``).
+
+    Returns
+    -------
+    Linkage
+        Its name, kernel code and geometry fields.
+    """
+    return LINKAGES[mech.LINKAGE]
+
+
+def check_model(mech, model: str) -> None:
+    """Refuse a model of the coupler that the mechanism's linkage has no kernel for.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+    model : str
+        The model's name (``settings.MODELS``).
+
+    Raises
+    ------
+    ParameterError
+        In one line, naming the linkage and the models it has.
+    """
+    allowed = LINKAGE_MODELS[mech.LINKAGE]
+    if model not in allowed:
+        raise ParameterError(
+            f"model = {model!r} is not allowed for the {mech.LINKAGE}: choose "
+            f"{', '.join(repr(m) for m in allowed)} (the foreshortening kernel closes the "
+            "slider-crank's loop)"
+        )
 
 
 def kernel_constants(columns: Mapping, count: int) -> np.ndarray:

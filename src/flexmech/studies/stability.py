@@ -13,6 +13,7 @@ import numpy as np
 import xarray as xr
 
 from ..errors import SolverError
+from ..io.case import linkage_part
 from ..io.provenance import global_attributes
 from ..io.variables import label
 from ..model.mechanism import Mechanism
@@ -49,6 +50,7 @@ def stability_dataset(mech: Mechanism, steps_per_cycle: int | None = None) -> xr
     """
     mu = multipliers(monodromy(mech, steps_per_cycle))
     largest = float(np.abs(mu[0]))
+    linkage_data, linkage_attrs, _ = linkage_part(mech)
     ds = xr.Dataset(
         {
             "floquet_multiplier_real": ("multiplier", mu.real),
@@ -56,6 +58,7 @@ def stability_dataset(mech: Mechanism, steps_per_cycle: int | None = None) -> xr
             "floquet_multiplier_modulus": ("multiplier", np.abs(mu)),
             "largest_floquet_modulus": ((), largest),
             "speed_ratio": ((), mech.omega2 / mech.omega1),
+            **linkage_data,
         },
         coords={
             "multiplier": ("multiplier", np.arange(1, mu.size + 1, dtype=np.int32)),
@@ -74,6 +77,7 @@ def stability_dataset(mech: Mechanism, steps_per_cycle: int | None = None) -> xr
             "undamped coupler is dynamically stable when the largest modulus is at most 1.",
         )
     )
+    ds.attrs.update(linkage_attrs)
     ds.attrs.update(
         stable=np.int8(largest <= 1.0 + STABILITY_TOL),
         stability_tolerance=STABILITY_TOL,
