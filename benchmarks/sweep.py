@@ -94,6 +94,30 @@ def throughput():
     return sw.n_cases, rows
 
 
+def four_bar_throughput():
+    """Cases/s of a four-bar sweep (rigid rocker) beside the slider-crank's of the same size
+    (n = 9, 2 revolutions, summary only, 2 threads), in turn in the same run."""
+    slider = design()
+    four = sweep.Sweep(
+        "bench-four-bar",
+        axes={
+            "omega2": {"linspace": [30.0, 70.0, 40]},
+            "ground_ratio": {"linspace": [1.1, 1.3, 25]},
+            "rocker_ratio": {"linspace": [0.9, 1.1, 3]},
+            "n_masses": [9],
+        },
+        linkage="four-bar",
+    )
+    for sw in (slider, four):
+        sweep.run_summary(sw, 0, 4)  # compile
+    best = {}
+    for _ in range(2):
+        for sw in (slider, four):
+            t, _ = timed(lambda sw=sw: sweep.run_summary(sw, 0, sw.n_cases))
+            best[sw.name] = min(best.get(sw.name, t), t)
+    return [(sw.name, sw.n_cases, f"{sw.n_cases / best[sw.name]:,.0f}") for sw in (slider, four)]
+
+
 def one_case_python_loop(count=50):
     """Baseline without batching: flexmech.solve.drivers.run_case per case from Python."""
     sw = design()
@@ -197,6 +221,12 @@ if __name__ == "__main__":
         f"Throughput, n = 9, 2 revolutions, summary only, {n_cases} cases (cases/s)",
         ["cores", "kernel layout", "cases/s", "gain"],
         rows,
+    )
+    table(
+        "Throughput of the four-bar (rigid rocker, lengths swept) beside the slider-crank, n = 9, "
+        "2 revolutions, summary only, all cores (cases/s; the issue asks >= 2000 on 2 cores)",
+        ["sweep", "cases", "cases/s"],
+        four_bar_throughput(),
     )
     print(
         "\nBaseline without batching: run_case from Python, one case at a time: "

@@ -303,3 +303,58 @@ def test_simulate_and_the_command_line_run_the_four_bar(tmp_path, capsys):
         flexmech.simulate(linkage="six-bar")
     with pytest.raises(ParameterError, match="unknown keyword 'ground_ratio'"):
         flexmech.simulate(ground_ratio=1.2)  # the slider-crank has no ground link
+
+
+def test_a_four_bar_sweep_gives_each_case_its_one_case_run():
+    from flexmech.studies import sweep
+
+    sw = sweep.Sweep(
+        "fb",
+        axes={"omega2": [40.0, 50.0], "ground_ratio": [1.1, 1.3], "rocker_ratio": [0.9, 1.1]},
+        linkage="four-bar",
+        mechanism={"branch": "crossed"},
+        cycles=1.0,
+    )
+    ds = sweep.run_summary(sw, 0, sw.n_cases)
+    assert list(ds.coords) == ["omega2", "ground_ratio", "rocker_ratio", "case"]
+    attrs = sweep.sweep_attributes(sw)
+    assert attrs["linkage"] == "four-bar" and "four-bar" in attrs["title"]
+    for i in (0, 5, 7):
+        c = ds.isel(case=i)
+        steps = int(c["steps_per_cycle"])
+        one = flexmech.simulate(
+            linkage="four-bar",
+            branch="crossed",
+            omega2=float(c["omega2"]),
+            ground_ratio=float(c["ground_ratio"]),
+            rocker_ratio=float(c["rocker_ratio"]),
+            cycles=1.0,
+            steps_per_cycle=steps,
+            samples_per_cycle=steps,
+        )
+        peak = np.abs(one["midpoint_deflection"].values).max()
+        assert float(c["peak_midpoint_deflection"]) == pytest.approx(peak, rel=1e-12)
+
+
+def test_a_four_bar_sweep_is_refused_where_a_combination_cannot_turn():
+    from flexmech.studies import sweep
+    from flexmech.studies.config import validate_config
+
+    from .test_workflow import reduced_config
+
+    # Each value is a crank-rocker with the others at their defaults (L1 = 1.2, L4 = 0.9);
+    # L1 = 1.5 with L4 = 0.6 is not: L1 + L2 = 1.8 > L3 + L4 = 1.6, so coupler and rocker
+    # cannot reach each other about theta2 = 180 degrees.
+    with pytest.raises(ParameterError, match="L1/L3 = 1.5, L2/L3 = 0.3, L4/L3 = 0.6"):
+        sweep.Sweep(
+            "x", axes={"ground_ratio": [1.2, 1.5], "rocker_ratio": [0.9, 0.6]}, linkage="four-bar"
+        )
+    with pytest.raises(ParameterError, match="axis 'ground_ratio' is not allowed for the slider"):
+        sweep.Sweep("x", axes={"ground_ratio": [1.2]})
+    config = reduced_config()
+    config["sweeps"] = {"fb": {"linkage": "four-bar", "parameters": {"rocker_ratio": [0.9, 1.1]}}}
+    validate_config(config)
+    assert config["sweeps"]["fb"]["branch"] == "open"  # the schema's default
+    config["sweeps"]["fb"]["integration"]["model"] = "foreshortening"
+    with pytest.raises(ParameterError, match="config key sweeps.fb: model = 'foreshortening'"):
+        validate_config(config)

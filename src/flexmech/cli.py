@@ -19,7 +19,7 @@ from .io.provenance import LIBRARIES
 from .io.storage import check_output, read_dataset, write_dataset
 from .model import LINKAGE_CLASSES, FourBar
 from .model.checks import NUMBER_FORM, WHOLE_FORM, positive_int, real
-from .model.four_bar import FOUR_BAR_FIELDS
+from .model.four_bar import BRANCHES, FOUR_BAR_FIELDS
 from .model.mechanism import FIELD_DESCRIPTIONS, Mechanism
 from .solve.settings import INTEGRATORS, MODELS
 from .studies import grid, stability, sweep
@@ -216,6 +216,9 @@ def build_parser() -> argparse.ArgumentParser:
         ("--mass-ratio", "mass_ratio"),
         ("--length-ratio", "length_ratio"),
         ("--offset-ratio", "offset_ratio"),
+        ("--ground-ratio", "ground_ratio"),
+        ("--rocker-ratio", "rocker_ratio"),
+        ("--rocker-inertia-ratio", "rocker_inertia_ratio"),
         ("--n-masses", "n_masses"),
         ("--L3", "L3"),
         ("--E", "E"),
@@ -227,8 +230,21 @@ def build_parser() -> argparse.ArgumentParser:
             flag,
             dest=field,
             metavar="RANGE",
-            help=f"{FIELD_DESCRIPTIONS[field]}: start:stop:count, a,b,c or a value",
+            help=f"{FourBar.describe(field)}: start:stop:count, a,b,c or a value",
         )
+    sw.add_argument(
+        "--linkage",
+        default="slider-crank",
+        choices=sorted(LINKAGE_CLASSES),
+        help="the linkage of every case (default slider-crank; the four-bar takes "
+        "--ground-ratio, --rocker-ratio and --rocker-inertia-ratio)",
+    )
+    sw.add_argument(
+        "--branch",
+        default=None,
+        choices=sorted(BRANCHES),
+        help="the four-bar's assembly branch (default open)",
+    )
     sw.add_argument("--cycles", default=2.0, help="crank revolutions from rest (default 2)")
     sw.add_argument(
         "--cases-per-job", default=4096, metavar="N", help="cases per dask task (default 4096)"
@@ -345,7 +361,7 @@ def parse_range(name: str, text: str):
     ParameterError
         If ``text`` is none of the three forms, or a number in it is not of the rule.
     """
-    what = FIELD_DESCRIPTIONS.get(name, name)
+    what = {**FIELD_DESCRIPTIONS, **FOUR_BAR_FIELDS}.get(name, name)
     if not isinstance(text, str):  # argparse gives [] for --omega2=--
         raise ParameterError(
             f"{name} = {text!r} is not allowed: give start:stop:count, a comma-separated list, "
@@ -390,7 +406,12 @@ def _sweep(args) -> int:
                 "no sweep given: use --config FILE --name NAME, or ranges such as --omega2 30:70:40"
             )
         sw = sweep.Sweep(
-            name=Path(out).stem, axes=ranges, cycles=args.cycles, cases_per_job=args.cases_per_job
+            name=Path(out).stem,
+            axes=ranges,
+            cycles=args.cycles,
+            cases_per_job=args.cases_per_job,
+            linkage=args.linkage,
+            mechanism={} if args.branch is None else {"branch": args.branch},
         )
     workers = None
     if args.workers is not None:

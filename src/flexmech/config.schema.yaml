@@ -165,12 +165,26 @@ properties:
             mass_ratio: {$ref: "#/$defs/axis", description: "mass ratios M4/M3 [1]"}
             length_ratio: {$ref: "#/$defs/axis", description: "length ratios L2/L3 [1]"}
             offset_ratio: {$ref: "#/$defs/axis", description: "slider offset ratios e/L3 [1]"}
+            ground_ratio: {$ref: "#/$defs/axis", description: "four-bar ground ratios L1/L3 [1]"}
+            rocker_ratio: {$ref: "#/$defs/axis", description: "four-bar rocker ratios L4/L3 [1]"}
+            rocker_inertia_ratio: {$ref: "#/$defs/axis", description: "four-bar rocker inertias I4/(M4 L4^2) [1]"}
             n_masses: {$ref: "#/$defs/axis", description: "numbers of lumped masses n [1]"}
             L3: {$ref: "#/$defs/axis", description: "coupler lengths [m]"}
             E: {$ref: "#/$defs/axis", description: "Young's moduli [Pa]"}
             rho: {$ref: "#/$defs/axis", description: "densities [kg/m^3]"}
             b: {$ref: "#/$defs/axis", description: "section widths [m]"}
             h: {$ref: "#/$defs/axis", description: "section heights [m]"}
+        linkage:
+          enum: [slider-crank, four-bar]
+          default: slider-crank
+          description: >-
+            the linkage of every case: the slider-crank, or the four-bar with a rigid rocker
+            (its ground_ratio, rocker_ratio, rocker_inertia_ratio axes, or their defaults
+            1.2, 0.9, 1/3; length_ratio's default 0.3; mass_ratio the rocker's)
+        branch:
+          enum: [open, crossed]
+          default: open
+          description: the four-bar's assembly branch (not used by the slider-crank)
         cases_per_job:
           type: integer
           minimum: 1
@@ -218,6 +232,9 @@ properties:
               uniqueItems: true
               items: {type: number}
               description: slider offset ratios e/L3 [1]
+            ground_ratio: {type: array, uniqueItems: true, items: {type: number}, description: "four-bar ground ratios L1/L3 [1]"}
+            rocker_ratio: {type: array, uniqueItems: true, items: {type: number}, description: "four-bar rocker ratios L4/L3 [1]"}
+            rocker_inertia_ratio: {type: array, uniqueItems: true, items: {type: number}, description: "four-bar rocker inertias I4/(M4 L4^2) [1]"}
             n_masses:
               type: array
               uniqueItems: true

@@ -11,6 +11,8 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
+import numpy as np
+
 from ..errors import ParameterError
 from .checks import positive
 from .mechanism import FIELD_DESCRIPTIONS, Mechanism
@@ -65,6 +67,18 @@ def grashof_class(L1: float, L2: float, L3: float, L4: float) -> str:
     return "double-rocker"
 
 
+#: Within this of cos theta2 = -1 or 1, a linkage whose lengths were given as rounded
+#: ratios is taken to reach its toggle.
+TOGGLE_TOL = 1e-12
+
+
+def _reach_cosines(L1, L2, L3, L4):
+    """cos theta2 where d = |O4 - A| equals L3 + L4 and |L3 - L4| (arrays allowed)."""
+    c_far = (L1 * L1 + L2 * L2 - (L3 + L4) ** 2) / (2.0 * L1 * L2)
+    c_near = (L1 * L1 + L2 * L2 - (L3 - L4) ** 2) / (2.0 * L1 * L2)
+    return c_far, c_near
+
+
 def full_rotation_problem(L1: float, L2: float, L3: float, L4: float) -> str | None:
     """Why the crank cannot turn through a full revolution, or None if it can.
 
@@ -84,9 +98,8 @@ def full_rotation_problem(L1: float, L2: float, L3: float, L4: float) -> str | N
     str or None
         The toggle's crank angle, or the arc of crank angles where the loop cannot close.
     """
-    c_far = (L1 * L1 + L2 * L2 - (L3 + L4) ** 2) / (2.0 * L1 * L2)  # d = L3 + L4
-    c_near = (L1 * L1 + L2 * L2 - (L3 - L4) ** 2) / (2.0 * L1 * L2)  # d = |L3 - L4|
-    tol = 1e-12  # lengths given as ratios round: a toggle is within rounding of cos = -1, 1
+    c_far, c_near = _reach_cosines(L1, L2, L3, L4)
+    tol = TOGGLE_TOL
     if c_far >= 1.0 - tol or c_near <= -1.0 + tol or c_far >= c_near:
         return "it cannot be assembled at any crank angle"
     reach = "the coupler and the rocker cannot reach each other for crank angles"
@@ -152,10 +165,32 @@ class FourBar(Mechanism):
             )
         if self.offset_ratio != 0:
             raise ParameterError(
-                f"offset_ratio = {self.offset_ratio!r} is not allowed for a four-bar: the "
+                f"offset_ratio = {self.offset_ratio:g} is not allowed for a four-bar: the "
                 "offset is the slider-crank's (the four-bar's ground is ground_ratio)"
             )
         super().__post_init__()
+
+    @classmethod
+    def turns_fully(cls, length_ratio, ground_ratio, rocker_ratio, **_):
+        """Whether the crank turns through a full revolution (``full_rotation_problem``
+        finds no problem), for arrays of cases at once (sweeps).
+
+        Parameters
+        ----------
+        length_ratio, ground_ratio, rocker_ratio : float or ndarray
+            L2/L3, L1/L3, L4/L3 of each case [1].
+        **_
+            The other fields (ignored).
+
+        Returns
+        -------
+        bool or ndarray of bool
+            True where the crank turns fully.
+        """
+        c_far, c_near = _reach_cosines(
+            np.asarray(ground_ratio, float), np.asarray(length_ratio, float), 1.0, rocker_ratio
+        )
+        return (c_far <= -1.0 - TOGGLE_TOL) & (c_near >= 1.0 + TOGGLE_TOL)
 
     def _check_geometry(self) -> None:
         L1, L2, L3, L4 = self.lengths

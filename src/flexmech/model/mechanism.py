@@ -10,6 +10,8 @@ import math
 from dataclasses import asdict, dataclass, fields
 from typing import ClassVar
 
+import numpy as np
+
 from ..errors import ParameterError
 from .checks import in_open_unit_interval, non_negative, positive, positive_int, real
 
@@ -126,7 +128,7 @@ class Mechanism:
         """
         lam, eps = self.length_ratio, self.offset_ratio
         reach = lam + abs(eps)
-        if reach < 1.0:
+        if self.turns_fully(length_ratio=lam, offset_ratio=eps):
             return
         toggle = 270.0 if eps > 0 else 90.0
         lengths = (
@@ -185,6 +187,26 @@ class Mechanism:
                     f"the mechanism {given} is not allowed: its {what} comes to {value:g}, "
                     "but it must be a finite number > 0 (give the fields of a physical coupler)"
                 )
+
+    @classmethod
+    def turns_fully(cls, length_ratio, offset_ratio, **_):
+        """Whether the crank turns through a full revolution: L2 + |e| < L3.
+
+        The rule of ``_check_geometry``, for arrays of cases at once (sweeps).
+
+        Parameters
+        ----------
+        length_ratio, offset_ratio : float or ndarray
+            L2/L3 and e/L3 of each case [1].
+        **_
+            The other fields (ignored).
+
+        Returns
+        -------
+        bool or ndarray of bool
+            True where the crank turns fully.
+        """
+        return np.asarray(length_ratio) + np.abs(offset_ratio) < 1.0
 
     @classmethod
     def field_names(cls) -> tuple[str, ...]:

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..core import eom, layout
 from ..core.rk4 import rk4_blocks
-from .linkages import SLIDER_CRANK
+from .linkages import SLIDER_CRANK, Linkage
 
 #: Cases stepped in lockstep by one kernel block.
 BLOCK = 64
@@ -28,6 +28,7 @@ def summaries(
     steps: np.ndarray,
     model: int,
     cycles: float,
+    linkage: Linkage = SLIDER_CRANK,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Run many cases from rest, summary only.
 
@@ -38,7 +39,7 @@ def summaries(
     n : ndarray of int, shape (cases,)
         Masses of each case.
     geometry : ndarray, shape (cases, g)
-        The linkage's dimensionless geometry of each case (slider-crank: L2/L3, e/L3) [1].
+        The linkage's dimensionless geometry of each case (``Linkage.geometry_rows``) [1].
     steps : ndarray of int, shape (cases,)
         RK4 steps per revolution of each case (below its stability limit: not checked
         here).
@@ -46,6 +47,8 @@ def summaries(
         The model's code (``settings.model_code``).
     cycles : float
         Revolutions from rest [1].
+    linkage : Linkage
+        The linkage of every case (``linkages.LINKAGES``; default the slider-crank).
 
     Returns
     -------
@@ -57,7 +60,7 @@ def summaries(
         deflection [m], peak bending stress [Pa] and its 1-based station, peak joint
         forces at A and B [N]; for a case that stopped, those up to its stop only.
     """
-    code = SLIDER_CRANK.code
+    code = linkage.code
     count = p.shape[0]
     status = np.zeros(count, np.int64)
     stop_step = np.zeros(count, np.int64)

@@ -40,6 +40,29 @@ class Linkage:
     code: int
     geometry_fields: tuple[str, ...]
 
+    def geometry_rows(self, columns: Mapping, count: int) -> np.ndarray:
+        """The kernels' geometry rows of many cases, from their mechanism fields.
+
+        Parameters
+        ----------
+        columns : mapping
+            The mechanism fields by name, each a scalar or an array of ``count`` values.
+        count : int
+            Number of cases.
+
+        Returns
+        -------
+        ndarray of float64, shape (count, g)
+            The values of ``geometry_fields`` of each case [1].
+        """
+        rows = []
+        for k in self.geometry_fields:
+            col = np.broadcast_to(np.asarray(columns[k]), count)
+            if k in TEXT_FIELDS:
+                col = np.array([TEXT_FIELDS[k][str(v)] for v in col])
+            rows.append(np.asarray(col, dtype=np.float64))
+        return np.column_stack(rows)
+
     def geometry(self, columns: Mapping) -> np.ndarray:
         """The kernels' geometry row of one case, from its mechanism fields.
 

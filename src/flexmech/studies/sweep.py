@@ -27,13 +27,14 @@ from ..io.case import case_or_failure
 from ..io.provenance import global_attributes
 from ..io.storage import check_output, read_dataset, write_dataset
 from ..io.variables import label
+from ..model import LINKAGE_CLASSES
 from ..model.checks import positive_int
 from ..model.mechanism import Mechanism
 from ..model.validity import counted_warnings, issue
 from ..solve import budget
 from ..solve.batch import summaries
 from ..solve.floquet import largest_modulus
-from ..solve.linkages import SLIDER_CRANK, kernel_constants
+from ..solve.linkages import LINKAGES, check_model, kernel_constants, linkage_of
 from ..solve.settings import Settings, model_code, rk4_step_limit
 from . import chunks
 from .axes import axis, check_selection
@@ -44,6 +45,9 @@ SWEEP_PARAMETERS = (
     "mass_ratio",
     "length_ratio",
     "offset_ratio",
+    "ground_ratio",
+    "rocker_ratio",
+    "rocker_inertia_ratio",
     "n_masses",
     "L3",
     "E",
@@ -69,6 +73,7 @@ class Sweep:
     histories: dict = field(default_factory=dict)
     model: str = "nonlinear"
     stability: bool = False
+    linkage: str = "slider-crank"
 
     @classmethod
     def from_config(cls, config: dict, name: str) -> Sweep:
@@ -94,16 +99,20 @@ class Sweep:
             )
         spec = sweeps[name]
         integration = spec["integration"]
+        mechanism = dict(config["mechanism"])
+        if spec["linkage"] == "four-bar":
+            mechanism["branch"] = spec["branch"]
         return cls(
             name=name,
             axes={k: axis(k, v) for k, v in spec["parameters"].items()},
-            mechanism=dict(config["mechanism"]),
+            mechanism=mechanism,
             cycles=integration["cycles"],
             steps_per_cycle=integration["steps_per_cycle"],
             cases_per_job=spec["cases_per_job"],
             histories=spec["histories"],
             model=integration["model"],
             stability=spec["stability"],
+            linkage=spec["linkage"],
         )
 
     def __post_init__(self):
@@ -118,18 +127,31 @@ class Sweep:
                 f"sweep axis {unknown[0]!r} is not allowed: choose from "
                 f"{', '.join(SWEEP_PARAMETERS)}"
             )
+        if self.linkage not in LINKAGE_CLASSES:
+            raise ParameterError(
+                f"sweep {self.name!r}: linkage = {self.linkage!r} is not allowed: choose "
+                f"{' or '.join(repr(k) for k in LINKAGE_CLASSES)}"
+            )
+        kind = LINKAGE_CLASSES[self.linkage]
+        foreign = sorted(set(self.axes) - set(kind.field_names()), key=str)
+        if foreign:
+            raise ParameterError(
+                f"sweep {self.name!r}: axis {foreign[0]!r} is not allowed for the "
+                f"{self.linkage}: it is a field of another linkage"
+            )
         if not isinstance(self.mechanism, dict):
             raise ParameterError(
                 f"sweep {self.name!r}: mechanism = {self.mechanism!r} is not allowed: give a "
                 "mapping of Mechanism fields to values"
             )
-        Mechanism().replace(**self.mechanism)  # unknown fields: one line, not a TypeError
+        kind().replace(**self.mechanism)  # unknown fields: one line, not a TypeError
         # Every axis through ``axis`` (idempotent on its own output): checked, each value once.
         self.axes = {k: axis(k, v) for k, v in self.axes.items()}
         check_selection(self.axes, self.histories, f"sweep {self.name!r} histories")
         checked = Settings(
             cycles=self.cycles, model=self.model, steps_per_cycle=self.steps_per_cycle
         )
+        check_model(kind(), checked.model)
         self.cycles, self.steps_per_cycle = checked.cycles, checked.steps_per_cycle
         self.cases_per_job = positive_int("cases_per_job", self.cases_per_job, "cases per job")
         check_budget(self)  # before the per-value checks below: a sweep too large stops here
@@ -137,14 +159,21 @@ class Sweep:
         for name, values in self.axes.items():
             for value in values:
                 self.mechanism_of({name: value})
-        # The crank turns fully for every case if it does for the longest crank with the
-        # largest offset (the rule L2 + |e| < L3 grows with both).
-        corner = {}
-        if "length_ratio" in self.axes:
-            corner["length_ratio"] = max(self.axes["length_ratio"])
-        if "offset_ratio" in self.axes:
-            corner["offset_ratio"] = max(self.axes["offset_ratio"], key=abs)
-        self.mechanism_of(corner)
+        self._check_geometry_product()
+
+    def _check_geometry_product(self) -> None:
+        """Every combination of the geometry's axes must make a linkage whose crank turns
+        fully (each value alone is checked above, with the others fixed): the first
+        combination that does not is refused with its mechanism's message."""
+        base = self.mechanism_of({})
+        names = [k for k in linkage_of(base).geometry_fields if k in self.axes]
+        if len(names) < 2:
+            return
+        grids = np.meshgrid(*(np.asarray(self.axes[k], float) for k in names), indexing="ij")
+        columns = {**base.as_dict(), **{k: g.ravel() for k, g in zip(names, grids)}}
+        bad = np.flatnonzero(~type(base).turns_fully(**columns))
+        if bad.size:
+            self.mechanism_of({k: float(columns[k][bad[0]]) for k in names})
 
     @property
     def names(self) -> list[str]:
@@ -162,14 +191,14 @@ class Sweep:
         return chunks.n_chunks(self.n_cases, self.cases_per_job)
 
     def mechanism_of(self, values: dict) -> Mechanism:
-        """The Mechanism of one case: the fixed fields with ``values`` over them.
+        """The mechanism of one case (its linkage's class): the fixed fields, ``values`` over.
 
         Parameters
         ----------
         values : dict
             Swept parameter values of the case, SI units.
         """
-        return Mechanism(**{**self.mechanism, **values})
+        return LINKAGE_CLASSES[self.linkage](**{**self.mechanism, **values})
 
     def case_values(self, lo: int, hi: int) -> dict:
         """Columns of parameter values for cases lo..hi-1 (product order, last axis fastest).
@@ -238,16 +267,16 @@ def columns(sweep: Sweep, values: dict, count: int) -> dict:
     dict
         Field name -> array of shape (count,) (broadcast views for fixed fields).
     """
-    base = Mechanism(**sweep.mechanism)
+    base = sweep.mechanism_of({})
     return {
         k: np.broadcast_to(np.asarray(values[k]) if k in values else getattr(base, k), count)
-        for k in Mechanism.field_names()
+        for k in base.field_names()
     }
 
 
 def _steps(sweep: Sweep, values: dict, count: int) -> np.ndarray:
     """Steps per revolution of each case: RK4 at STEP_FRACTION of its limit, or the sweep's own."""
-    base = Mechanism(**sweep.mechanism)
+    base = sweep.mechanism_of({})
     # The RK4 limit depends on the beam alone: one eigenvalue problem per distinct beam.
     beam = ("n_masses", "L3", "E", "rho", "b", "h")
     keys = list(zip(*(np.broadcast_to(values.get(k, getattr(base, k)), count) for k in beam)))
@@ -300,14 +329,15 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
     I = col["b"] * col["h"] ** 3 / 12  # noqa: E741 - the symbol of beam theory
     omega1 = math.pi**2 * np.sqrt(col["E"] * I / (col["rho"] * A * col["L3"] ** 4))
     steps = _steps(sweep, values, count)
-    geometry = np.column_stack([np.asarray(col[k], float) for k in SLIDER_CRANK.geometry_fields])
+    linkage = LINKAGES[sweep.linkage]
+    geometry = linkage.geometry_rows(col, count)
     what = f"sweep {sweep.name!r}: cases {lo}..{hi - 1} ({int(steps.max())} steps per revolution)"
     budget.require_work(what, float(np.sum(sweep.cycles * steps * n)))
     tables = len(np.unique(np.column_stack([geometry, steps]), axis=0))
-    width = eom.table_width(SLIDER_CRANK.code)
+    width = eom.table_width(linkage.code)
     budget.require_memory(what, budget.table_bytes(int(steps.max()), width, tables))
     status, stop_step, summary = summaries(
-        p, n, geometry, steps, model_code(sweep.model), sweep.cycles
+        p, n, geometry, steps, model_code(sweep.model), sweep.cycles, linkage
     )
     failed = status != layout.OK
     summary[failed] = np.nan
@@ -366,8 +396,9 @@ def summary_warnings(ds: xr.Dataset) -> list[str]:
         (omega2/omega1 > 0.5; up to 0.634)"``; empty if no case breaks a rule. A case
         whose monodromy failed (``largest_floquet_modulus`` NaN) is counted too.
     """
-    fixed = json.loads(ds.attrs["sweep"])["mechanism"] if "sweep" in ds.attrs else {}
-    base = Mechanism().replace(**fixed)
+    spec = json.loads(ds.attrs["sweep"]) if "sweep" in ds.attrs else {}
+    kind = LINKAGE_CLASSES[spec.get("linkage", "slider-crank")]
+    base = kind().replace(**spec.get("mechanism", {}))
 
     def _column(name):
         return np.asarray(ds[name].values if name in ds.coords else getattr(base, name), float)
@@ -463,11 +494,15 @@ def sweep_attributes(sweep: Sweep, content: str = "summary measures") -> dict:
         "cycles": sweep.cycles,
         "steps_per_cycle": sweep.steps_per_cycle,
         "model": sweep.model,
+        "linkage": sweep.linkage,
     }
-    return {
+    # The slider-crank's wording is that of the datasets before the four-bar (their
+    # digests, tests/test_workflow.py); a four-bar sweep names its linkage.
+    what = "slider-crank" if sweep.linkage == "slider-crank" else "four-bar's"
+    attrs = {
         **global_attributes(
-            f"flexmech sweep {sweep.name!r}: {content} of the elastic slider-crank coupler",
-            f"The design-space sweep {sweep.name!r} of the elastic slider-crank coupler over "
+            f"flexmech sweep {sweep.name!r}: {content} of the elastic {what} coupler",
+            f"The design-space sweep {sweep.name!r} of the elastic {what} coupler over "
             f"{', '.join(sweep.axes)}, one case per point of their product: per case the peak "
             "and RMS midpoint deflection, the peak bending stress and where it occurs, the "
             "peak joint forces, omega2/omega1 and the status (the summary); the full "
@@ -477,6 +512,9 @@ def sweep_attributes(sweep: Sweep, content: str = "summary measures") -> dict:
         "sweep": json.dumps(spec, sort_keys=True),
         "integrator": "rk4",
     }
+    if sweep.linkage != "slider-crank":
+        attrs["linkage"] = sweep.linkage
+    return attrs
 
 
 def chunk_histories(sweep: Sweep, index: int) -> xr.Dataset | None:
