@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import flexmech
+from flexmech.model import FourBar
 from flexmech.model.mechanism import Mechanism
 from flexmech.verification import fe
 
@@ -59,4 +60,33 @@ def test_thesis_model_limit_is_three_percent_from_the_fe_beam_on_the_example():
     # extra 7.5 % of its rigid inertia force.
     assert rms == pytest.approx(0.0294, abs=0.001)
     assert np.abs(d).max() / np.abs(v_fe).max() == pytest.approx(0.0442, abs=0.002)
+    assert abs(np.abs(limit).max() / np.abs(v_fe).max() - 1) < 0.005
+
+
+@pytest.mark.parametrize("branch, measured", [("open", 0.0262), ("crossed", 0.0207)])
+def test_the_four_bar_with_an_elastic_coupler_against_the_fe_beam(branch, measured):
+    # The FE four-bar: the same ANCF coupler, pinned to the crank at A and at B to a rigid
+    # rocker, a body turning about O4 (held) with the inertia I4 about O4; the start is the
+    # rigid linkage's, from the dense reference's own solution. 16 elements are within
+    # 1.6e-4 of the peak of 32 elements at twice the steps. The thesis model's limit
+    # (Richardson on n = 31, 63) lies from it as it does on the slider-crank (RMS 2.94 %,
+    # peaks within 0.2 %): RMS 2.62 % (open) and 2.07 % (crossed), peaks within 0.3 %, the
+    # same drift in phase that the chord's shortening gives the slider-crank (the four-bar has
+    # no foreshortening kernel yet to close it). Bounds: RMS below the slider-crank grid's
+    # largest (3.61 %) and peaks within 0.5 %. A rocker reaction of the wrong sign gives
+    # 4.96 % and 1.1 % on the open branch.
+    mech = FourBar(branch=branch)
+    _, v_fe = fe.fe_midpoint(mech, n_elements=16)
+    v31, v63 = (
+        flexmech.simulate(linkage="four-bar", branch=branch, n_masses=n)[
+            "midpoint_deflection"
+        ].values
+        for n in (31, 63)
+    )
+    ratio = (63 - 0.5) / (31 - 0.5)
+    limit = v63 + (v63 - v31) / (ratio**2 - 1)
+    last = slice(360, None)
+    rms = np.sqrt(np.mean((limit[last] - v_fe[last]) ** 2)) / np.abs(v_fe[last]).max()
+    assert rms < 0.0361
+    assert rms == pytest.approx(measured, abs=0.003)
     assert abs(np.abs(limit).max() / np.abs(v_fe).max() - 1) < 0.005

@@ -35,7 +35,9 @@ import numpy as np
 from exudyn import itemInterface as item
 
 from ..errors import ParameterError, SolverError
+from ..model.four_bar import FourBar
 from ..model.mechanism import Mechanism
+from . import reference
 
 #: Spectral radius at infinite step of the generalized-alpha runs: little dissipation, but
 #: below 1, as Exudyn's index-3 formulation needs.
@@ -61,11 +63,16 @@ def _build(mech: Mechanism, n_elements: int, axial_damping_ratio: float):
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     L2, L3, w = mech.L2, mech.L3, mech.omega2
-    # The rigid linkage at theta2 = 0 (docs/conventions.md): the coupler at theta3 =
-    # asin(e/L3) from A = (L2, 0) to B on the slider's line Y = e; omega3 = -lam omega2 /
-    # cos theta3 (2.19), and B moves along X at ds4/dt = L2 omega2 tan theta3 (2.20).
-    c3, s3 = math.cos(math.asin(mech.offset_ratio)), mech.offset_ratio
-    omega3 = -mech.length_ratio * w / c3
+    if isinstance(mech, FourBar):
+        # The rigid four-bar at theta2 = 0, from the dense reference's own solution.
+        theta3, omega3 = reference.four_bar_state(mech, 0.0)[:2]
+        c3, s3 = math.cos(theta3), math.sin(theta3)
+    else:
+        # The rigid linkage at theta2 = 0 (docs/conventions.md): the coupler at theta3 =
+        # asin(e/L3) from A = (L2, 0) to B on the slider's line Y = e; omega3 = -lam
+        # omega2 / cos theta3 (2.19), and B moves along X at ds4/dt = L2 omega2 tan theta3.
+        c3, s3 = math.cos(math.asin(mech.offset_ratio)), mech.offset_ratio
+        omega3 = -mech.length_ratio * w / c3
     ground = mbs.AddNode(item.NodePointGround())
     fixed = mbs.AddMarker(item.MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
 
@@ -125,22 +132,38 @@ def _build(mech: Mechanism, n_elements: int, axial_damping_ratio: float):
             markerNumbers=[pin_a, mbs.AddMarker(item.MarkerNodePosition(nodeNumber=nodes[0]))]
         )
     )
-    slider = mbs.AddNode(
-        item.NodePoint2D(
-            referenceCoordinates=[L2 + L3 * c3, L3 * s3],
-            initialVelocities=[L2 * w * s3 / c3, 0.0],
+    end_b = mbs.AddMarker(item.MarkerNodePosition(nodeNumber=nodes[-1]))
+    if isinstance(mech, FourBar):
+        # The rocker: a rigid body turning about its node, held at O4, with the inertia I4
+        # about O4 (its mass there does nothing: the pivot carries it); B on it at L4.
+        L1, L4 = mech.lengths[0], mech.lengths[3]
+        theta4, omega4 = reference.four_bar_state(mech, 0.0)[2:4]
+        rocker_node = mbs.AddNode(
+            item.NodeRigidBody2D(
+                referenceCoordinates=[L1, 0.0, theta4], initialVelocities=[0.0, 0.0, omega4]
+            )
         )
-    )
-    mbs.AddObject(item.ObjectMassPoint2D(nodeNumber=slider, mass=mech.M4))
-    mbs.AddObject(
-        item.ObjectJointRevolute2D(
-            markerNumbers=[
-                mbs.AddMarker(item.MarkerNodePosition(nodeNumber=nodes[-1])),
-                mbs.AddMarker(item.MarkerNodePosition(nodeNumber=slider)),
-            ]
+        rocker = mbs.AddObject(
+            item.ObjectRigidBody2D(nodeNumber=rocker_node, mass=mech.M4, inertia=mech.I4)
         )
-    )
-    hold(slider, 1)
+        hold(rocker_node, 0)
+        hold(rocker_node, 1)
+        pin_b = mbs.AddMarker(item.MarkerBodyPosition(bodyNumber=rocker, localPosition=[L4, 0, 0]))
+        mbs.AddObject(item.ObjectJointRevolute2D(markerNumbers=[end_b, pin_b]))
+    else:
+        slider = mbs.AddNode(
+            item.NodePoint2D(
+                referenceCoordinates=[L2 + L3 * c3, L3 * s3],
+                initialVelocities=[L2 * w * s3 / c3, 0.0],
+            )
+        )
+        mbs.AddObject(item.ObjectMassPoint2D(nodeNumber=slider, mass=mech.M4))
+        mbs.AddObject(
+            item.ObjectJointRevolute2D(
+                markerNumbers=[end_b, mbs.AddMarker(item.MarkerNodePosition(nodeNumber=slider))]
+            )
+        )
+        hold(slider, 1)
     sensors = [
         mbs.AddSensor(
             item.SensorNode(

@@ -58,12 +58,28 @@ def difference_matrix(n: int, L3: float) -> np.ndarray:
     return K
 
 
-def _four_bar_state(mech: FourBar, theta2: float):
-    """The rigid four-bar at theta2, solved here on its own: B where the circles about A
-    (radius L3) and O4 (L4) meet, on the branch's side of the line A -> O4; the rates and
-    accelerations from the loop's derivatives as 2x2 linear solves; the rocker's moment
-    balance about O4, I4 alpha4 = L4 (F34 . n4), as the condition F43 . n4 = -I4 alpha4/L4
-    on the force the coupler gets at B (n4 = e^{i theta4} turned +90 degrees)."""
+def four_bar_state(mech: FourBar, theta2: float) -> tuple[float, float, float, float]:
+    """theta3, omega3, theta4, omega4 of the rigid four-bar at theta2, solved as in
+    ``_four_bar_state`` (the FE model's start, ``flexmech.verification.fe``).
+
+    Parameters
+    ----------
+    mech : FourBar
+        The case.
+    theta2 : float
+        Crank angle [rad].
+
+    Returns
+    -------
+    tuple of float
+        theta3 [rad], omega3 [rad/s], theta4 [rad], omega4 [rad/s].
+    """
+    th3, om3, th4, om4 = _four_bar_solution(mech, theta2)[:4]
+    return th3, om3, th4, om4
+
+
+def _four_bar_solution(mech: FourBar, theta2: float):
+    """(theta3, omega3, theta4, omega4, alpha3, alpha4) by the steps of ``_four_bar_state``."""
     L1, L2, L3, L4 = mech.lengths
     w = mech.omega2
     e2 = np.array([np.cos(theta2), np.sin(theta2)])
@@ -77,12 +93,30 @@ def _four_bar_state(mech: FourBar, theta2: float):
     th4 = np.arctan2(*(B - np.array([L1, 0.0]))[::-1])
     e3 = np.array([np.cos(th3), np.sin(th3)])
     e4 = np.array([np.cos(th4), np.sin(th4)])
-    perp = np.array([[0.0, -1.0], [1.0, 0.0]])  # turns a vector +90 degrees
     # d/dt of L2 e2 + L3 e3 = L1 + L4 e4: L3 om3 (perp e3) - L4 om4 (perp e4) = -L2 w perp e2.
-    J = np.column_stack([L3 * perp @ e3, -L4 * perp @ e4])
-    om3, om4 = np.linalg.solve(J, -L2 * w * perp @ e2)
+    J = np.column_stack([L3 * _PERP @ e3, -L4 * _PERP @ e4])
+    om3, om4 = np.linalg.solve(J, -L2 * w * _PERP @ e2)
     # d2/dt2: the same matrix on (al3, al4), the centripetal terms on the right.
     al3, al4 = np.linalg.solve(J, L2 * w**2 * e2 + L3 * om3**2 * e3 - L4 * om4**2 * e4)
+    return th3, om3, th4, om4, al3, al4
+
+
+#: Turns a vector +90 degrees.
+_PERP = np.array([[0.0, -1.0], [1.0, 0.0]])
+
+
+def _four_bar_state(mech: FourBar, theta2: float):
+    """The rigid four-bar at theta2, solved here on its own: B where the circles about A
+    (radius L3) and O4 (L4) meet, on the branch's side of the line A -> O4; the rates and
+    accelerations from the loop's derivatives as 2x2 linear solves; the rocker's moment
+    balance about O4, I4 alpha4 = L4 (F34 . n4), as the condition F43 . n4 = -I4 alpha4/L4
+    on the force the coupler gets at B (n4 = e^{i theta4} turned +90 degrees)."""
+    L2, L4, w = mech.L2, mech.lengths[3], mech.omega2
+    th3, om3, th4, om4, al3, al4 = _four_bar_solution(mech, theta2)
+    e2 = np.array([np.cos(theta2), np.sin(theta2)])
+    e3 = np.array([np.cos(th3), np.sin(th3)])
+    e4 = np.array([np.cos(th4), np.sin(th4)])
+    perp = _PERP
     aA = -L2 * w**2 * e2
     ex, ey = e3, perp @ e3
     return th3, om3, al3, aA @ ex, aA @ ey, (perp @ e4, -mech.I4 * al4 / L4)
