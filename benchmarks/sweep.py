@@ -95,15 +95,16 @@ def throughput():
 
 
 def four_bar_throughput():
-    """Cases/s of a four-bar sweep (rigid rocker) beside the slider-crank's of the same size
-    (n = 9, 2 revolutions, summary only, 2 threads), in turn in the same run."""
+    """Cases/s of a four-bar sweep (rigid rocker) beside the slider-crank's of the same shape
+    (n = 9, 2 revolutions, summary only, all cores; 40 speeds x 25 lengths x 3 mass ratios,
+    the lengths the crank's and the rocker's: as many crank-angle tables), in turn."""
     slider = design()
     four = sweep.Sweep(
         "bench-four-bar",
         axes={
             "omega2": {"linspace": [30.0, 70.0, 40]},
-            "ground_ratio": {"linspace": [1.1, 1.3, 25]},
-            "rocker_ratio": {"linspace": [0.9, 1.1, 3]},
+            "rocker_ratio": {"linspace": [0.8, 1.2, 25]},
+            "mass_ratio": {"linspace": [0.1, 0.5, 3]},
             "n_masses": [9],
         },
         linkage="four-bar",
@@ -223,8 +224,8 @@ if __name__ == "__main__":
         rows,
     )
     table(
-        "Throughput of the four-bar (rigid rocker, lengths swept) beside the slider-crank, n = 9, "
-        "2 revolutions, summary only, all cores (cases/s; the issue asks >= 2000 on 2 cores)",
+        "Throughput of the four-bar (rigid rocker, L4/L3 swept) beside the slider-crank "
+        "(L2/L3 swept), n = 9, 2 revolutions, summary only, all cores (cases/s)",
         ["sweep", "cases", "cases/s"],
         four_bar_throughput(),
     )
