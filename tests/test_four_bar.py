@@ -358,3 +358,37 @@ def test_a_four_bar_sweep_is_refused_where_a_combination_cannot_turn():
     config["sweeps"]["fb"]["integration"]["model"] = "foreshortening"
     with pytest.raises(ParameterError, match="config key sweeps.fb: model = 'foreshortening'"):
         validate_config(config)
+
+
+def test_a_four_bar_stability_chart_runs_its_points_and_refuses_the_sliders_keys():
+    from flexmech.solve.floquet import largest_modulus
+    from flexmech.studies.config import validate_config
+    from flexmech.studies.stability import chart
+
+    from .test_workflow import reduced_config
+
+    spec = {
+        "speed_ratio": [0.1, 0.3],
+        "length_ratio": [0.3],
+        "mass_ratio": [0.25],
+        "n_masses": 3,
+        "linkage": "four-bar",
+        "rocker_ratio": 1.0,
+        "branch": "crossed",
+    }
+    mechanism = {"L3": 0.3048, "E": 6.9e10, "rho": 2770.0, "b": 0.0254, "h": 0.00206}
+    ds = chart("fb", spec, mechanism)
+    assert ds.attrs["linkage"] == "four-bar" and ds.attrs["branch"] == "crossed"
+    # Each point is the monodromy of its own four-bar.
+    point = FourBar(**mechanism, n_masses=3, length_ratio=0.3, rocker_ratio=1.0, branch="crossed")
+    point = point.replace(omega2=0.3 * point.omega1)
+    assert float(ds["largest_floquet_modulus"][1, 0, 0]) == largest_modulus(point)
+    config = reduced_config()
+    config["stability_charts"] = {"fb": {"speed_ratio": [0.1], "linkage": "four-bar"}}
+    validate_config(config)
+    config["stability_charts"]["fb"]["axial_load"] = [0.1]
+    with pytest.raises(ParameterError, match="config key stability_charts.fb: axial_load is not"):
+        validate_config(config)
+    config["stability_charts"] = {"sc": {"speed_ratio": [0.1], "rocker_ratio": 1.0}}
+    with pytest.raises(ParameterError, match="rocker_ratio is not allowed for the slider-crank"):
+        validate_config(config)

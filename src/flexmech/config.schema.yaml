@@ -290,6 +290,27 @@ properties:
           minimum: 1
           default: 5
           description: number of lumped masses n of the chart [1]
+        linkage:
+          enum: [slider-crank, four-bar]
+          default: slider-crank
+          description: >-
+            the linkage: the slider-crank, or the four-bar with a rigid rocker (its
+            length_ratio the crank's, mass_ratio the rocker's; axial_load is the slider's)
+        ground_ratio:
+          type: number
+          exclusiveMinimum: 0
+          description: the four-bar's ground ratio L1/L3 [1]; absent, 1.2
+        rocker_ratio:
+          type: number
+          exclusiveMinimum: 0
+          description: the four-bar's rocker ratio L4/L3 [1]; absent, 0.9
+        rocker_inertia_ratio:
+          type: number
+          exclusiveMinimum: 0
+          description: the four-bar's rocker inertia I4/(M4 L4^2) [1]; absent, 1/3
+        branch:
+          enum: [open, crossed]
+          description: the four-bar's assembly branch; absent, open
       not:
         required: [mass_ratio, axial_load]
   validation:

@@ -12,6 +12,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from ..errors import ParameterError
+from ..model import LINKAGE_CLASSES
 from ..model.checks import positive, positive_int, real
 from ..model.mechanism import FIELD_DESCRIPTIONS, Mechanism
 
@@ -173,6 +174,47 @@ def check_selection(axes: dict, selection: dict, where: str) -> None:
             )
 
 
+#: The keys of a stability chart that fix the four-bar's geometry (``FourBar`` fields).
+CHART_FOUR_BAR_KEYS = ("ground_ratio", "rocker_ratio", "branch", "rocker_inertia_ratio")
+
+
+def chart_base(spec: dict, mechanism: dict) -> Mechanism:
+    """The mechanism a stability chart's points vary: its linkage's class, the fixed fields.
+
+    Parameters
+    ----------
+    spec : dict
+        The chart's config section (``linkage``, ``n_masses``; for the four-bar its
+        ``CHART_FOUR_BAR_KEYS`` that are given).
+    mechanism : dict
+        The fixed mechanism fields (SI units).
+
+    Returns
+    -------
+    Mechanism
+        A ``Mechanism`` or a ``FourBar``.
+
+    Raises
+    ------
+    ParameterError
+        If a four-bar key is given for the slider-crank, or the axial-load parameter (the
+        slider's inertia force over the Euler load) for the four-bar.
+    """
+    linkage = spec.get("linkage", "slider-crank")
+    fixed = {k: spec[k] for k in CHART_FOUR_BAR_KEYS if k in spec}
+    if fixed and linkage != "four-bar":
+        raise ParameterError(
+            f"{next(iter(fixed))} is not allowed for the {linkage}: it fixes the four-bar's "
+            "geometry (give linkage: four-bar)"
+        )
+    if linkage == "four-bar" and "axial_load" in spec:
+        raise ParameterError(
+            "axial_load is not allowed for the four-bar: it is the slider's inertia force over "
+            "the Euler load; give mass_ratio (the rocker's)"
+        )
+    return LINKAGE_CLASSES[linkage](**mechanism, **fixed, n_masses=spec["n_masses"])
+
+
 def chart_points(spec: dict, mechanism: dict) -> tuple[tuple, list]:
     """The axes of a stability chart of the config and the Mechanism of each of its points.
 
@@ -183,7 +225,8 @@ def chart_points(spec: dict, mechanism: dict) -> tuple[tuple, list]:
     ----------
     spec : dict
         The chart's config section, defaults filled in (``config.validate_config``):
-        speed_ratio, length_ratio, n_masses, and mass_ratio or axial_load (axes).
+        speed_ratio, length_ratio, n_masses, and mass_ratio or axial_load (axes); the
+        linkage and the four-bar's fixed geometry (``chart_base``).
     mechanism : dict
         The fixed mechanism fields (SI units).
 
@@ -201,7 +244,7 @@ def chart_points(spec: dict, mechanism: dict) -> tuple[tuple, list]:
         If an axis is malformed, or a point is not a valid mechanism (the message names
         the field and the value, e.g. a length ratio >= 1).
     """
-    base = Mechanism(**mechanism, n_masses=spec["n_masses"])
+    base = chart_base(spec, mechanism)
     ratio = axis("speed_ratio", spec["speed_ratio"])
     lams = axis("length_ratio", spec["length_ratio"])
     if "axial_load" in spec:

@@ -19,7 +19,7 @@ from ..io.variables import label
 from ..model.mechanism import Mechanism
 from ..model.validity import input_warnings, issue
 from ..solve.floquet import STABILITY_TOL, largest_modulus, monodromy, multipliers
-from .axes import chart_points
+from .axes import chart_base, chart_points
 
 
 def stability_dataset(mech: Mechanism, steps_per_cycle: int | None = None) -> xr.Dataset:
@@ -150,7 +150,7 @@ def chart(name: str, spec: dict, mechanism: dict) -> xr.Dataset:
             out[index] = largest_modulus(mech)
         except SolverError as exc:
             failures.append(str(exc))
-    base = Mechanism(**mechanism, n_masses=spec["n_masses"])
+    base = chart_base(spec, mechanism)
     ds = xr.Dataset(
         {"largest_floquet_modulus": (("speed_ratio", "length_ratio", second_name), out)},
         coords={
@@ -181,6 +181,14 @@ def chart(name: str, spec: dict, mechanism: dict) -> xr.Dataset:
         chart_name=name,
         euler_speed_ratio=euler_omega / base.omega1,
     )
+    if base.LINKAGE == "four-bar":  # the slider-crank's charts keep their attributes
+        ds.attrs.update(
+            linkage="four-bar",
+            branch=base.branch,
+            ground_ratio=base.ground_ratio,
+            rocker_ratio=base.rocker_ratio,
+            rocker_inertia_ratio=base.rocker_inertia_ratio,
+        )
     if failures:
         ds.attrs["failures"] = (
             f"{len(failures)} of {out.size} points: the monodromy failed (NaN), first: "
