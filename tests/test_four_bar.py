@@ -301,7 +301,7 @@ def test_simulate_and_the_command_line_run_the_four_bar(tmp_path, capsys):
     assert err.count("\n") == 1 and "not allowed for the four-bar" in err
     with pytest.raises(ParameterError, match="linkage = 'six-bar' is not allowed"):
         flexmech.simulate(linkage="six-bar")
-    with pytest.raises(ParameterError, match="unknown keyword 'ground_ratio'"):
+    with pytest.raises(ParameterError, match="ground_ratio is the four-bar's: give linkage"):
         flexmech.simulate(ground_ratio=1.2)  # the slider-crank has no ground link
 
 

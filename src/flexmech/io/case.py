@@ -265,9 +265,11 @@ def simulate(
     allowed = set(kind.field_names()) - {"omega2", "mass_ratio", "length_ratio", "n_masses"}
     unknown = sorted(set(mechanism) - allowed)
     if unknown:
+        owner = [k for k, c in LINKAGE_CLASSES.items() if unknown[0] in c.field_names()]
+        hint = f" ({unknown[0]} is the {owner[0]}'s: give linkage {owner[0]!r})" if owner else ""
         raise ParameterError(
             f"unknown keyword {unknown[0]!r}: the {linkage}'s mechanism keywords are "
-            f"{', '.join(sorted(allowed))}"
+            f"{', '.join(sorted(allowed))}{hint}"
         )
     grid = dict(omega2=omega2, mass_ratio=mass_ratio, length_ratio=length_ratio, n_masses=n_masses)
     mech = kind(**{k: v for k, v in grid.items() if v is not None}, **mechanism)
