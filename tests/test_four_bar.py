@@ -392,3 +392,34 @@ def test_a_four_bar_stability_chart_runs_its_points_and_refuses_the_sliders_keys
     config["stability_charts"] = {"sc": {"speed_ratio": [0.1], "rocker_ratio": 1.0}}
     with pytest.raises(ParameterError, match="rocker_ratio is not allowed for the slider-crank"):
         validate_config(config)
+
+
+def test_the_four_bars_floquet_multipliers_tend_to_the_slider_cranks():
+    # The limit of test_the_four_bar_tends_to_the_slider_crank_..., on the monodromy of the
+    # linearised equations (flexmech.solve.floquet; its eigenvalues do not depend on where
+    # the revolution starts, so the frames' crank-angle origins may differ). At
+    # omega2/omega1 = 0.7 the slider-crank's coupler (n = 3) is parametrically unstable,
+    # largest modulus 30.397; the point-mass rocker of length L4 gives it back with an
+    # observed order of 2.00 in 1/L4 (differences 0.0421, 0.0105, 0.0026 at L4/L3 = 20,
+    # 40, 80), and at 0.3 both are stable (modulus 1 to rounding).
+    from flexmech.solve.floquet import largest_modulus
+
+    def at(mech, ratio):
+        return largest_modulus(mech.replace(omega2=ratio * mech.omega1))
+
+    slider = flexmech.Mechanism(n_masses=3, length_ratio=0.5)
+    gaps = []
+    for L4 in (20.0, 40.0, 80.0):
+        geometry, _ = limit_geometry(L4)
+        four = FourBar(
+            n_masses=3,
+            length_ratio=0.5,
+            ground_ratio=float(geometry[1]),
+            rocker_ratio=L4,
+            rocker_inertia_ratio=1.0,
+        )
+        gaps.append(abs(at(four, 0.7) - at(slider, 0.7)))
+        assert at(four, 0.3) == pytest.approx(1.0, abs=1e-9)
+    assert at(slider, 0.7) > 10.0
+    orders = np.log2(np.array(gaps[:-1]) / np.array(gaps[1:]))
+    assert np.all(np.abs(orders - 2.0) < 0.1), (gaps, orders)
