@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import flexmech
@@ -23,14 +23,24 @@ from flexmech.verification import reference
 
 from .test_lumped import highest_frequency, modal_state
 
-#: Lengths L1, L2, L4 over L3 of crank-rockers and double-cranks, kept away from their
-#: toggles: L1 + L2 <= L3 + L4 - 0.15 and |L1 - L2| >= |L3 - L4| + 0.15.
-lengths = st.tuples(st.floats(0.2, 2.5), st.floats(0.05, 0.8), st.floats(0.2, 2.5))
+
+@st.composite
+def lengths(draw):
+    """L1, L2, L4 over L3 of a crank-rocker or a double-crank, kept away from its toggles:
+    L1 + L2 <= L3 + L4 - 0.15 and |L1 - L2| >= |L3 - L4| + 0.15. Drawn inside that set
+    (not filtered into it): the shorter of crank and ground, s, in [0.05, min(1, L4) -
+    0.15], the other in [s + |1 - L4| + 0.15, 1 + L4 - 0.15 - s], an interval that this
+    bound on s keeps non-empty; a double-crank (the ground shortest) keeps its crank below
+    L3, as Mechanism's length_ratio must be."""
+    L4 = draw(st.floats(0.3, 2.0))
+    s = draw(st.floats(0.05, min(1.0, L4) - 0.15))
+    lo, hi = s + abs(1.0 - L4) + 0.15, 1.0 + L4 - 0.15 - s
+    if hi <= 0.95 and draw(st.booleans()):
+        return s, draw(st.floats(lo, hi)), L4  # double-crank: L1 = s
+    return draw(st.floats(lo, hi)), s, L4  # crank-rocker: L2 = s
+
+
 branches = st.sampled_from(sorted(BRANCHES))
-
-
-def turning(L1, L2, L4):
-    return L1 + L2 <= 1.0 + L4 - 0.15 and abs(L1 - L2) >= abs(1.0 - L4) + 0.15
 
 
 def closed(theta2, L1, L2, L4, branch):
@@ -39,10 +49,9 @@ def closed(theta2, L1, L2, L4, branch):
 
 
 @settings(max_examples=80, deadline=None)
-@given(theta2=st.floats(0.0, 2 * math.pi), lengths=lengths, branch=branches)
+@given(theta2=st.floats(0.0, 2 * math.pi), lengths=lengths(), branch=branches)
 def test_the_loop_closes_on_the_branch_asked_for(theta2, lengths, branch):
     L1, L2, L4 = lengths
-    assume(turning(L1, L2, L4))
     th3, th4 = closed(theta2, L1, L2, L4, branch)
     A = L2 * np.array([math.cos(theta2), math.sin(theta2)])
     B = A + np.array([math.cos(th3), math.sin(th3)])
@@ -53,10 +62,9 @@ def test_the_loop_closes_on_the_branch_asked_for(theta2, lengths, branch):
 
 
 @settings(max_examples=80, deadline=None)
-@given(theta2=st.floats(0.0, 2 * math.pi), lengths=lengths, branch=branches)
+@given(theta2=st.floats(0.0, 2 * math.pi), lengths=lengths(), branch=branches)
 def test_rates_are_the_central_differences_of_the_angles(theta2, lengths, branch):
     L1, L2, L4 = lengths
-    assume(turning(L1, L2, L4))
     w, h = 40.0, 1e-5
     th3, th4 = closed(theta2, L1, L2, L4, branch)
     om3, om4, al3, al4 = rates(theta2, th3, th4, L2, 1.0, L4, w)
@@ -181,7 +189,7 @@ def kernel(mech, theta2, v, vd, model):
 @given(
     n=st.integers(1, 24),
     theta2=st.floats(0.0, 2 * math.pi),
-    lengths=lengths,
+    lengths=lengths(),
     branch=branches,
     inertia=st.floats(0.05, 1.0),
     mu=st.floats(0.01, 2.0),
@@ -197,7 +205,6 @@ def test_the_kernel_equals_the_dense_reference(
     the rocker's moment balance as a condition on F43): equal to rounding, 1e-12 of the
     largest term as in test_lumped, for the accelerations and the joint forces."""
     L1, L2, L4 = lengths
-    assume(turning(L1, L2, L4))
     mech = FourBar(
         n_masses=n,
         length_ratio=L2,

@@ -53,6 +53,36 @@ def apply_T(work, src, dst, acc, inv2l_row):
             )
 
 
+@njit(cache=True, inline="always")
+def t_row(i, n):
+    """Row i of T as the factors (a, b_left, b_right) of v_i, v_{i-1} and v_{i+1}.
+
+    In units of 1/(2l); a factor 0 stands for a pin (no neighbour there): the rows that
+    ``apply_T`` applies, for kernels that form T v inside loops of their own (the
+    foreshortening model's first pass), the pins' factors set outside the loop over cases.
+
+    Parameters
+    ----------
+    i : int
+        The station, 0-based.
+    n : int
+        Number of masses.
+
+    Returns
+    -------
+    tuple of float
+        (4, 0, 0) for a single mass, (3, 0, 1) and (3, 1, 0) at the end masses, (2, 1, 1)
+        inside.
+    """
+    if n == 1:
+        return 4.0, 0.0, 0.0
+    if i == 0:
+        return 3.0, 0.0, 1.0
+    if i == n - 1:
+        return 3.0, 1.0, 0.0
+    return 2.0, 1.0, 1.0
+
+
 @njit(cache=True)
 def midpoint(v, c):
     """Deflection of case ``c`` at x = L3/2, from the deflections at the stations.

@@ -25,6 +25,28 @@ from .layout import FOUR_BAR, MATHIEU, MODEL_FORESHORTENING, SLIDER_CRANK
 from .slider_crank import coupler, foreshortening
 
 
+@njit(cache=True, inline="always")
+def coupler_kernels(linkage):
+    """Whether the linkage runs the slider-crank's coupler kernels (``slider_crank``).
+
+    The four-bar with a rigid rocker does, on crank-angle tables of its own
+    (``four_bar.kinematics``: the rocker's reaction in the places of the slider's terms);
+    the foreshortening model's kernel is the slider-crank's alone, which ``solve``
+    enforces. Inlined: at the integrators' call sites it costs nothing.
+
+    Parameters
+    ----------
+    linkage : int
+        Linkage code (``flexmech.core.layout``).
+
+    Returns
+    -------
+    bool
+        True for ``SLIDER_CRANK`` and ``FOUR_BAR``.
+    """
+    return linkage == SLIDER_CRANK or linkage == FOUR_BAR
+
+
 @njit(cache=True)
 def scratch(linkage, n, B):
     """Scratch arrays of ``response`` for B cases of n masses: (work, acc, forces).
@@ -134,8 +156,7 @@ def response(linkage, rigid_tables, table_of_case, row, v, vd, p, model, vdd, wo
         and keep what ``moments`` reads; ``forces`` (B, components) is an output: the
         joint forces on the elastic link in its own frame [N].
     """
-    if linkage == SLIDER_CRANK or linkage == FOUR_BAR:
-        # The foreshortening kernel is the slider-crank's (solve refuses it for others).
+    if coupler_kernels(linkage):
         if model == MODEL_FORESHORTENING:
             foreshortening.response(
                 rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces
@@ -163,7 +184,7 @@ def moments(linkage, work, p, acc, out):
     out : ndarray, shape (n, B)
         Output: the bending moments M_i = EI (d2v/dx2)_i [N m], sagging positive.
     """
-    if linkage == SLIDER_CRANK or linkage == FOUR_BAR:
+    if coupler_kernels(linkage):
         coupler.bending_moments(work, p, acc, out)
 
 
@@ -190,7 +211,7 @@ def summarise(linkage, v, forces, p, c, last, summary, moments):
     moments : ndarray, shape (n, B)
         Bending moments of the same evaluation [N m] (``moments``).
     """
-    if linkage == SLIDER_CRANK or linkage == FOUR_BAR:
+    if coupler_kernels(linkage):
         coupler.summarise(v, forces, p, c, last, summary, moments)
 
 
@@ -210,7 +231,7 @@ def finish_summary(linkage, summary, c, rms_samples):
     rms_samples : int
         Number of samples summed into the RMS column (>= 1).
     """
-    if linkage == SLIDER_CRANK or linkage == FOUR_BAR:
+    if coupler_kernels(linkage):
         coupler.finish_summary(summary, c, rms_samples)
 
 

@@ -15,7 +15,6 @@ from numba import njit
 from . import eom, mathieu
 from .banded import band_solve
 from .layout import (
-    FOUR_BAR,
     MATHIEU,
     MODEL_FORESHORTENING,
     NEWTON_FAILED,
@@ -24,7 +23,6 @@ from .layout import (
     P_BOUND,
     P_L2,
     P_OMEGA2,
-    SLIDER_CRANK,
 )
 from .slider_crank import coupler, foreshortening
 from .status import check_state
@@ -116,7 +114,7 @@ def generalized_alpha(
     vd = vd0.copy()
     acc = np.empty((n, 1))
     eom.rigid_table(linkage, 0.0, 0.0, geometry, rigid[0])
-    if linkage == SLIDER_CRANK or linkage == FOUR_BAR:  # linkage dispatch: eom.response
+    if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
         if model == MODEL_FORESHORTENING:
             foreshortening.response(rigid, tab, 0, v, vd, p, acc, work, accs, forces)
         else:
@@ -150,7 +148,7 @@ def generalized_alpha(
             for i in range(n):
                 vt[i, 0] = vhat[i] + bp * x[i]
                 vdt[i, 0] = vdhat[i] + gp * x[i]
-            if linkage == SLIDER_CRANK or linkage == FOUR_BAR:  # linkage dispatch: eom.response
+            if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
                 if model == MODEL_FORESHORTENING:
                     foreshortening.response(rigid, tab, 0, vt, vdt, p, f, work, accs, forces)
                 else:

@@ -17,13 +17,11 @@ from numba import njit, prange
 
 from . import eom
 from .layout import (
-    FOUR_BAR,
     MODEL_FORESHORTENING,
     N_SUMMARY,
     OK,
     P_BOUND,
     P_OMEGA2,
-    SLIDER_CRANK,
 )
 from .slider_crank import coupler, foreshortening
 from .status import check_state
@@ -115,7 +113,7 @@ def rk4(
     last_from = n_steps - period_steps
     for step in range(n_steps):
         row = (2 * step) % rows
-        if linkage == SLIDER_CRANK or linkage == FOUR_BAR:  # linkage dispatch: eom.response
+        if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
             if model == MODEL_FORESHORTENING:
                 foreshortening.response(
                     rigid_tables, table_of_case, row, v, vd, p, k1, work, acc, forces
@@ -133,7 +131,7 @@ def rk4(
             for c in range(B):
                 vt[i, c] = v[i, c] + 0.5 * dt[c] * vd[i, c]
                 vdt[i, c] = vd[i, c] + 0.5 * dt[c] * k1[i, c]
-        if linkage == SLIDER_CRANK or linkage == FOUR_BAR:  # linkage dispatch: eom.response
+        if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
             if model == MODEL_FORESHORTENING:
                 foreshortening.response(
                     rigid_tables, table_of_case, row + 1, vt, vdt, p, k2, work, acc, forces
@@ -147,7 +145,7 @@ def rk4(
                 h2 = 0.5 * dt[c]
                 vt[i, c] = v[i, c] + h2 * (vd[i, c] + h2 * k1[i, c])
                 vdt[i, c] = vd[i, c] + h2 * k2[i, c]
-        if linkage == SLIDER_CRANK or linkage == FOUR_BAR:  # linkage dispatch: eom.response
+        if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
             if model == MODEL_FORESHORTENING:
                 foreshortening.response(
                     rigid_tables, table_of_case, row + 1, vt, vdt, p, k3, work, acc, forces
@@ -160,7 +158,7 @@ def rk4(
             for c in range(B):
                 vt[i, c] = v[i, c] + dt[c] * (vd[i, c] + 0.5 * dt[c] * k2[i, c])
                 vdt[i, c] = vd[i, c] + dt[c] * k3[i, c]
-        if linkage == SLIDER_CRANK or linkage == FOUR_BAR:  # linkage dispatch: eom.response
+        if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
             if model == MODEL_FORESHORTENING:
                 foreshortening.response(
                     rigid_tables, table_of_case, (row + 2) % rows, vt, vdt, p, k4, work, acc, forces
@@ -200,7 +198,7 @@ def rk4(
             V[(step + 1) // stride] = v
             VD[(step + 1) // stride] = vd
     if not store:
-        if linkage == SLIDER_CRANK or linkage == FOUR_BAR:  # linkage dispatch: eom.response
+        if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
             if model == MODEL_FORESHORTENING:
                 foreshortening.response(
                     rigid_tables,

@@ -7,7 +7,7 @@ import xarray as xr
 
 from ..core.layout import OK
 from ..errors import ParameterError, SolverError
-from ..model import LINKAGE_CLASSES
+from ..model import LINKAGE_CLASSES, linkage_class
 from ..model.four_bar import FOUR_BAR_SOURCE
 from ..model.lumped import stations
 from ..model.mechanism import THESIS_EXAMPLE_SOURCE, Mechanism
@@ -62,7 +62,8 @@ def linkage_part(mech: Mechanism) -> tuple[dict, dict, tuple[str, str]]:
         Scalar variables, name -> ((), value): the slider's offset e [m]; for the four-bar
         the ground and rocker lengths [m] and the rocker's inertia about O4 [kg m^2].
     attrs : dict
-        Global attributes (the four-bar: ``linkage``, ``branch``).
+        Global attributes: ``mechanism_source`` (the source of the defaults); the
+        four-bar's also ``linkage`` and ``branch``.
     text : tuple of str
         The case dataset's ACDD title and summary.
     """
@@ -73,15 +74,10 @@ def linkage_part(mech: Mechanism) -> tuple[dict, dict, tuple[str, str]]:
             "rocker_length": ((), L4),
             "rocker_inertia": ((), mech.I4),
         }
-        return (
-            data,
-            {"linkage": "four-bar", "branch": mech.branch},
-            (
-                FOUR_BAR_TITLE,
-                FOUR_BAR_SUMMARY,
-            ),
-        )
-    return {"slider_offset": ((), mech.e)}, {}, (TITLE, SUMMARY)
+        attrs = {"linkage": "four-bar", "branch": mech.branch, "mechanism_source": FOUR_BAR_SOURCE}
+        return data, attrs, (FOUR_BAR_TITLE, FOUR_BAR_SUMMARY)
+    attrs = {"mechanism_source": THESIS_EXAMPLE_SOURCE}
+    return {"slider_offset": ((), mech.e)}, attrs, (TITLE, SUMMARY)
 
 
 def case_dataset(
@@ -155,7 +151,6 @@ def case_dataset(
         cycles=settings.cycles,
         samples_per_cycle=np.int32(settings.samples_per_cycle),
         initial_conditions="from rest, v = dv/dt = 0 at theta2 = 0 (eqs. 2.84, 2.85)",
-        mechanism_source=FOUR_BAR_SOURCE if mech.LINKAGE == "four-bar" else THESIS_EXAMPLE_SOURCE,
     )
     if settings.integrator == "generalized-alpha":
         ds.attrs["rho_inf"] = settings.rho_inf
@@ -256,12 +251,7 @@ def simulate(
     SolverError
         If the integration stopped early.
     """
-    if linkage not in LINKAGE_CLASSES:
-        raise ParameterError(
-            f"linkage = {linkage!r} is not allowed: choose "
-            f"{' or '.join(repr(k) for k in LINKAGE_CLASSES)}"
-        )
-    kind = LINKAGE_CLASSES[linkage]
+    kind = linkage_class(linkage)
     allowed = set(kind.field_names()) - {"omega2", "mass_ratio", "length_ratio", "n_masses"}
     unknown = sorted(set(mechanism) - allowed)
     if unknown:

@@ -79,6 +79,11 @@ def _reach_cosines(L1, L2, L3, L4):
     return c_far, c_near
 
 
+def _turns(c_far, c_near):
+    """The rule itself: d stays clear of L3 + L4 and of |L3 - L4| at every crank angle."""
+    return (c_far <= -1.0 - TOGGLE_TOL) & (c_near >= 1.0 + TOGGLE_TOL)
+
+
 def full_rotation_problem(L1: float, L2: float, L3: float, L4: float) -> str | None:
     """Why the crank cannot turn through a full revolution, or None if it can.
 
@@ -99,6 +104,8 @@ def full_rotation_problem(L1: float, L2: float, L3: float, L4: float) -> str | N
         The toggle's crank angle, or the arc of crank angles where the loop cannot close.
     """
     c_far, c_near = _reach_cosines(L1, L2, L3, L4)
+    if _turns(c_far, c_near):
+        return None
     tol = TOGGLE_TOL
     if c_far >= 1.0 - tol or c_near <= -1.0 + tol or c_far >= c_near:
         return "it cannot be assembled at any crank angle"
@@ -108,12 +115,11 @@ def full_rotation_problem(L1: float, L2: float, L3: float, L4: float) -> str | N
             return "the coupler and the rocker are in line (a toggle) at crank angle 180 degrees"
         edge = math.degrees(math.acos(c_far))
         return f"{reach} {edge:.4g} to {360.0 - edge:.4g} degrees"
-    if c_near < 1.0 + tol:  # d falls to |L3 - L4| about theta2 = 0
-        if c_near > 1.0 - tol:
-            return "the coupler and the rocker are folded (a toggle) at crank angle 0 degrees"
-        edge = math.degrees(math.acos(c_near))
-        return f"{reach} {-edge:.4g} to {edge:.4g} degrees"
-    return None
+    # Else d falls to |L3 - L4| about theta2 = 0.
+    if c_near > 1.0 - tol:
+        return "the coupler and the rocker are folded (a toggle) at crank angle 0 degrees"
+    edge = math.degrees(math.acos(c_near))
+    return f"{reach} {-edge:.4g} to {edge:.4g} degrees"
 
 
 @dataclass(frozen=True)
@@ -187,10 +193,11 @@ class FourBar(Mechanism):
         bool or ndarray of bool
             True where the crank turns fully.
         """
-        c_far, c_near = _reach_cosines(
-            np.asarray(ground_ratio, float), np.asarray(length_ratio, float), 1.0, rocker_ratio
+        return _turns(
+            *_reach_cosines(
+                np.asarray(ground_ratio, float), np.asarray(length_ratio, float), 1.0, rocker_ratio
+            )
         )
-        return (c_far <= -1.0 - TOGGLE_TOL) & (c_near >= 1.0 + TOGGLE_TOL)
 
     def _check_geometry(self) -> None:
         L1, L2, L3, L4 = self.lengths

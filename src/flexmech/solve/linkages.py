@@ -77,13 +77,7 @@ class Linkage:
         ndarray of float64, shape (g,)
             The values of ``geometry_fields`` [1], g = len(geometry_fields).
         """
-        return np.array(
-            [
-                TEXT_FIELDS[k][columns[k]] if k in TEXT_FIELDS else float(columns[k])
-                for k in self.geometry_fields
-            ],
-            dtype=np.float64,
-        )
+        return self.geometry_rows(columns, 1)[0]
 
 
 LINKAGES = {
@@ -127,8 +121,8 @@ def check_model(mech, model: str) -> None:
 
     Parameters
     ----------
-    mech : Mechanism
-        The case.
+    mech : Mechanism or type
+        The case, or its class (only its ``LINKAGE`` is read).
     model : str
         The model's name (``settings.MODELS``).
 

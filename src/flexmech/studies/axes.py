@@ -12,7 +12,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from ..errors import ParameterError
-from ..model import LINKAGE_CLASSES
+from ..model import linkage_class
 from ..model.checks import positive, positive_int, real
 from ..model.mechanism import FIELD_DESCRIPTIONS, Mechanism
 
@@ -212,7 +212,7 @@ def chart_base(spec: dict, mechanism: dict) -> Mechanism:
             "axial_load is not allowed for the four-bar: it is the slider's inertia force over "
             "the Euler load; give mass_ratio (the rocker's)"
         )
-    return LINKAGE_CLASSES[linkage](**mechanism, **fixed, n_masses=spec["n_masses"])
+    return linkage_class(linkage)(**mechanism, **fixed, n_masses=spec["n_masses"])
 
 
 def chart_points(spec: dict, mechanism: dict) -> tuple[tuple, list]:

@@ -27,7 +27,7 @@ from ..io.case import case_or_failure
 from ..io.provenance import global_attributes
 from ..io.storage import check_output, read_dataset, write_dataset
 from ..io.variables import label
-from ..model import LINKAGE_CLASSES
+from ..model import LINKAGE_CLASSES, linkage_class
 from ..model.checks import positive_int
 from ..model.mechanism import Mechanism
 from ..model.validity import counted_warnings, issue
@@ -127,12 +127,10 @@ class Sweep:
                 f"sweep axis {unknown[0]!r} is not allowed: choose from "
                 f"{', '.join(SWEEP_PARAMETERS)}"
             )
-        if self.linkage not in LINKAGE_CLASSES:
-            raise ParameterError(
-                f"sweep {self.name!r}: linkage = {self.linkage!r} is not allowed: choose "
-                f"{' or '.join(repr(k) for k in LINKAGE_CLASSES)}"
-            )
-        kind = LINKAGE_CLASSES[self.linkage]
+        try:
+            kind = linkage_class(self.linkage)
+        except ParameterError as exc:
+            raise ParameterError(f"sweep {self.name!r}: {exc}") from None
         foreign = sorted(set(self.axes) - set(kind.field_names()), key=str)
         if foreign:
             raise ParameterError(
@@ -151,7 +149,7 @@ class Sweep:
         checked = Settings(
             cycles=self.cycles, model=self.model, steps_per_cycle=self.steps_per_cycle
         )
-        check_model(kind(), checked.model)
+        check_model(kind, checked.model)
         self.cycles, self.steps_per_cycle = checked.cycles, checked.steps_per_cycle
         self.cases_per_job = positive_int("cases_per_job", self.cases_per_job, "cases per job")
         check_budget(self)  # before the per-value checks below: a sweep too large stops here

@@ -27,6 +27,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..beam import t_row
 from ..layout import P_EI, P_L, P_L3, P_M, P_M4, P_OMEGA2
 from .coupler import A_INV2L, A_INV_L3, A_INV_M, rayleigh_damping
 
@@ -300,19 +301,6 @@ def _march_lanes(v, vd, work, acc, state, vdd, lanes):
             lanes[1, i, c] = _lane_in_rows(state, 8, i, c, work, acc, 0.0, 0.0, Q_d, R_d)
 
 
-@njit(cache=True, inline="always")
-def _t_row(i, n):
-    """Row i of T = G^-1 (``flexmech.core.beam``) as the factors (a, b_left, b_right) of
-    v_i, v_{i-1} and v_{i+1}, in units of 1/(2l); a factor 0 stands for a pin."""
-    if n == 1:
-        return 4.0, 0.0, 0.0
-    if i == 0:
-        return 3.0, 0.0, 1.0
-    if i == n - 1:
-        return 3.0, 1.0, 0.0
-    return 2.0, 1.0, 1.0
-
-
 @njit(cache=True, error_model="numpy")
 def _pass1(v, vd, p, work, acc, state):
     """Pass 1 of ``response``: the deformed geometry and the moments, from A.
@@ -353,9 +341,9 @@ def _pass1(v, vd, p, work, acc, state):
         # Neighbours past a pin are read at a clamped index with the factor 0; segment
         # lengths h = l at the pins, 2l between masses.
         im, ip, ipp = max(i - 1, 0), min(i + 1, n - 1), min(i + 2, n - 1)
-        a0, bm0, bp0 = _t_row(i, n)
+        a0, bm0, bp0 = t_row(i, n)
         w0 = end_weight if (i == 0 or i == n - 1) else 1.0
-        a1, bm1, bp1 = _t_row(i + 1, n) if i + 1 < n else (0.0, 0.0, 0.0)
+        a1, bm1, bp1 = t_row(i + 1, n) if i + 1 < n else (0.0, 0.0, 0.0)
         w1 = end_weight if i + 1 == n - 1 else 1.0
         cl, fl, hl = (0.0, 2.0, 1.0) if i == 0 else (1.0, 1.0, 2.0)
         cr, fr, hr = (0.0, 2.0, 1.0) if i == n - 1 else (1.0, 1.0, 2.0)
