@@ -129,6 +129,11 @@ def _chord_terms(rigid_tables, table_of_case, row, p, acc):
         s3 = s3_r + s3_r * q
         dc = -(q * s3_r) * (s3 + s3_r) / (math.sqrt(1.0 - s3 * s3) + c3_r)
         c3 = c3_r + dc
+        # Divisions cost more than the rest of the loop: the quotients that must be exact
+        # at delta = 0 (q, rho, c3_r/c3) are divided out, the others multiply by 1/c3 and
+        # 1/(c omega2), which round differently but only multiply terms that vanish there.
+        inv_c3 = 1.0 / c3
+        inv_cw = 1.0 / (chord * om)
         # The chord frame is the rigid one turned by phi = theta3 - theta3_r.
         sphi = s3_r * (q * c3_r - dc)
         omc = sphi * sphi / (1.0 + math.sqrt(1.0 - sphi * sphi))  # 1 - cos phi
@@ -138,26 +143,29 @@ def _chord_terms(rigid_tables, table_of_case, row, p, acc):
         # units of omega2: omega3 = -(lam rho cos theta2 + d1 sin theta3)/cos theta3 with
         # d1 = (dc/dt)/(c omega2), and lam cos theta2 = -om3_r c3_r.
         cr = c3_r / c3
-        d1 = -ddelta / (chord * om)
-        om3 = om3_r * (rho * cr) - d1 * s3 / c3
+        d1 = -ddelta * inv_cw
+        om3 = om3_r * (rho * cr) - (d1 * s3) * inv_c3
         w33 = om3 * om3
         # alpha3 (c cos theta3) = L2 omega2^2 sin theta2 + c omega3^2 sin theta3
         # - 2 (dc/dt) omega3 cos theta3 - (d2c/dt2) sin theta3, with the rigid
         # lam sin theta2 = al3_r c3_r - w33_r s3_r; the d2c/dt2 term goes to kappa.
-        al3 = (rho * al3_r) * cr + ((w33 * s3 - (rho * w33_r) * s3_r) - 2.0 * d1 * om3 * c3) / c3
+        al3 = (rho * al3_r) * cr + (
+            (w33 * s3 - (rho * w33_r) * s3_r) - 2.0 * d1 * om3 * c3
+        ) * inv_c3
         acc[R_OM3, c] = om3 * om
         acc[R_W3SQ, c] = w33 * w2
         acc[R_AL3, c] = al3 * w2
-        acc[R_KAPPA, c] = s3 / (chord * c3)
+        acc[R_KAPPA, c] = (s3 * inv_c3) * (inv_cw * om)
         acc[R_TAN, c] = tan3_r * ((1.0 + q) * cr)  # s3/c3, the table's at delta = 0
         # The slider at B = (c, 0): F43_X = M4 (L2 omega2^2 cos theta2 + c omega3^2 cos
         # theta3 + c alpha3 sin theta3 + 2 (dc/dt) omega3 sin theta3 - (d2c/dt2) cos theta3)
-        # = M4 (F0 + d2delta/dt2 / cos theta3); F0 as the rigid FX plus its change dF.
+        # = M4 (F0 + d2delta/dt2 / cos theta3); F0 as the rigid FX plus its change dF;
+        # (dc/dt)/(L3 omega2) = d1 c/L3 = d1/rho.
         sigma = chord / L3
-        cd = -ddelta / (L3 * om)
+        cd = d1 * sigma
         dF = sigma * (w33 * c3 + al3 * s3) - (w33_r * c3_r + al3_r * s3_r) + 2.0 * cd * om3 * s3
-        acc[R_FSEC, c] = (fsec_r * cr + dF / c3) * M4 * a
-        acc[R_KF, c] = M4 / (c3 * c3)
+        acc[R_FSEC, c] = (fsec_r * cr + dF * inv_c3) * M4 * a
+        acc[R_KF, c] = M4 * (inv_c3 * inv_c3)
 
 
 #: Blocks of at least this many cases march lane by lane over the cases (vectorised);
@@ -388,10 +396,11 @@ def _pass1(v, vd, p, work, acc, state):
         inv2l = acc[A_INV2L, c]
         l = acc[T_L, c]
         sl = work[W_SL, 0, c]
-        stretch = 1.0 - 0.5 * sl * sl
-        acc[R_NU0, c] = sl / stretch
+        # One division: r = 1/(l stretch), not 1/l to the bit at rest, multiplies zeros there.
+        r = 1.0 / (l * (1.0 - 0.5 * sl * sl))
+        acc[R_NU0, c] = sl * (l * r)
         m0 = -acc[T_EI, c] * work[W_Z, 0, c] * (end_weight * inv2l)
-        acc[R_MU0, c] = m0 / (l * stretch)
+        acc[R_MU0, c] = m0 * r
         sn = -v[n - 1, c] * (2.0 * inv2l)
         sdn = -vd[n - 1, c] * (2.0 * inv2l)
         acc[R_SN, c] = sn
@@ -492,9 +501,10 @@ def response(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
         a21 = U_a - sn * W_a
         a22 = (U_d - sn * W_d) - 1.0
         b2 = -((U + acc[R_EN, c]) - sn * W)
-        det = a11 * a22 - a12 * a21
-        acc[R_MARCH, c] = (b1 * a22 - a12 * b2) / det
-        acc[R_MARCH + 1, c] = (a11 * b2 - a21 * b1) / det
+        # 1/det: at rest det = -1, so that A_0 keeps the thesis kernel's bits.
+        inv_det = 1.0 / (a11 * a22 - a12 * a21)
+        acc[R_MARCH, c] = (b1 * a22 - a12 * b2) * inv_det
+        acc[R_MARCH + 1, c] = (a11 * b2 - a21 * b1) * inv_det
     # Joint forces: F23 = (A_0, S_0), F43_y = -S_n, F43_x from the slider's balance; in a
     # loop of its own, as the strided stores to ``forces`` keep a loop scalar.
     for c in range(B):
