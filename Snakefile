@@ -21,6 +21,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/validation.smk"
+include: "workflow/rules/four_bar.smk"
 include: "workflow/rules/manifest.smk"
 
 
@@ -34,5 +35,6 @@ rule all:
         stability_files(),
         validation_files(),
         steady_state_files(),
+        four_bar_files(),
         "results/MANIFEST.sha256",
     default_target: True

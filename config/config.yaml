@@ -51,6 +51,21 @@ sweeps:
     cases_per_job: 1000
     histories: {omega2: [40.0, 60.0], length_ratio: [0.4], mass_ratio: [0.25]}
     map: true
+  four_bar:
+    # The four-bar study's linkage (key four_bar below) over the rocker lengths of its
+    # crank-rocker range, L4/L3 from 0.5 to 1.9 (Grashof: s + l = p + q at both ends, where
+    # the map draws its boundaries): 41 x 35 x 3 = 4305 cases, about 2 s of kernel time.
+    linkage: four-bar
+    parameters:
+      omega2: {linspace: [20.0, 100.0, 41]}
+      rocker_ratio: {linspace: [0.52, 1.88, 35]}
+      mass_ratio: [0.1, 0.25, 0.5]
+      length_ratio: [0.3]
+      ground_ratio: [1.2]
+      n_masses: [9]
+    integration: {cycles: 2.0}
+    cases_per_job: 1000
+    map: true
 
 # Dynamic stability charts: the largest Floquet multiplier of the linearised equations
 # over omega2/omega1 and (L2/L3, M4/M3) or the axial load parameter M4 L2 omega2^2/P_Euler.
@@ -65,6 +80,30 @@ stability_charts:
     length_ratio: [0.5]
     axial_load: {linspace: [0.02, 1.0, 10]}
     n_masses: 5
+  four_bar:
+    # The four-bar study's linkage (ground 1.2 L3, rocker 0.9 L3) over its crank length.
+    linkage: four-bar
+    speed_ratio: {linspace: [0.05, 2.2, 44]}
+    length_ratio: [0.2, 0.3, 0.4]
+    mass_ratio: [0.1, 0.25, 0.5]
+    ground_ratio: 1.2
+    rocker_ratio: 0.9
+    n_masses: 5
+
+# The four-bar study: flexmech's own crank-rocker with the thesis's coupler (the section
+# and material of mechanism above) and a rigid uniform-bar rocker, drawn to scale, and the
+# coupler's midpoint deflection from rest at a few speeds; its design map and stability
+# chart are sweeps.four_bar and stability_charts.four_bar.
+four_bar:
+  length_ratio: 0.3          # crank L2/L3
+  ground_ratio: 1.2          # ground L1/L3
+  rocker_ratio: 0.9          # rocker L4/L3
+  rocker_inertia_ratio: 0.3333333333333333  # I4/(M4 L4^2): a uniform bar
+  mass_ratio: 0.25           # rocker M4/M3
+  branch: open
+  speeds: [40.0, 60.0, 80.0] # crank speeds of the midpoint histories [rad/s]
+  n_masses: 31
+  cycles: 2.0
 
 # Steady state of the damped coupler (the thesis's cases are undamped: this is beyond it).
 # Rayleigh damping giving damping_ratio to the first two modes; the periodic response is

@@ -1,6 +1,6 @@
 # flexmech: the reduced test configuration, a small grid that runs the whole workflow
-# (every rule: grid, figures, sweep, stability charts, steady state, validation) in about a
-# minute. Used by the tests (tests/test_workflow.py reduced_config()) and by snakemake --lint.
+# (every rule: grid, figures, sweeps, stability charts, steady state, the four-bar study,
+# validation) in about a minute. Used by the tests (tests/test_workflow.py reduced_config()) and by snakemake --lint.
 mechanism:
   L3: 0.3048
   E: 69000000000.0
@@ -57,6 +57,20 @@ sweeps:
       mass_ratio:
       - 0.25
     map: true
+  four_bar:
+    linkage: four-bar
+    parameters:
+      omega2:
+      - 30.0
+      - 60.0
+      rocker_ratio:
+      - 0.6
+      - 1.2
+      - 1.8
+      n_masses:
+      - 5
+    cases_per_job: 6
+    map: true
 stability_charts:
   speed:
     speed_ratio:
@@ -78,6 +92,21 @@ stability_charts:
     - 0.1
     - 0.5
     n_masses: 3
+  four_bar:
+    linkage: four-bar
+    speed_ratio:
+    - 0.1
+    - 1.0
+    length_ratio:
+    - 0.3
+    mass_ratio:
+    - 0.25
+    n_masses: 3
+four_bar:
+  speeds:
+  - 40.0
+  - 60.0
+  n_masses: 5
 steady_state:
   damping_ratio: 0.02
   n_masses: 9

@@ -399,6 +399,52 @@ properties:
       peak_speeds:
         $ref: "#/$defs/axis"
         description: crank speeds omega2 of the peak curve [rad/s]
+  four_bar:
+    type: object
+    additionalProperties: false
+    description: >-
+      the four-bar study (an elastic coupler, a rigid rocker): its mechanism drawn, and the
+      coupler's midpoint deflection from rest at a few crank speeds; optional: its
+      presence switches the study on. The section and material are those of `mechanism`
+    properties:
+      length_ratio:
+        type: number
+        default: 0.3
+        description: crank to coupler length ratio L2/L3 [1]
+      ground_ratio:
+        type: number
+        default: 1.2
+        description: ground to coupler length ratio L1/L3 [1]
+      rocker_ratio:
+        type: number
+        default: 0.9
+        description: rocker to coupler length ratio L4/L3 [1]
+      rocker_inertia_ratio:
+        type: number
+        default: 0.3333333333333333
+        description: rocker inertia about O4 over M4 L4^2 [1] (1/3, a uniform bar)
+      mass_ratio:
+        type: number
+        default: 0.25
+        description: rocker to coupler mass ratio M4/M3 [1]
+      branch:
+        enum: [open, crossed]
+        default: open
+        description: the assembly branch
+      speeds:
+        $ref: "#/$defs/axis"
+        default: [40.0, 60.0, 80.0]
+        description: crank speeds omega2 of the midpoint histories [rad/s]
+      n_masses:
+        type: integer
+        minimum: 1
+        default: 31
+        description: number of lumped masses n of the coupler [1]
+      cycles:
+        type: number
+        exclusiveMinimum: 0
+        default: 2.0
+        description: crank revolutions from rest [1]
 $defs:
   axis:
     description: >-

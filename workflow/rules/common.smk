@@ -1,6 +1,7 @@
 # Helpers shared by the rules: config validation, the chunks of the grid, the figures.
 # The schema fills in every default (config/README.md lists them), so optional keys are
-# read by plain indexing below; only steady_state is looked for, its presence switches it on.
+# read by plain indexing below; only steady_state and four_bar are looked for, their presence
+# switches them on.
 import os
 import sys
 
@@ -105,6 +106,13 @@ def steady_state_files():
     return ["results/datasets/steady_state.nc", "results/figures/steady_state.png"] if "steady_state" in config else []
 
 
+def four_bar_files():
+    if "four_bar" not in config:
+        return []
+    figures = [f"results/figures/four_bar_{k}.{ext}" for k in ("mechanism", "midpoint") for ext in ("png", "pdf")]
+    return ["results/datasets/four_bar.nc", *figures]
+
+
 def figure_files():
     return expand("results/figures/{fig}.{ext}", fig=FIGURES, ext=("png", "pdf"))
 
@@ -141,4 +149,4 @@ def manifest_files():
         files += [*fe_files(), *fe_parts()]
     if "steady_state" in config:
         files += ["results/datasets/steady_state.nc", "results/figures/steady_state.png", "results/figures/steady_state.pdf"]
-    return files
+    return files + four_bar_files()

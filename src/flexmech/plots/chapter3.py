@@ -11,7 +11,7 @@ import xarray as xr
 from ..io.variables import STATUS_FLAGS
 from ..model.mechanism import Mechanism
 from ..studies.figures import CHAPTER3, FigureSpec
-from .common import LABELS
+from .common import LABELS, draw_elastic_link
 
 # The figures' table (their captions and the cases each draws) is shared with the config
 # check, which makes sure the grid holds those cases; it is re-exported here.
@@ -154,20 +154,7 @@ def plot_mechanism(mech: Mechanism, theta2_deg: float = 60.0):
         solid_capstyle="round",
         label="crank 2 (rigid)",
     )
-    s = np.linspace(0, 1, 50)
-    # The first bending mode, exaggerated, to show the coupler is elastic.
-    bow = 0.06 * L3 * np.sin(np.pi * s)
-    e_x = np.array([math.cos(th3), math.sin(th3)])
-    e_y = np.array([-math.sin(th3), math.cos(th3)])
-    pts = A[None, :] + (s * L3)[:, None] * e_x + bow[:, None] * e_y
-    ax.plot([A[0], B[0]], [A[1], B[1]], color="0.7", lw=1, ls="--", label="coupler 3, undeformed")
-    ax.plot(
-        pts[:, 0],
-        pts[:, 1],
-        color="tab:red",
-        lw=2.5,
-        label="coupler 3, elastic (deflection exaggerated)",
-    )
+    draw_elastic_link(ax, A, B, "coupler 3")
     w, hgt = 0.12 * L3, 0.07 * L3
     ax.add_patch(
         plt.Rectangle((B[0] - w / 2, -hgt / 2), w, hgt, fc="0.85", ec="k", label="slider 4")

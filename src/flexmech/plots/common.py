@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import matplotlib.pyplot as plt
+import numpy as np
 
 from ..errors import DatasetError
 from ..io.storage import atomic_write
@@ -18,7 +19,42 @@ LABELS = {
     "omega2": (r"$\omega_2$", "rad/s"),
     "mass_ratio": (r"$M_4/M_3$", ""),
     "length_ratio": (r"$L_2/L_3$", ""),
+    "offset_ratio": (r"$e/L_3$", ""),
+    "ground_ratio": (r"$L_1/L_3$", ""),
+    "rocker_ratio": (r"$L_4/L_3$", ""),
 }
+
+
+def draw_elastic_link(ax, start, end, name: str) -> None:
+    """Draw an elastic link from ``start`` to ``end`` [m]: its chord dashed, and the link
+    bowed in its first bending mode (exaggerated, 6 % of its length), as Figure 3.1 does.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The drawing.
+    start, end : ndarray, shape (2,)
+        Its pins [m].
+    name : str
+        Its name in the legend ("coupler 3").
+    """
+    start, end = np.asarray(start, float), np.asarray(end, float)
+    chord = end - start
+    length = float(np.hypot(*chord))
+    e_x = chord / length
+    e_y = np.array([-e_x[1], e_x[0]])
+    s = np.linspace(0, 1, 50)
+    bow = 0.06 * length * np.sin(np.pi * s)
+    pts = start[None, :] + (s * length)[:, None] * e_x + bow[:, None] * e_y
+    ax.plot(*zip(start, end), color="0.7", lw=1, ls="--", label=f"{name}, undeformed")
+    ax.plot(
+        pts[:, 0],
+        pts[:, 1],
+        color="tab:red",
+        lw=2.5,
+        label=f"{name}, elastic (deflection exaggerated)",
+    )
+
 
 #: The figure formats, each with the metadata that would change from run to run removed.
 FORMATS = {

@@ -23,7 +23,8 @@ from ..solve.settings import Settings, resolve_steps, rk4_step_limit
 # sweep (which, like the other studies, takes the validated config as a dict).
 from .axes import axis, chart_points
 from .figures import check_figures
-from .sweep import Sweep
+from .four_bar import study_sweep
+from .sweep import MAP_AXES, Sweep, map_axis
 
 SCHEMA = Path(__file__).resolve().parents[1] / "config.schema.yaml"
 
@@ -113,13 +114,13 @@ def validation_grid(config: dict) -> dict:
 def _check_sweep(config: dict, name: str) -> None:
     sweep = _check(f"sweeps.{name}", lambda: Sweep.from_config(config, name))
     spec = config["sweeps"][name]
-    if spec["map"]:
-        missing = [k for k in ("omega2", "length_ratio") if k not in sweep.axes]
-        if missing:
-            raise ParameterError(
-                f"config key sweeps.{name}.map: true is not allowed without a {missing[0]} axis: "
-                "a design map is drawn over omega2 and length_ratio (one column per mass_ratio)"
-            )
+    sizes = {k: len(v) for k, v in sweep.axes.items()}
+    if spec["map"] and ("omega2" not in sweep.axes or map_axis(sizes) is None):
+        raise ParameterError(
+            f"config key sweeps.{name}.map: true is not allowed without an omega2 axis and one "
+            f"of {', '.join(MAP_AXES)} of two values or more: a design map is drawn over "
+            "omega2 and the first of them (one column per mass_ratio)"
+        )
     if sweep.steps_per_cycle is not None:
         # The RK4 step limit is 2 sqrt 2 over the highest lumped frequency, which grows with
         # n, E and h and falls with rho and L3 (b cancels): the worst case is one mechanism.
@@ -213,6 +214,8 @@ def validate_config(config: dict) -> dict:
         _check(f"stability_charts.{name}", lambda: chart_points(spec, config["mechanism"]))
     if "steady_state" in config:
         _check_steady_state(config)
+    if "four_bar" in config:
+        _check("four_bar", lambda: study_sweep(config))
     if config["validation"]["enabled"]:
         cases = validation_grid(config)
         for key, values in cases.items():

@@ -29,6 +29,7 @@ from ..io.storage import check_output, read_dataset, write_dataset
 from ..io.variables import label
 from ..model import LINKAGE_CLASSES, linkage_class
 from ..model.checks import positive_int
+from ..model.four_bar import FourBar, grashof_class
 from ..model.mechanism import Mechanism
 from ..model.validity import counted_warnings, issue
 from ..solve import budget
@@ -594,6 +595,78 @@ def write_collected(parts, path) -> Path:
         return write_dataset(ds, path, inputs=parts)
     finally:
         ds.close()
+
+
+#: The geometry axes a design map may take as its vertical axis, the first swept one.
+MAP_AXES = ("length_ratio", "rocker_ratio", "ground_ratio", "offset_ratio")
+
+
+def map_axis(sizes) -> str | None:
+    """The vertical axis of a design map: the first of ``MAP_AXES`` with more than one
+    value, or None.
+
+    Parameters
+    ----------
+    sizes : mapping
+        The number of values of each swept axis (a sweep's axes' lengths, a grid's sizes).
+    """
+    return next((k for k in MAP_AXES if sizes.get(k, 0) > 1), None)
+
+
+def _band_label(kind, columns: dict) -> str:
+    if not kind.turns_fully(**columns):
+        return "no full turn"
+    if kind is FourBar:
+        return grashof_class(
+            columns["ground_ratio"], columns["length_ratio"], 1.0, columns["rocker_ratio"]
+        )
+    return kind.LINKAGE
+
+
+def geometry_bands(summary: xr.Dataset, name: str, lo: float, hi: float, count: int = 400):
+    """Where, along the geometry axis ``name`` of a design map, the linkage changes: its
+    crank stops turning fully (a toggle is reached, or it cannot be assembled) or, for
+    the four-bar, its Grashof class changes; the other fields at the sweep's first values.
+
+    Parameters
+    ----------
+    summary : xarray.Dataset
+        A sweep's summary (its ``sweep`` attribute names the linkage and the fixed fields).
+    name : str
+        A geometry axis (``MAP_AXES``).
+    lo, hi : float
+        The range searched [1]; the boundaries are found on ``count`` points, then to
+        rounding by bisection.
+    count : int
+        Points of the search.
+
+    Returns
+    -------
+    list of tuple
+        The bands in order, each (start, stop, label): label is the Grashof class (four-bar),
+        the linkage's name, or ``"no full turn"`` where the crank cannot turn fully.
+    """
+    spec = json.loads(summary.attrs["sweep"])
+    kind = linkage_class(spec["linkage"])
+    first = {k: v[0] for k, v in spec["parameters"].items() if k in kind.field_names()}
+    base = kind().replace(**{**spec["mechanism"], **first}).as_dict()
+
+    def label_at(y):
+        return _band_label(kind, {**base, name: float(y)})
+
+    ys = np.linspace(lo, hi, count)
+    labels = [label_at(y) for y in ys]
+    bands, start = [], lo
+    for k in range(1, count):
+        if labels[k] != labels[k - 1]:
+            a, b = ys[k - 1], ys[k]
+            for _ in range(60):  # to rounding: the interval halves 60 times from span/count
+                mid = 0.5 * (a + b)
+                a, b = (mid, b) if label_at(mid) == labels[k - 1] else (a, mid)
+            bands.append((start, 0.5 * (a + b), labels[k - 1]))
+            start = 0.5 * (a + b)
+    bands.append((start, hi, labels[-1]))
+    return bands
 
 
 def grid(ds: xr.Dataset) -> xr.Dataset:
