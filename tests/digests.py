@@ -1,7 +1,8 @@
 """Content digests of NetCDF datasets, independent of flexmech's own code.
 
 A digest covers every variable (name, dimensions, dtype, raw stored values, attributes,
-read undecoded; those added since must hold their neutral value, ``ADDED_VARIABLES``) and
+read undecoded; those added since must hold their neutral value, ``ADDED_VARIABLES``, or
+are derived results checked elsewhere, ``ADDED_RESULTS``) and
 the global attributes, except those that record provenance rather than results (the
 commit, the versions, the config as given) and the discovery metadata of ACDD-1.3 added
 since: a dataset that hashes the same holds the same numbers, bit for bit, under the same
@@ -50,6 +51,9 @@ VARIABLE_METADATA = {"coverage_content_type"}
 #: existed: the slider's offset of the offset slider-crank (0 m: in-line). The digest
 #: leaves them out and ``dataset_digest`` checks that value instead.
 ADDED_VARIABLES = {"slider_offset": 0.0}
+#: Results added since, derived from the digested ones and checked by tests of their own
+#: (the crank's driving torque: tests/test_torque.py): left out of the digest.
+ADDED_RESULTS = {"crank_torque"}
 
 
 def _plain(value):
@@ -67,7 +71,7 @@ def dataset_digest(path) -> str:
         for name, value in ADDED_VARIABLES.items():
             if name in ds.variables:
                 assert np.all(ds.variables[name].values == value), (path, name)
-        for name in sorted(set(ds.variables) - set(ADDED_VARIABLES)):
+        for name in sorted(set(ds.variables) - set(ADDED_VARIABLES) - ADDED_RESULTS):
             var = ds.variables[name]
             values = np.ascontiguousarray(var.values)
             h.update(

@@ -37,16 +37,21 @@ def only_required(node, instance):
 
 
 def minimal_configs():
-    """config/config.yaml cut to its required keys; and the same with one sweep, one chart
-    and the steady state, each cut to its own required keys."""
+    """config/config.yaml cut to its required keys; and the same with its sweeps, charts,
+    steady state and four-bar study, each cut to its own required keys (and its linkage,
+    which says which keys it may have)."""
     full = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
     root = schema()
     bare = only_required(root, full)
     items = copy.deepcopy(bare)
     for section in ("sweeps", "stability_charts"):
         item = root["properties"][section]["additionalProperties"]
-        items[section] = {name: only_required(item, spec) for name, spec in full[section].items()}
-    items["steady_state"] = only_required(root["properties"]["steady_state"], full["steady_state"])
+        items[section] = {
+            name: {**only_required(item, spec), **{k: spec[k] for k in ("linkage",) if k in spec}}
+            for name, spec in full[section].items()
+        }
+    for section in ("steady_state", "four_bar"):
+        items[section] = only_required(root["properties"][section], full[section])
     return bare, items
 
 

@@ -143,8 +143,9 @@ def test_every_dataset_has_what_acdd_asks(runs):
     # The grid and its 5 parts (24 cases, 5 a job), the sweep's summary, histories and 4
     # parts (16 cases, 5 a job), 2 stability charts, the validation report and its 2 parts
     # (convergence, Galerkin at one speed), the FE comparison and its part (one speed), the
-    # steady state: 20.
-    assert len(paths) == 6 + 6 + 2 + 3 + 2 + 1, paths
+    # steady state: 20; and the four-bar's: its sweep's summary and one part (6 cases, 6 a
+    # job), its chart and the study's histories: 24.
+    assert len(paths) == 6 + 6 + 2 + 3 + 2 + 1 + 4, paths
     scores = {p.relative_to(results).as_posix(): check_acdd(p) for p in paths}
     # Before the ACDD attributes chapter3.nc scored 35 of 107; now all but the standard
     # names and what cannot apply (tests/test_archive.py, check_acdd). The slider's offset
@@ -241,6 +242,23 @@ def test_fe_comparison(runs):
     assert (results / "figures" / "fe_comparison.png").stat().st_size > 1000
 
 
+def test_four_bar_study_outputs(runs):
+    _, results, _ = runs
+    ds = xr.open_dataset(results / "datasets" / "four_bar.nc")
+    # .test/config: speeds 40 and 60 rad/s, n = 5, two revolutions at one sample a degree
+    # (as every sweep's histories: integration.samples_per_cycle is the grid's).
+    assert dict(ds["midpoint_deflection"].sizes) == dict(case=2, crank_angle=721)
+    assert list(ds["omega2"].values) == [40.0, 60.0] and ds.attrs["linkage"] == "four-bar"
+    assert int((ds["status"] != 0).sum()) == 0
+    summary = xr.open_dataset(results / "sweeps" / "four_bar" / "summary.nc")
+    assert summary.sizes["case"] == 6 and int((summary["status"] != 0).sum()) == 0
+    chart = xr.open_dataset(results / "stability" / "four_bar.nc")
+    assert (chart["largest_floquet_modulus"].sel(speed_ratio=0.1) <= 1 + 1e-4).all()
+    for name in ("four_bar_mechanism", "four_bar_midpoint", "design_map_four_bar"):
+        for ext in ("png", "pdf"):
+            assert (results / "figures" / f"{name}.{ext}").stat().st_size > 1000
+
+
 def test_steady_state_outputs(runs):
     _, results, _ = runs
     ds = xr.open_dataset(results / "datasets" / "steady_state.nc")
@@ -305,6 +323,7 @@ def test_report_is_built(runs):
         (lambda c: c["mechanism"].update(L3=-1.0), "L3"),
         (lambda c: c["integration"].update(integrator="euler"), "euler"),
         (lambda c: c.update(figure_n_masses=99), "figure_n_masses"),
+        (lambda c: c["four_bar"].update(rocker_ratio=2.0), "four_bar: the four-bar with"),
     ],
 )
 def test_a_bad_config_stops_before_anything_runs(tmp_path, change, message):

@@ -21,7 +21,7 @@ from numba import njit
 
 from . import mathieu
 from .four_bar import kinematics as four_bar
-from .layout import FOUR_BAR, MATHIEU, MODEL_FORESHORTENING, SLIDER_CRANK
+from .layout import FOUR_BAR, MATHIEU, MODEL_FORESHORTENING, P_OMEGA2, SLIDER_CRANK
 from .slider_crank import coupler, foreshortening
 
 
@@ -236,8 +236,9 @@ def finish_summary(linkage, summary, c, rms_samples):
 
 
 @njit(cache=True)
-def histories(linkage, theta, geometry, V, VD, p, model, forces, bending):
-    """Joint forces and bending moments along stored histories of a block of one geometry.
+def histories(linkage, theta, geometry, V, VD, p, model, forces, bending, torque):
+    """Joint forces, bending moments and the crank's driving torque along stored histories
+    of a block of one geometry.
 
     Parameters
     ----------
@@ -257,6 +258,17 @@ def histories(linkage, theta, geometry, V, VD, p, model, forces, bending):
         Output: joint forces at each sample [N].
     bending : ndarray, shape (k, n, B)
         Output: bending moments at each sample [N m].
+    torque : ndarray, shape (k, B)
+        Output: the torque that drives the crank at constant omega2 [N m],
+        counter-clockwise positive (``docs/model.md``, "The crank's driving torque").
+
+    Notes
+    -----
+    The crank turns at constant speed, so its own inertia exerts no moment about O2 and
+    its balance there is T2 = (r_A x F23)_z: the moment about O2 of the force the crank
+    exerts on the coupler at A. Every coupler kernel leaves the crank pin's acceleration
+    aA = -omega2^2 r_A in rows 0 and 1 of ``acc``, in the frame of its forces (the chord's),
+    so T2 = (aA_y F23_x - aA_x F23_y) / omega2^2 in that frame, whatever the linkage.
     """
     n = V.shape[1]
     B = V.shape[2]
@@ -269,3 +281,6 @@ def histories(linkage, theta, geometry, V, VD, p, model, forces, bending):
         response(linkage, table, table_of_case, 0, V[k], VD[k], p, model, vdd, work, acc, f)
         forces[k] = f.T
         moments(linkage, work, p, acc, bending[k])
+        for c in range(B):
+            w2 = p[c, P_OMEGA2] * p[c, P_OMEGA2]
+            torque[k, c] = (acc[1, c] * f[c, 0] - acc[0, c] * f[c, 1]) / w2

@@ -108,7 +108,7 @@ def case_dataset(
         Section 5); doubts go to the ``warnings`` attribute, not issued.
     """
     n = mech.n_masses
-    forces, moments = histories(mech, run, settings.model)
+    forces, moments, torque = histories(mech, run, settings.model)
     hist = ("crank_angle",)
     per_station = ("crank_angle", "station")
     data = {
@@ -118,6 +118,7 @@ def case_dataset(
         "bending_stress": (per_station, moments * (0.5 * mech.h) / mech.I),
     }
     data.update({name: (hist, forces[:, k]) for k, name in enumerate(JOINT_FORCES)})
+    data["crank_torque"] = (hist, torque)
     data.update(
         coupler_length=((), mech.L3),
         youngs_modulus=((), mech.E),

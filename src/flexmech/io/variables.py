@@ -93,6 +93,11 @@ VARIABLES: dict[str, Variable] = {
             "N",
             "force on the coupler by the slider at B, across the coupler (F43_y)",
         ),
+        "crank_torque": (
+            "N m",
+            "torque driving the crank at constant speed, T2 = (r_A x F23)_z, counter-clockwise "
+            "positive (the motor's power is T2 omega2)",
+        ),
         # The case's mechanism and run.
         "coupler_length": ("m", "coupler length L3"),
         "slider_offset": ("m", "offset e of the slider's line from the crank pivot O, along Y"),

@@ -143,7 +143,9 @@ def plot_mechanism(mech: Mechanism, theta2_deg: float = 60.0):
     th2 = math.radians(theta2_deg)
     L2, L3 = mech.L2, mech.L3
     A = np.array([L2 * math.cos(th2), L2 * math.sin(th2)])
-    th3 = math.asin(-L2 / L3 * math.sin(th2))
+    # The slider's line is Y = e (docs/conventions.md): L2 sin theta2 + L3 sin theta3 = e.
+    e = mech.offset_ratio * L3
+    th3 = math.asin(-(L2 * math.sin(th2) - e) / L3)
     B = A + L3 * np.array([math.cos(th3), math.sin(th3)])
     fig, (ax, tx) = plt.subplots(1, 2, figsize=(10, 4.2), gridspec_kw=dict(width_ratios=[1.6, 1]))
     ax.plot(
@@ -157,19 +159,20 @@ def plot_mechanism(mech: Mechanism, theta2_deg: float = 60.0):
     draw_elastic_link(ax, A, B, "coupler 3")
     w, hgt = 0.12 * L3, 0.07 * L3
     ax.add_patch(
-        plt.Rectangle((B[0] - w / 2, -hgt / 2), w, hgt, fc="0.85", ec="k", label="slider 4")
+        plt.Rectangle((B[0] - w / 2, e - hgt / 2), w, hgt, fc="0.85", ec="k", label="slider 4")
     )
-    ax.plot([-0.2 * L3, B[0] + 0.4 * L3], [-hgt / 2] * 2, color="k", lw=0.8)
+    ax.plot([-0.2 * L3, B[0] + 0.4 * L3], [e - hgt / 2] * 2, color="k", lw=0.8)
     for P, name in ((np.zeros(2), "O"), (A, "A"), (B, "B")):
         ax.plot(*P, "ko", ms=5)
         ax.annotate(name, P, xytext=(6, 6), textcoords="offset points")
     ax.annotate(r"$\theta_2$", (0.25 * L2, 0.08 * L2))
-    ax.annotate("X", (B[0] + 0.38 * L3, -hgt / 2), xytext=(0, 4), textcoords="offset points")
+    ax.annotate("X", (B[0] + 0.38 * L3, e - hgt / 2), xytext=(0, 4), textcoords="offset points")
     ax.set_aspect("equal")
     ax.set_xlabel("X [m]")
     ax.set_ylabel("Y [m]")
     ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.28), ncol=2)
-    ax.set_title(rf"in-line slider-crank at $\theta_2$ = {theta2_deg:g}°", fontsize=9)
+    kind = "in-line" if e == 0 else f"offset (e = {mech.offset_ratio:g} L3)"
+    ax.set_title(rf"{kind} slider-crank at $\theta_2$ = {theta2_deg:g}°", fontsize=9)
     tx.axis("off")
     lines = [
         rf"$L_3$ = {mech.L3:g} m (coupler length)",

@@ -536,8 +536,9 @@ def response(
     return vdd[:, 0].copy(), forces[0].copy()
 
 
-def histories(mech: Mechanism, run: Run, model: str) -> tuple[np.ndarray, np.ndarray]:
-    """Joint forces and bending moments along a run, from its stored states.
+def histories(mech: Mechanism, run: Run, model: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Joint forces, bending moments and the crank's driving torque along a run, from its
+    stored states.
 
     Parameters
     ----------
@@ -554,9 +555,12 @@ def histories(mech: Mechanism, run: Run, model: str) -> tuple[np.ndarray, np.nda
         F23_x, F23_y, F43_x, F43_y on the coupler in its frame [N].
     moments : ndarray, shape (samples, n)
         Bending moments M_i at the stations [N m], sagging positive.
+    torque : ndarray, shape (samples,)
+        The torque driving the crank at constant omega2 [N m], counter-clockwise positive.
     """
     forces = np.empty((run.theta.size, 4, 1))
     moments = np.empty((*run.V.shape, 1))
+    torque = np.empty((run.theta.size, 1))
     eom.histories(
         linkage_of(mech).code,
         run.theta,
@@ -567,5 +571,6 @@ def histories(mech: Mechanism, run: Run, model: str) -> tuple[np.ndarray, np.nda
         model_code(model),
         forces,
         moments,
+        torque,
     )
-    return forces[:, :, 0], moments[:, :, 0]
+    return forces[:, :, 0], moments[:, :, 0], torque[:, 0]
