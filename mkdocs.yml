@@ -16,6 +16,7 @@ exclude_docs: |
 nav:
   - Home: index.md
   - The model: model.md
+  - The elastic rocker: elastic_rocker.md
   - Conventions and errata: conventions.md
   - Architecture: architecture.md
   - The workflow and its config keys: workflow.md

@@ -20,8 +20,16 @@ import numpy as np
 from numba import njit
 
 from . import mathieu
+from .four_bar import elastic
 from .four_bar import kinematics as four_bar
-from .layout import FOUR_BAR, MATHIEU, MODEL_FORESHORTENING, P_OMEGA2, SLIDER_CRANK
+from .layout import (
+    FOUR_BAR,
+    FOUR_BAR_ELASTIC,
+    MATHIEU,
+    MODEL_FORESHORTENING,
+    P_OMEGA2,
+    SLIDER_CRANK,
+)
 from .slider_crank import coupler, foreshortening
 
 
@@ -70,8 +78,8 @@ def scratch(linkage, n, B):
         Joint forces of the last ``response`` call [N] (slider-crank: ``coupler.N_FORCES``
         = 4 components), uninitialised.
     """
-    # One linkage so far: its shapes, enough for each of its models' kernels. A second
-    # linkage adds a branch returning its own.
+    if linkage == FOUR_BAR_ELASTIC:  # its kernel keeps its links' scratch itself
+        return np.empty((2, n, B)), np.empty((coupler.N_ACC, B)), np.empty((B, elastic.N_FORCES))
     return (
         np.empty((max(coupler.N_WORK, foreshortening.N_WORK), n, B)),
         np.empty((max(coupler.N_ACC, foreshortening.N_ACC), B)),
@@ -93,6 +101,8 @@ def table_width(linkage):
     int
         The number of crank-angle terms per row (slider-crank: ``coupler.N_RIGID`` = 7).
     """
+    if linkage == FOUR_BAR_ELASTIC:
+        return four_bar.N_ELASTIC_RIGID
     return coupler.N_RIGID
 
 
@@ -117,6 +127,8 @@ def rigid_table(linkage, theta0, dtheta, geometry, table):
         coupler.rigid_table(theta0, dtheta, geometry[0], geometry[1], table)
     elif linkage == FOUR_BAR:
         four_bar.rigid_table(theta0, dtheta, geometry, table)
+    elif linkage == FOUR_BAR_ELASTIC:
+        four_bar.elastic_rigid_table(theta0, dtheta, geometry, table)
     elif linkage == MATHIEU:
         mathieu.rigid_table(theta0, dtheta, geometry[0], geometry[1], table)
 
@@ -165,6 +177,8 @@ def response(linkage, rigid_tables, table_of_case, row, v, vd, p, model, vdd, wo
             coupler.coupler_response(
                 rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces
             )
+    elif linkage == FOUR_BAR_ELASTIC:
+        elastic.response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces)
     elif linkage == MATHIEU:
         mathieu.response(rigid_tables, table_of_case, row, v, p, vdd)
 
@@ -186,6 +200,8 @@ def moments(linkage, work, p, acc, out):
     """
     if coupler_kernels(linkage):
         coupler.bending_moments(work, p, acc, out)
+    elif linkage == FOUR_BAR_ELASTIC:
+        elastic.bending_moments(work, p, out)
 
 
 @njit(cache=True)
@@ -213,6 +229,9 @@ def summarise(linkage, v, forces, p, c, last, summary, moments):
     """
     if coupler_kernels(linkage):
         coupler.summarise(v, forces, p, c, last, summary, moments)
+    elif linkage == FOUR_BAR_ELASTIC:  # the coupler's measures
+        n3 = elastic.split(p)
+        coupler.summarise(v[:n3], forces, p, c, last, summary, moments[:n3])
 
 
 @njit(cache=True)
@@ -231,7 +250,7 @@ def finish_summary(linkage, summary, c, rms_samples):
     rms_samples : int
         Number of samples summed into the RMS column (>= 1).
     """
-    if coupler_kernels(linkage):
+    if coupler_kernels(linkage) or linkage == FOUR_BAR_ELASTIC:
         coupler.finish_summary(summary, c, rms_samples)
 
 

@@ -14,7 +14,9 @@ from numba import njit
 
 from . import eom, mathieu
 from .banded import band_solve
+from .four_bar import elastic
 from .layout import (
+    FOUR_BAR_ELASTIC,
     MATHIEU,
     MODEL_FORESHORTENING,
     NEWTON_FAILED,
@@ -119,6 +121,8 @@ def generalized_alpha(
             foreshortening.response(rigid, tab, 0, v, vd, p, acc, work, accs, forces)
         else:
             coupler.coupler_response(rigid, tab, 0, v, vd, p, model, acc, work, accs, forces)
+    elif linkage == FOUR_BAR_ELASTIC:  # linkage dispatch
+        elastic.response(rigid, tab, 0, v, vd, p, model, acc, work, accs, forces)
     elif linkage == MATHIEU:
         mathieu.response(rigid, tab, 0, v, p, acc)
     a = acc.copy()
@@ -155,6 +159,8 @@ def generalized_alpha(
                     coupler.coupler_response(
                         rigid, tab, 0, vt, vdt, p, model, f, work, accs, forces
                     )
+            elif linkage == FOUR_BAR_ELASTIC:  # linkage dispatch
+                elastic.response(rigid, tab, 0, vt, vdt, p, model, f, work, accs, forces)
             elif linkage == MATHIEU:
                 mathieu.response(rigid, tab, 0, vt, p, f)
             scale = p[0, P_L2] * om2 * om2

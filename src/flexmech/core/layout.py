@@ -34,6 +34,15 @@ MATHIEU = 1
 #: The four-bar with an elastic coupler and a rigid rocker (``flexmech.core.four_bar``):
 #: the slider-crank's coupler kernels on crank-angle tables of its own.
 FOUR_BAR = 2
+#: The four-bar with an elastic coupler and an elastic rocker
+#: (``flexmech.core.four_bar.elastic``): its state holds the coupler's n3 deflections,
+#: then the rocker's n4, and its constants the coupler's row of ``P_*``, then the rocker's
+#: in the same layout (from ``P_ROCKER``: its length in the place of L3, its lumped mass,
+#: EI, half spacing, ...), then n3 (``P_SPLIT``).
+FOUR_BAR_ELASTIC = 3
+P_ROCKER = N_CONSTANTS
+P_SPLIT = 2 * N_CONSTANTS
+N_CONSTANTS_ELASTIC = 2 * N_CONSTANTS + 1
 
 #: The models of the elastic coupler, by code (``flexmech.solve.settings.MODELS`` by
 #: name): the thesis model linearised in v, the thesis model with all its terms (eq.

@@ -16,7 +16,9 @@ import numpy as np
 from numba import njit, prange
 
 from . import eom
+from .four_bar import elastic
 from .layout import (
+    FOUR_BAR_ELASTIC,
     MODEL_FORESHORTENING,
     N_SUMMARY,
     OK,
@@ -122,6 +124,10 @@ def rk4(
                 coupler.coupler_response(
                     rigid_tables, table_of_case, row, v, vd, p, model, k1, work, acc, forces
                 )
+        elif linkage == FOUR_BAR_ELASTIC:  # linkage dispatch
+            elastic.response(
+                rigid_tables, table_of_case, row, v, vd, p, model, k1, work, acc, forces
+            )
         if not store:  # histories carry everything; the summary is for summary-only runs
             eom.moments(linkage, work, p, acc, moments)
             for c in range(B):
@@ -140,6 +146,10 @@ def rk4(
                 coupler.coupler_response(
                     rigid_tables, table_of_case, row + 1, vt, vdt, p, model, k2, work, acc, forces
                 )
+        elif linkage == FOUR_BAR_ELASTIC:  # linkage dispatch
+            elastic.response(
+                rigid_tables, table_of_case, row + 1, vt, vdt, p, model, k2, work, acc, forces
+            )
         for i in range(n):
             for c in range(B):
                 h2 = 0.5 * dt[c]
@@ -154,6 +164,10 @@ def rk4(
                 coupler.coupler_response(
                     rigid_tables, table_of_case, row + 1, vt, vdt, p, model, k3, work, acc, forces
                 )
+        elif linkage == FOUR_BAR_ELASTIC:  # linkage dispatch
+            elastic.response(
+                rigid_tables, table_of_case, row + 1, vt, vdt, p, model, k3, work, acc, forces
+            )
         for i in range(n):
             for c in range(B):
                 vt[i, c] = v[i, c] + dt[c] * (vd[i, c] + 0.5 * dt[c] * k2[i, c])
@@ -177,6 +191,20 @@ def rk4(
                     acc,
                     forces,
                 )
+        elif linkage == FOUR_BAR_ELASTIC:  # linkage dispatch
+            elastic.response(
+                rigid_tables,
+                table_of_case,
+                (row + 2) % rows,
+                vt,
+                vdt,
+                p,
+                model,
+                k4,
+                work,
+                acc,
+                forces,
+            )
         for i in range(n):
             for c in range(B):
                 h = dt[c]
@@ -226,6 +254,20 @@ def rk4(
                     acc,
                     forces,
                 )
+        elif linkage == FOUR_BAR_ELASTIC:  # linkage dispatch
+            elastic.response(
+                rigid_tables,
+                table_of_case,
+                (2 * n_steps) % rows,
+                v,
+                vd,
+                p,
+                model,
+                k1,
+                work,
+                acc,
+                forces,
+            )
         eom.moments(linkage, work, p, acc, moments)
         for c in range(B):
             if status[c] == OK:

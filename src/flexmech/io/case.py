@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..core.layout import OK
+from ..core.layout import FOUR_BAR_ELASTIC, OK
 from ..errors import ParameterError, SolverError
 from ..model import LINKAGE_CLASSES, linkage_class
 from ..model.four_bar import FOUR_BAR_SOURCE
@@ -13,6 +13,7 @@ from ..model.lumped import stations
 from ..model.mechanism import THESIS_EXAMPLE_SOURCE, Mechanism
 from ..model.validity import input_warnings, issue, response_warnings, step_warnings
 from ..solve.drivers import Run, failed_run, histories, midpoint, run_case
+from ..solve.linkages import linkage_of
 from ..solve.settings import Settings
 from .provenance import global_attributes
 from .variables import label
@@ -47,6 +48,16 @@ FOUR_BAR_SUMMARY = (
     "the case's mechanism and integration step."
 )
 
+#: The same of a four-bar's case dataset whose rocker is elastic too.
+ELASTIC_ROCKER_TITLE = "flexmech case: four-bar with an elastic coupler and an elastic rocker"
+ELASTIC_ROCKER_SUMMARY = (
+    "One case of the four-bar O2 A B O4 whose coupler AB and rocker O4B are both elastic "
+    "(each the lumped-mass beam of Çömen 2011, coupled at the pin B): over crank angle, "
+    "each link's transverse deflection, bending moment and bending stress at each lumped "
+    "mass and its midpoint deflection, the joint forces at A, B and O4, and the crank's "
+    "driving torque, with the case's mechanism and integration step."
+)
+
 
 def linkage_part(mech: Mechanism) -> tuple[dict, dict, tuple[str, str]]:
     """What a dataset of one mechanism records of its linkage.
@@ -75,9 +86,60 @@ def linkage_part(mech: Mechanism) -> tuple[dict, dict, tuple[str, str]]:
             "rocker_inertia": ((), mech.I4),
         }
         attrs = {"linkage": "four-bar", "branch": mech.branch, "mechanism_source": FOUR_BAR_SOURCE}
+        if mech.rocker_elastic:
+            attrs["rocker"] = "elastic"
+            return data, attrs, (ELASTIC_ROCKER_TITLE, ELASTIC_ROCKER_SUMMARY)
         return data, attrs, (FOUR_BAR_TITLE, FOUR_BAR_SUMMARY)
     attrs = {"mechanism_source": THESIS_EXAMPLE_SOURCE}
     return {"slider_offset": ((), mech.e)}, attrs, (TITLE, SUMMARY)
+
+
+#: The elastic rocker's joint forces, in its own frame (the components of
+#: ``solve.drivers.histories`` after the coupler's).
+ROCKER_FORCES = (
+    "rocker_force_O4_axial",
+    "rocker_force_O4_transverse",
+    "rocker_force_B_axial",
+    "rocker_force_B_transverse",
+)
+
+
+def rocker_part(mech: Mechanism, W: np.ndarray, moments: np.ndarray, forces: np.ndarray):
+    """The variables of an elastic rocker: its histories and its beam.
+
+    Parameters
+    ----------
+    mech : FourBar
+        The case, its rocker elastic.
+    W : ndarray, shape (samples, n4)
+        The rocker's deflections [m].
+    moments : ndarray, shape (samples, n4)
+        Its bending moments [N m].
+    forces : ndarray, shape (samples, 4)
+        Its joint forces in its frame [N] (``ROCKER_FORCES``).
+
+    Returns
+    -------
+    dict
+        name -> (dims, values).
+    """
+    beam = mech.rocker_beam()
+    hist = ("crank_angle",)
+    per_station = ("crank_angle", "rocker_station")
+    data = {
+        "rocker_deflection": (per_station, W),
+        "rocker_midpoint_deflection": (hist, midpoint(W)),
+        "rocker_bending_moment": (per_station, moments),
+        "rocker_bending_stress": (per_station, moments * (0.5 * beam.h) / beam.I),
+        "rocker_youngs_modulus": ((), beam.E),
+        "rocker_density": ((), beam.rho),
+        "rocker_section_width": ((), beam.b),
+        "rocker_section_height": ((), beam.h),
+        "rocker_n_masses": ((), np.int32(beam.n_masses)),
+        "rocker_first_natural_frequency": ((), beam.omega1),
+    }
+    data.update({name: (hist, forces[:, k]) for k, name in enumerate(ROCKER_FORCES)})
+    return data
 
 
 def case_dataset(
@@ -111,14 +173,23 @@ def case_dataset(
     forces, moments, torque = histories(mech, run, settings.model)
     hist = ("crank_angle",)
     per_station = ("crank_angle", "station")
+    V = run.V[:, :n]
     data = {
-        "deflection": (per_station, run.V),
-        "midpoint_deflection": (hist, midpoint(run.V)),
-        "bending_moment": (per_station, moments),
-        "bending_stress": (per_station, moments * (0.5 * mech.h) / mech.I),
+        "deflection": (per_station, V),
+        "midpoint_deflection": (hist, midpoint(V)),
+        "bending_moment": (per_station, moments[:, :n]),
+        "bending_stress": (per_station, moments[:, :n] * (0.5 * mech.h) / mech.I),
     }
     data.update({name: (hist, forces[:, k]) for k, name in enumerate(JOINT_FORCES)})
     data["crank_torque"] = (hist, torque)
+    rocker_coords = {}
+    if linkage_of(mech).code == FOUR_BAR_ELASTIC:
+        data.update(rocker_part(mech, run.V[:, n:], moments[:, n:], forces[:, 4:]))
+        n4 = mech.rocker_n_masses
+        rocker_coords = {
+            "rocker_station": ("rocker_station", np.arange(1, n4 + 1, dtype=np.int32)),
+            "rocker_x": ("rocker_station", stations(n4, mech.lengths[3])),
+        }
     data.update(
         coupler_length=((), mech.L3),
         youngs_modulus=((), mech.E),
@@ -142,6 +213,7 @@ def case_dataset(
         "mass_ratio": mech.mass_ratio,
         "length_ratio": mech.length_ratio,
         "n_masses": np.int32(n),
+        **rocker_coords,
     }
     ds = xr.Dataset(data, coords=coords)
     ds.attrs.update(global_attributes(title, summary))
@@ -157,7 +229,7 @@ def case_dataset(
         ds.attrs["rho_inf"] = settings.rho_inf
     doubts = input_warnings(mech) + step_warnings(mech, run.dt, settings.integrator)
     if failure is None:
-        doubts += response_warnings(mech, float(np.max(np.abs(run.V))))
+        doubts += response_warnings(mech, float(np.max(np.abs(V))))
     if doubts:
         ds.attrs["warnings"] = "; ".join(doubts)
     ds = label(ds)

@@ -51,6 +51,11 @@ VARIABLES: dict[str, Variable] = {
             "m",
             "position x_i of lumped mass i along the undeformed coupler from the crank pin A",
         ),
+        "rocker_station": ("1", "lumped mass index j of the elastic rocker"),
+        "rocker_x": (
+            "m",
+            "position x_j of the rocker's lumped mass j along its undeformed chord from O4",
+        ),
         "omega2": ("rad/s", "crank speed omega2"),
         "mass_ratio": ("1", "slider to coupler mass ratio M4/M3"),
         "length_ratio": ("1", "crank to coupler length ratio L2/L3"),
@@ -92,6 +97,49 @@ VARIABLES: dict[str, Variable] = {
         "joint_force_B_transverse": (
             "N",
             "force on the coupler by the slider at B, across the coupler (F43_y)",
+        ),
+        "rocker_deflection": (
+            "m",
+            "elastic transverse deflection w_j of the rocker's lumped mass j from its chord "
+            "O4->B, along the rocker frame's y axis",
+        ),
+        "rocker_midpoint_deflection": (
+            "m",
+            "elastic transverse deflection of the rocker at x = L4/2 (the middle mass for "
+            "odd n4, the mean of the two middle masses for even n4)",
+        ),
+        "rocker_bending_moment": (
+            "N m",
+            "bending moment of the rocker EI4 (d2w/dx2)_j at station j, sagging positive",
+        ),
+        "rocker_bending_stress": ("Pa", "outer-fibre bending stress of the rocker at station j"),
+        "rocker_force_O4_axial": (
+            "N",
+            "force on the rocker by the ground at O4, along the rocker (F14_x)",
+        ),
+        "rocker_force_O4_transverse": (
+            "N",
+            "force on the rocker by the ground at O4, across the rocker (F14_y)",
+        ),
+        "rocker_force_B_axial": (
+            "N",
+            "force on the rocker by the coupler at B, along the rocker (F34_x = -F43 . e4)",
+        ),
+        "rocker_force_B_transverse": (
+            "N",
+            "force on the rocker by the coupler at B, across the rocker (F34_y = -F43 . n4)",
+        ),
+        "rocker_youngs_modulus": ("Pa", "Young's modulus of the elastic rocker"),
+        "rocker_density": ("kg m-3", "density of the elastic rocker"),
+        "rocker_section_width": ("m", "width b4 of the elastic rocker's rectangular section"),
+        "rocker_section_height": (
+            "m",
+            "height h4 of the elastic rocker's section, in the plane of bending",
+        ),
+        "rocker_n_masses": ("1", "number of lumped masses n4 of the elastic rocker"),
+        "rocker_first_natural_frequency": (
+            "rad/s",
+            "first natural frequency of the pinned-pinned rocker at rest",
         ),
         "crank_torque": (
             "N m",

@@ -14,7 +14,7 @@ from typing import ClassVar
 import numpy as np
 
 from ..errors import ParameterError
-from .checks import positive
+from .checks import positive, positive_int
 from .mechanism import FIELD_DESCRIPTIONS, Mechanism
 
 #: The meaning and unit of each field the four-bar adds to ``Mechanism``'s.
@@ -23,7 +23,15 @@ FOUR_BAR_FIELDS = {
     "rocker_ratio": "rocker to coupler length ratio L4/L3 [1]",
     "branch": "assembly branch, open or crossed",
     "rocker_inertia_ratio": "rocker inertia about O4 over M4 L4^2, I4/(M4 L4^2) [1]",
+    "rocker_n_masses": "lumped masses of an elastic rocker, 0 for a rigid one [1]",
+    "rocker_E": "Young's modulus of an elastic rocker [Pa] (None: the coupler's)",
+    "rocker_rho": "density of an elastic rocker [kg/m^3] (None: the coupler's)",
+    "rocker_b": "section width of an elastic rocker [m] (None: the coupler's)",
+    "rocker_h": "section height of an elastic rocker, bending plane [m] (None: the coupler's)",
 }
+
+#: The elastic rocker's section and material fields, and the coupler's they default to.
+ROCKER_SECTION = {"rocker_E": "E", "rocker_rho": "rho", "rocker_b": "b", "rocker_h": "h"}
 
 #: The assembly branches and their sign in ``flexmech.core.four_bar.kinematics``.
 BRANCHES = {"open": 1.0, "crossed": -1.0}
@@ -142,8 +150,17 @@ class FourBar(Mechanism):
     branch : str
         ``"open"`` (B to the left of the line from A to O4) or ``"crossed"``.
     rocker_inertia_ratio : float
-        I4/(M4 L4^2) [1], > 0: the rocker's moment of inertia about O4 over that of its
-        mass at B; 1/3 (default) is a uniform bar, 1 a point mass at B.
+        I4/(M4 L4^2) [1], > 0: the rigid rocker's moment of inertia about O4 over that of
+        its mass at B; 1/3 (default) is a uniform bar, 1 a point mass at B.
+    rocker_n_masses : int
+        0 (default): the rocker is rigid, of mass ``mass_ratio`` M3 and inertia I4. n4 >= 1:
+        the rocker is an elastic pinned-pinned beam of n4 lumped masses, modelled as the
+        coupler (``docs/model.md``, Section 13), of the section and material below; its
+        mass is then rho4 b4 h4 L4, and ``mass_ratio`` and ``rocker_inertia_ratio`` are
+        not used.
+    rocker_E, rocker_rho, rocker_b, rocker_h : float or None
+        The elastic rocker's Young's modulus [Pa], density [kg/m^3], section width and
+        height [m], each > 0; None (default): the coupler's ``E``, ``rho``, ``b``, ``h``.
 
     Raises
     ------
@@ -159,11 +176,24 @@ class FourBar(Mechanism):
     rocker_ratio: float = 0.9
     branch: str = "open"
     rocker_inertia_ratio: float = 1.0 / 3.0
+    rocker_n_masses: int = 0
+    rocker_E: float | None = None
+    rocker_rho: float | None = None
+    rocker_b: float | None = None
+    rocker_h: float | None = None
 
     def __post_init__(self):
         for name in ("ground_ratio", "rocker_ratio", "rocker_inertia_ratio"):
             value = positive(name, getattr(self, name), FOUR_BAR_FIELDS[name])
             object.__setattr__(self, name, value)
+        n4 = self.rocker_n_masses
+        if n4 != 0:
+            n4 = positive_int("rocker_n_masses", n4, FOUR_BAR_FIELDS["rocker_n_masses"])
+        object.__setattr__(self, "rocker_n_masses", n4)
+        for name in ROCKER_SECTION:
+            value = getattr(self, name)
+            if value is not None:
+                object.__setattr__(self, name, positive(name, value, FOUR_BAR_FIELDS[name]))
         if self.branch not in BRANCHES:
             raise ParameterError(
                 f"branch = {self.branch!r} is not allowed: the assembly branch is "
@@ -239,5 +269,55 @@ class FourBar(Mechanism):
 
     @property
     def I4(self) -> float:
-        """The rocker's moment of inertia about O4, rocker_inertia_ratio M4 L4^2 [kg m^2]."""
+        """The rigid rocker's moment of inertia about O4, rocker_inertia_ratio M4 L4^2
+        [kg m^2]; an elastic rocker's, sum m_j x_j^2 = M4 L4^2 (1/3 - 1/(12 n4^2))."""
+        if self.rocker_elastic:
+            return self.M4 * self.lengths[3] ** 2 * (1 / 3 - 1 / (12 * self.rocker_n_masses**2))
         return self.rocker_inertia_ratio * self.M4 * self.lengths[3] ** 2
+
+    @property
+    def rocker_elastic(self) -> bool:
+        """Whether the rocker is an elastic beam (``rocker_n_masses`` >= 1)."""
+        return self.rocker_n_masses > 0
+
+    @property
+    def M4(self) -> float:
+        """The rocker's mass [kg]: mass_ratio M3, or an elastic rocker's rho4 b4 h4 L4."""
+        if self.rocker_elastic:
+            beam = self.rocker_beam()
+            return beam.M3
+        return self.mass_ratio * self.M3
+
+    def rocker_beam(self) -> Mechanism:
+        """An elastic rocker as a beam: a ``Mechanism`` whose coupler is the rocker (its
+        length L4 in the place of L3, its section, material and n4), the speed and damping
+        this four-bar's; only its beam's quantities (EI, M3, n_masses, omega1, the lumped
+        operators) mean anything.
+
+        Raises
+        ------
+        ParameterError
+            If the rocker is rigid.
+        """
+        if not self.rocker_elastic:
+            raise ParameterError("rocker_n_masses = 0: the rocker is rigid, it has no beam")
+        section = {
+            k: getattr(self, c) if getattr(self, k) is None else getattr(self, k)
+            for k, c in ROCKER_SECTION.items()
+        }
+        return Mechanism(
+            L3=self.lengths[3],
+            E=section["rocker_E"],
+            rho=section["rocker_rho"],
+            b=section["rocker_b"],
+            h=section["rocker_h"],
+            n_masses=self.rocker_n_masses,
+            omega2=self.omega2,
+            rayleigh_alpha=self.rayleigh_alpha,
+            rayleigh_beta=self.rayleigh_beta,
+        )
+
+    @property
+    def n_coordinates(self) -> int:
+        """Elastic coordinates of the state: the coupler's n, and an elastic rocker's n4."""
+        return self.n_masses + self.rocker_n_masses

@@ -313,6 +313,11 @@ class Mechanism:
         return self.mass_ratio * self.M3
 
     @property
+    def n_coordinates(self) -> int:
+        """Elastic coordinates of the state: the coupler's n lumped deflections."""
+        return self.n_masses
+
+    @property
     def omega1(self) -> float:
         """First natural frequency of the pinned-pinned coupler at rest, omega1 [rad/s]."""
         return math.pi**2 * math.sqrt(self.EI / (self.rho * self.A * self.L3**4))

@@ -16,7 +16,20 @@ from .common import draw_elastic_link
 
 
 def joints(mech: FourBar, theta2: float) -> dict:
-    """The pins of the rigid four-bar at crank angle ``theta2`` [rad]: O2, A, B, O4 [m]."""
+    """The pins of the rigid four-bar at a crank angle.
+
+    Parameters
+    ----------
+    mech : FourBar
+        The four-bar.
+    theta2 : float
+        Crank angle [rad].
+
+    Returns
+    -------
+    dict
+        ``"O2"``, ``"A"``, ``"B"``, ``"O4"``: each pin's position (X, Y) [m].
+    """
     L1, L2, L3, L4 = mech.lengths
     theta3, _ = angles(theta2, L1, L2, L3, L4, BRANCHES[mech.branch])
     A = L2 * np.array([math.cos(theta2), math.sin(theta2)])

@@ -96,10 +96,16 @@ def case_constants(mech: Mechanism) -> np.ndarray:
 
     Returns
     -------
-    ndarray, shape (1, N_CONSTANTS)
-        Its row of constants (``flexmech.core.layout``, ``P_*``; SI units).
+    ndarray, shape (1, N_CONSTANTS) or (1, N_CONSTANTS_ELASTIC)
+        Its row of constants (``flexmech.core.layout``, ``P_*``; SI units); a four-bar
+        with an elastic rocker: the coupler's, the rocker's beam's, then n3.
     """
-    return kernel_constants(mech.as_dict(), 1)
+    own = kernel_constants(mech.as_dict(), 1)
+    if linkage_of(mech).code != layout.FOUR_BAR_ELASTIC:
+        return own
+    own[:, layout.P_M4] = mech.M4  # the elastic rocker's mass, rho4 b4 h4 L4
+    rocker = kernel_constants(mech.rocker_beam().as_dict(), 1)
+    return np.hstack([own, rocker, [[float(mech.n_masses)]]])
 
 
 def rigid_tables(mech: Mechanism, steps: int) -> np.ndarray:
@@ -127,7 +133,7 @@ def rigid_tables(mech: Mechanism, steps: int) -> np.ndarray:
 def _rk4(mech, settings, p, start_v, start_vd, steps, n_steps, stride, V, VD):
     status, stop_step = np.empty(1, np.int64), np.empty(1, np.int64)
     summary = np.empty((1, layout.N_SUMMARY))
-    n = mech.n_masses
+    n = mech.n_coordinates
     if n_steps * n <= budget.PROGRESS_WORK:
         rk4(
             linkage_of(mech).code,
@@ -189,6 +195,12 @@ def _rk4(mech, settings, p, start_v, start_vd, steps, n_steps, stride, V, VD):
     return layout.OK, n_steps
 
 
+def stiffness_per_mass(mech: Mechanism) -> np.ndarray:
+    """S = (EI/m) T W^-1 T of the lumped coupler at rest [1/s^2] (``model.lumped``)."""
+    n = mech.n_masses
+    return mech.EI / (mech.M3 / n) * stiffness_operator(n, mech.L3 / (2 * n))
+
+
 def iteration_matrix(mech: Mechanism, dt: float, coeffs) -> np.ndarray:
     """Band Cholesky factor of the constant Newton matrix of generalized-alpha,
     I + beta' S + gamma' (alpha I + beta_R S), S = (EI/m) T W^-1 T [1/s^2].
@@ -220,13 +232,16 @@ def iteration_matrix(mech: Mechanism, dt: float, coeffs) -> np.ndarray:
         If its dense n x n construction would not fit in memory (``budget``).
     """
     am, af, gamma, beta = coeffs
-    n = mech.n_masses
+    n = mech.n_coordinates
     budget.require_memory(
         f"the generalized-alpha iteration matrix of n_masses = {n} (dense {n} x {n})",
         budget.dense_bytes(n, budget.ITERATION_MATRICES),
     )
     bp = dt * dt * beta * (1.0 - af) / (1.0 - am)
-    S = mech.EI / (mech.M3 / n) * stiffness_operator(n, mech.L3 / (2 * n))
+    S = stiffness_per_mass(mech)
+    if getattr(mech, "rocker_elastic", False):  # the links' blocks: banded as one
+        S4 = stiffness_per_mass(mech.rocker_beam())
+        S = np.block([[S, np.zeros((len(S), len(S4)))], [np.zeros((len(S4), len(S))), S4]])
     if mech.rayleigh_alpha == 0.0 and mech.rayleigh_beta == 0.0:
         return band_cholesky(np.eye(n) + bp * S)
     gp = dt * gamma * (1.0 - af) / (1.0 - am)
@@ -237,12 +252,12 @@ def iteration_matrix(mech: Mechanism, dt: float, coeffs) -> np.ndarray:
 
 def _generalized_alpha(mech, settings, p, start_v, start_vd, steps, n_steps, stride, V, VD):
     dt = mech.cycle_time / steps
-    if n_steps * mech.n_masses > budget.PROGRESS_WORK:
+    if n_steps * mech.n_coordinates > budget.PROGRESS_WORK:
         # Its steps carry the time and the acceleration-like state inside the kernel: a run
         # cannot be cut into segments that give the same numbers, so it says it is long.
         budget.notice(
-            f"generalized-alpha, {mech.n_masses} masses, {n_steps} steps",
-            float(n_steps) * mech.n_masses,
+            f"generalized-alpha, {mech.n_coordinates} masses, {n_steps} steps",
+            float(n_steps) * mech.n_coordinates,
         )
     coeffs = np.array(generalized_alpha_coefficients(settings.rho_inf))
     status, step = generalized_alpha(
@@ -310,7 +325,7 @@ def failed_run(mech: Mechanism, settings: Settings) -> Run:
     """
     steps = resolve_steps(mech, settings)
     theta = sample_angles(settings)
-    nan = np.full((theta.size, mech.n_masses), np.nan)
+    nan = np.full((theta.size, mech.n_coordinates), np.nan)
     return Run(theta=theta, V=nan, VD=nan.copy(), steps_per_cycle=steps, dt=mech.cycle_time / steps)
 
 
@@ -342,7 +357,7 @@ def check_run(mech: Mechanism, settings: Settings) -> int:
         (``budget.require_memory``, ``budget.require_work``).
     """
     check_model(mech, settings.model)
-    n = mech.n_masses
+    n = mech.n_coordinates
     samples = round(settings.cycles * settings.samples_per_cycle) + 1
     article = "an RK4" if settings.integrator == "rk4" else f"a {settings.integrator}"
     what = (
@@ -402,7 +417,7 @@ def run_case(mech: Mechanism, settings: Settings, v0=None, vd0=None) -> Run:
     theta = sample_angles(settings)
     n_steps = (theta.size - 1) * stride
     dt = mech.cycle_time / steps
-    n = mech.n_masses
+    n = mech.n_coordinates
     V = np.zeros((theta.size, n, 1))
     VD = np.zeros((theta.size, n, 1))
     zero = np.zeros((n, 1))
@@ -517,8 +532,8 @@ def response(
     eom.rigid_table(code, theta2, 0.0, linkage_of(mech).geometry(mech.as_dict()), table[0])
     v2 = np.ascontiguousarray(np.asarray(v, float)[:, None])
     vd2 = np.ascontiguousarray(np.asarray(vd, float)[:, None])
-    vdd = np.zeros((mech.n_masses, 1))
-    work, acc, forces = eom.scratch(code, mech.n_masses, 1)
+    vdd = np.zeros((mech.n_coordinates, 1))
+    work, acc, forces = eom.scratch(code, mech.n_coordinates, 1)
     eom.response(
         code,
         table,
@@ -551,14 +566,18 @@ def histories(mech: Mechanism, run: Run, model: str) -> tuple[np.ndarray, np.nda
 
     Returns
     -------
-    forces : ndarray, shape (samples, 4)
-        F23_x, F23_y, F43_x, F43_y on the coupler in its frame [N].
+    forces : ndarray, shape (samples, 4) or (samples, 8)
+        F23_x, F23_y, F43_x, F43_y on the coupler in its frame [N]; with an elastic
+        rocker then F14_x, F14_y (by the ground at O4), F34_x, F34_y (by the coupler at B)
+        on the rocker in its frame.
     moments : ndarray, shape (samples, n)
-        Bending moments M_i at the stations [N m], sagging positive.
+        Bending moments M_i at the stations [N m], sagging positive (the coupler's, then
+        an elastic rocker's).
     torque : ndarray, shape (samples,)
         The torque driving the crank at constant omega2 [N m], counter-clockwise positive.
     """
-    forces = np.empty((run.theta.size, 4, 1))
+    components = eom.scratch(linkage_of(mech).code, 1, 1)[2].shape[1]
+    forces = np.empty((run.theta.size, components, 1))
     moments = np.empty((*run.V.shape, 1))
     torque = np.empty((run.theta.size, 1))
     eom.histories(

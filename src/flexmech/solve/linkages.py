@@ -93,6 +93,40 @@ LINKAGES = {
 SLIDER_CRANK = LINKAGES["slider-crank"]
 FOUR_BAR = LINKAGES["four-bar"]
 
+
+@dataclass(frozen=True)
+class ElasticRockerLinkage(Linkage):
+    """The four-bar whose rocker is elastic: its geometry row holds, in the place of the
+    rigid rocker's inertia ratio, the lumped rocker's, sum m_j x_j^2/(M4 L4^2) = 1/3 -
+    1/(12 n4^2), whose rigid-body condition at B its linearised kernel takes."""
+
+    def geometry_rows(self, columns: Mapping, count: int) -> np.ndarray:
+        """As ``Linkage.geometry_rows``, the inertia ratio the lumped rocker's.
+
+        Parameters
+        ----------
+        columns : mapping
+            The mechanism fields by name (``rocker_n_masses`` among them).
+        count : int
+            Number of cases.
+
+        Returns
+        -------
+        ndarray of float64, shape (count, g)
+            The geometry rows [1].
+        """
+        rows = super().geometry_rows(columns, count)
+        n4 = np.broadcast_to(np.asarray(columns["rocker_n_masses"], float), count)
+        rows[:, self.geometry_fields.index("rocker_inertia_ratio")] = 1 / 3 - 1 / (12 * n4**2)
+        return rows
+
+
+#: The four-bar whose rocker is elastic too (``FourBar.rocker_n_masses`` >= 1): the same
+#: linkage and geometry, on kernels of its own (``flexmech.core.four_bar.elastic``).
+FOUR_BAR_ELASTIC = ElasticRockerLinkage(
+    "four-bar", layout.FOUR_BAR_ELASTIC, FOUR_BAR.geometry_fields
+)
+
 #: The models of the elastic coupler each linkage has kernels for (``settings.MODELS``).
 LINKAGE_MODELS = {
     "slider-crank": ("nonlinear", "linear", "foreshortening"),
@@ -111,8 +145,11 @@ def linkage_of(mech) -> Linkage:
     Returns
     -------
     Linkage
-        Its name, kernel code and geometry fields.
+        Its name, kernel code and geometry fields (``FOUR_BAR_ELASTIC`` for a four-bar
+        with an elastic rocker).
     """
+    if getattr(mech, "rocker_elastic", False):
+        return FOUR_BAR_ELASTIC
     return LINKAGES[mech.LINKAGE]
 
 

@@ -651,18 +651,16 @@ def geometry_bands(summary: xr.Dataset, name: str, lo: float, hi: float, count: 
     first = {k: v[0] for k, v in spec["parameters"].items() if k in kind.field_names()}
     base = kind().replace(**{**spec["mechanism"], **first}).as_dict()
 
-    def label_at(y):
-        return _band_label(kind, {**base, name: float(y)})
-
     ys = np.linspace(lo, hi, count)
-    labels = [label_at(y) for y in ys]
+    labels = [_band_label(kind, {**base, name: float(y)}) for y in ys]
     bands, start = [], lo
     for k in range(1, count):
         if labels[k] != labels[k - 1]:
             a, b = ys[k - 1], ys[k]
             for _ in range(60):  # to rounding: the interval halves 60 times from span/count
                 mid = 0.5 * (a + b)
-                a, b = (mid, b) if label_at(mid) == labels[k - 1] else (a, mid)
+                same = _band_label(kind, {**base, name: mid}) == labels[k - 1]
+                a, b = (mid, b) if same else (a, mid)
             bands.append((start, 0.5 * (a + b), labels[k - 1]))
             start = 0.5 * (a + b)
     bands.append((start, hi, labels[-1]))

@@ -24,6 +24,12 @@ from numba import njit
 G_LAMBDA, G_GROUND, G_ROCKER, G_BRANCH, G_INERTIA = range(5)
 N_GEOMETRY = 5
 
+#: Columns of the elastic rocker's crank-angle table (``elastic_rigid_table``) after the
+#: seven of ``rigid_terms``: omega4 [omega2], alpha4 [omega2^2], sin and cos of
+#: theta3 - theta4 [1].
+R_OM4, R_AL4, R_S34, R_C34 = 7, 8, 9, 10
+N_ELASTIC_RIGID = 11
+
 
 @njit(cache=True)
 def angles(theta2, L1, L2, L3, L4, branch):
@@ -165,3 +171,35 @@ def rigid_table(theta0, dtheta, geometry, table):
         terms = rigid_terms(theta0 + k * dtheta, geometry)
         for c in range(7):
             table[k, c] = terms[c]
+
+
+@njit(cache=True)
+def elastic_rigid_table(theta0, dtheta, geometry, table):
+    """Tabulate the crank-angle terms of the four-bar with an elastic rocker.
+
+    The seven of ``rigid_terms`` (the coupler's frame; the rigid rocker's two last terms,
+    which the elastic rocker's kernel replaces), then the rocker's frame: omega4, alpha4
+    and sin, cos of theta3 - theta4 (columns ``R_*``), in units of omega2 = 1 rad/s.
+
+    Parameters
+    ----------
+    theta0, dtheta : float
+        First crank angle and spacing of the grid [rad].
+    geometry : ndarray, shape (N_GEOMETRY,)
+        The four-bar's geometry row (``G_*``) [1].
+    table : ndarray, shape (rows, N_ELASTIC_RIGID)
+        Output.
+    """
+    lam = geometry[G_LAMBDA]
+    g4 = geometry[G_ROCKER]
+    for k in range(table.shape[0]):
+        theta2 = theta0 + k * dtheta
+        terms = rigid_terms(theta2, geometry)
+        for c in range(7):
+            table[k, c] = terms[c]
+        th3, th4 = angles(theta2, geometry[G_GROUND], lam, 1.0, g4, geometry[G_BRANCH])
+        _, om4, _, al4 = rates(theta2, th3, th4, lam, 1.0, g4, 1.0)
+        table[k, R_OM4] = om4
+        table[k, R_AL4] = al4
+        table[k, R_S34] = math.sin(th3 - th4)
+        table[k, R_C34] = math.cos(th3 - th4)

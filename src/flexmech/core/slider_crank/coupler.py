@@ -266,9 +266,42 @@ def coupler_response(rigid_tables, table_of_case, row, v, vd, p, nonlinear, vdd,
     Rayleigh damping (``P_ALPHA``, ``P_BETA`` of ``p``) is applied to ``vdd`` when any
     case of the block has it; the joint forces are those of the undamped accelerations w.
     """
+    case_rigid(rigid_tables, table_of_case, row, p, acc)
+    coupler_solve(v, vd, p, nonlinear, vdd, work, acc, forces)
+
+
+# Inlined: its callers are one right-hand side each (``coupler_response``, and the elastic
+# four-bar's, which calls it for each of its links).
+@njit(cache=True, inline="always")
+def coupler_solve(v, vd, p, nonlinear, vdd, work, acc, forces):
+    """``coupler_response`` after its crank-angle terms: the accelerations and joint forces
+    of a pinned-pinned lumped link whose frame's terms are in rows 0-6 of ``acc``.
+
+    Rows 0-6 hold, per case, the acceleration of the link's first pin in its frame
+    (aA_x, aA_y [m/s^2]), the frame's omega^2 [1/s^2], alpha [rad/s^2] and omega [rad/s],
+    and the condition at its second pin, F_x = acc[5] + acc[6] F_y [N, 1], with (F_x,
+    F_y) the force on the link there in its frame: the slider's (F43_X sec theta3, tan
+    theta3), a rigid rocker's, or a given axial force (acc[6] = 0).
+
+    Parameters
+    ----------
+    v, vd : ndarray, shape (n, B)
+        The link's deflections [m] and rates [m/s].
+    p : ndarray, shape (B, N_CONSTANTS)
+        The link's constants (its length in ``P_L3``, its lumped mass, EI, spacing).
+    nonlinear : int or bool
+        The model code, as ``coupler_response``.
+    vdd : ndarray, shape (n, B)
+        Output: the accelerations [m/s^2].
+    work : ndarray, shape (N_WORK, n, B)
+        Scratch, as ``coupler_response``.
+    acc : ndarray, shape (N_ACC, B)
+        Rows 0-6 as above (read); the rest scratch, as ``coupler_response``.
+    forces : ndarray, shape (B, >= 4)
+        Output: the forces on the link at its first and second pin in its frame [N].
+    """
     n = v.shape[0]
     B = v.shape[1]
-    case_rigid(rigid_tables, table_of_case, row, p, acc)
     for c in range(B):
         for k in range(7, 15):
             acc[k, c] = 0.0
@@ -364,7 +397,7 @@ def bending_moments(work, p, acc, out):
 
     Parameters
     ----------
-    work, acc : ndarray, shapes (N_WORK, n, B) and (N_ACC, B)
+    work, acc : ndarray, shapes (N_WORK, >= n, B) and (N_ACC, B)
         The scratch of the ``coupler_response`` call that holds z = T v in ``work[1]``
         [1/m] and 1/(2l) in ``acc[A_INV2L]`` [1/m].
     p : ndarray, shape (B, N_CONSTANTS)
@@ -372,7 +405,7 @@ def bending_moments(work, p, acc, out):
     out : ndarray, shape (n, B)
         Output: M_i of each case [N m].
     """
-    n = work.shape[1]
+    n = out.shape[0]
     end_weight = 2.0 if n == 1 else 4.0 / 3.0
     for i in range(n):
         w_factor = end_weight if (i == 0 or i == n - 1) else 1.0
