@@ -27,7 +27,7 @@ FOUR_BAR_FIELDS = {
     "rocker_E": "Young's modulus of an elastic rocker [Pa] (None: the coupler's)",
     "rocker_rho": "density of an elastic rocker [kg/m^3] (None: the coupler's)",
     "rocker_b": "section width of an elastic rocker [m] (None: the coupler's)",
-    "rocker_h": "section height of an elastic rocker, bending plane [m] (None: the coupler's)",
+    "rocker_h": "section height of an elastic rocker [m] (None: the coupler's)",
 }
 
 #: The elastic rocker's section and material fields, and the coupler's they default to.

@@ -111,9 +111,9 @@ def _monodromy_steps(mech: Mechanism, steps_per_cycle, method: str) -> int:
 
 def _check_monodromy(mech: Mechanism, steps: int, at_least: bool = False) -> float:
     """Refuse a monodromy too large for memory or time; return its work [mass-steps]."""
-    n = mech.n_masses
+    n = mech.n_coordinates
     what = (
-        f"the monodromy of n_masses = {n} ({2 * n + 1} runs of one revolution at "
+        f"the monodromy of {n} elastic coordinates ({2 * n + 1} runs of one revolution at "
         f"{'at least ' if at_least else ''}{steps} steps)"
     )
     budget.require_memory(what, budget.dense_bytes(2 * n, 6) + budget.dense_bytes(n, 9))
@@ -172,7 +172,7 @@ def monodromy(
         steps = _monodromy_steps(mech, steps_per_cycle, method)
         work = _check_monodromy(mech, steps)
         if work > budget.PROGRESS_WORK:
-            budget.notice(f"RK4 monodromy, {2 * mech.n_masses + 1} runs in lockstep", work)
+            budget.notice(f"RK4 monodromy, {2 * mech.n_coordinates + 1} runs in lockstep", work)
         v0, vd0, ev, evd = _unit_starts(mech)
         try:
             end_v, end_vd = revolution(mech, v0, vd0, steps, model="linear", bound=np.inf)
@@ -207,7 +207,7 @@ def monodromy(
 
 def _unit_starts(mech: Mechanism):
     """The 2n + 1 starts of the columns: rest, then unit deflections, then unit rates."""
-    n = mech.n_masses
+    n = mech.n_coordinates
     B = 2 * n + 1
     # Unit initial conditions: any size works for a linear system; 1e-3 L3 keeps the
     # differences well above the rounding of a large forced response.
@@ -227,7 +227,7 @@ def _columns(end_v, end_vd, ev, evd) -> np.ndarray:
 
 def _trapezoidal_monodromy(mech: Mechanism, steps: int) -> np.ndarray:
     """The 2n + 1 columns by the trapezoidal rule, one run each; SolverError if one fails."""
-    n = mech.n_masses
+    n = mech.n_coordinates
     work = _check_monodromy(mech, steps)
     p = case_constants(mech)
     # The linear system has no meaning-of-deflection limit: let the forced run (column 0)
@@ -371,7 +371,7 @@ def state_matrix(mech: Mechanism, theta2: float) -> np.ndarray:
     ndarray, shape (2n, 2n)
         A with d/dt (scaled y) = A (scaled y) [1/s], deflections first.
     """
-    n = mech.n_masses
+    n = mech.n_coordinates
     sv, svd = mech.L3, mech.L3 * mech.omega1
     zero = np.zeros(n)
     f0, _ = response(mech, theta2, zero, zero, model="linear")

@@ -60,7 +60,7 @@ def shoot(
     """
     settings = settings or Settings()
     steps = resolve_steps(mech, settings)
-    n = mech.n_masses
+    n = mech.n_coordinates
     sv, svd = mech.L3, mech.L3 * mech.omega1
     y = np.zeros(2 * n)  # scaled (v/sv, dv/svd); Newton from rest
     eps = 1e-6

@@ -143,7 +143,13 @@ class Sweep:
                 f"sweep {self.name!r}: mechanism = {self.mechanism!r} is not allowed: give a "
                 "mapping of Mechanism fields to values"
             )
-        kind().replace(**self.mechanism)  # unknown fields: one line, not a TypeError
+        fixed = kind().replace(**self.mechanism)  # unknown fields: one line, not a TypeError
+        if getattr(fixed, "rocker_elastic", False):
+            raise ParameterError(
+                f"sweep {self.name!r}: rocker_n_masses = {fixed.rocker_n_masses} is not allowed: "
+                "sweeps run the four-bar with a rigid rocker (rocker_n_masses = 0); an elastic "
+                "rocker runs one case at a time (flexmech.simulate)"
+            )
         # Every axis through ``axis`` (idempotent on its own output): checked, each value once.
         self.axes = {k: axis(k, v) for k, v in self.axes.items()}
         check_selection(self.axes, self.histories, f"sweep {self.name!r} histories")

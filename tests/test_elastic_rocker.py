@@ -1,0 +1,196 @@
+"""The four-bar whose rocker is elastic too (``FourBar.rocker_n_masses``): its kernel
+against the independent dense reference, its frequencies against the pinned-pinned beam,
+its stiff limit against the rigid rocker, and the entry points."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import flexmech
+from flexmech.errors import ParameterError
+from flexmech.model.four_bar import FourBar
+from flexmech.solve.drivers import response
+from flexmech.solve.floquet import largest_modulus
+from flexmech.studies.sweep import Sweep
+from flexmech.verification import four_bar_elastic as dense
+
+from .test_four_bar import branches, lengths
+from .test_lumped import highest_frequency, modal_state
+
+
+def rigid_equivalent(mech: FourBar) -> FourBar:
+    """The rigid rocker of the elastic one's mass and inertia about O4 (sum m_j x_j^2)."""
+    n4 = mech.rocker_n_masses
+    return mech.replace(
+        rocker_n_masses=0,
+        rocker_E=None,
+        rocker_rho=None,
+        rocker_b=None,
+        rocker_h=None,
+        mass_ratio=mech.M4 / mech.M3,
+        rocker_inertia_ratio=1 / 3 - 1 / (12 * n4**2),
+    )
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    n3=st.integers(1, 9),
+    n4=st.integers(1, 9),
+    theta2=st.floats(0.0, 2 * math.pi),
+    lengths=lengths(),
+    branch=branches,
+    stiffer=st.floats(0.2, 5.0),
+    thicker=st.floats(0.5, 2.0),
+    omega2=st.floats(1.0, 200.0),
+    nonlinear=st.booleans(),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_the_kernel_equals_the_dense_reference(
+    n3, n4, theta2, lengths, branch, stiffer, thicker, omega2, nonlinear, seed
+):
+    """Both links' accelerations and the eight joint forces (the coupler's at A and B, the
+    rocker's at O4 and B) against ``verification.four_bar_elastic``, which assembles every
+    balance of both links and solves them densely: equal to rounding, 1e-12 of the largest
+    term as the rigid rocker's test (measured: 1e-14)."""
+    L1, L2, L4 = lengths
+    mech = FourBar(
+        n_masses=n3,
+        length_ratio=L2,
+        ground_ratio=L1,
+        rocker_ratio=L4,
+        branch=branch,
+        omega2=omega2,
+        rocker_n_masses=n4,
+        rocker_E=6.9e10 * stiffer,
+        rocker_h=0.00206 * thicker,
+    )
+    rocker = dense.ElasticRocker(n_masses=n4, E=6.9e10 * stiffer, h=0.00206 * thicker)
+    rocker = rocker.resolve(mech)
+    rng = np.random.default_rng(seed)
+    v, vd = modal_state(mech.replace(rocker_n_masses=0), rng)
+    w, wd = modal_state(mech.rocker_beam(), rng)
+    linear = not nonlinear
+    a, f = response(
+        mech, theta2, np.r_[v, w], np.r_[vd, wd], "nonlinear" if nonlinear else "linear"
+    )
+    vdd, wdd = dense.accelerations(mech, rocker, theta2, v, vd, w, wd, linear=linear)
+    jf = dense.joint_forces(mech, rocker, theta2, v, vd, w, wd, vdd, wdd, linear=linear)
+    rigid = (mech.L2 + mech.L3 + mech.lengths[3]) * omega2**2
+    links = (mech.replace(rocker_n_masses=0), mech.rocker_beam())
+    acc_scale = rigid + max(
+        highest_frequency(m) ** 2 * np.max(np.abs(d)) for m, d in zip(links, (v, w), strict=True)
+    )
+    assert np.max(np.abs(a - np.r_[vdd, wdd])) <= 1e-12 * acc_scale
+    expected = np.r_[jf.F23, jf.F43, jf.F14, jf.F34]
+    assert np.max(np.abs(f - expected)) <= 1e-12 * (mech.M3 + mech.M4) * acc_scale
+
+
+def rocker_first_frequency(n4: int) -> float:
+    """The elastic rocker's lowest frequency at rest from the kernel: the linear model's
+    Jacobian in the rocker's deflections, the crank all but held (omega2 = 1e-6 rad/s, its
+    terms ~1e-12 of the elastic ones), by central differences (exact: it is linear)."""
+    mech = FourBar(omega2=1e-6, n_masses=3, rocker_n_masses=n4)
+    n = mech.n_coordinates
+    J = np.empty((n4, n4))
+    for k in range(n4):
+        e = np.zeros(n)
+        e[3 + k] = 1e-6
+        zero = np.zeros(n)
+        plus, _ = response(mech, 0.3, e, zero, "linear")
+        minus, _ = response(mech, 0.3, -e, zero, "linear")
+        J[:, k] = (plus - minus)[3:] / 2e-6
+    return float(np.sqrt(np.min(np.linalg.eigvals(-J).real)))
+
+
+def test_the_rockers_frequencies_converge_to_the_pinned_beams_at_order_2():
+    # The rocker, of the coupler's section and material, L4 = 0.9 L3 = 0.27432 m:
+    # omega1 = (pi/L4)^2 sqrt(EI/(rho A)) = 389.28 rad/s (the coupler's 315.3 / 0.81).
+    mech = FourBar()
+    beam = mech.replace(rocker_n_masses=1).rocker_beam()
+    exact = (math.pi / mech.lengths[3]) ** 2 * math.sqrt(beam.EI / (beam.rho * beam.A))
+    assert exact == pytest.approx(315.3 / 0.81, rel=2e-4)
+    errors = [abs(rocker_first_frequency(n) - exact) / exact for n in (8, 16, 32)]
+    orders = [math.log2(errors[k] / errors[k + 1]) for k in range(2)]
+    # The dense reference's own: 1.043e-2, 2.909e-3, 7.653e-4 (orders 1.84, 1.93), the
+    # coupler's lumped beam's at the same n.
+    np.testing.assert_allclose(errors, [1.043e-2, 2.909e-3, 7.653e-4], rtol=2e-3)
+    assert 1.8 < orders[0] < orders[1] < 2.0
+
+
+def test_a_stiff_rocker_is_the_rigid_rocker_of_the_same_inertia():
+    # E4 x 1e6: the rocker's deflection, quasi-static ~ 1/E4, vanishes and the linkage is
+    # the rigid-rocker four-bar of the same mass and inertia about O4. Generalized-alpha
+    # (rho_inf 0.5) damps the stiff rocker's start-up transient within 5 samples, as in
+    # tests/test_limits.py; from there (measured): the coupler's midpoint within 1.8e-9,
+    # the forces and the torque within 3e-8 of the rigid rocker's scale.
+    kw = dict(linkage="four-bar", cycles=1, integrator="generalized-alpha", rho_inf=0.5)
+    peaks = []
+    for E4 in (6.9e14, 6.9e16):
+        stiff = flexmech.simulate(rocker_n_masses=3, rocker_E=E4, **kw)
+        peaks.append(float(np.abs(stiff["rocker_deflection"]).max()))
+    # The rocker's deflection falls as 1/E4 (measured 1.73e-7, 1.69e-9 m: order 1.00).
+    assert math.log10(peaks[0] / peaks[1]) / 2 == pytest.approx(1.0, abs=0.02)
+    rigid = flexmech.simulate(**rigid_equivalent(FourBar(rocker_n_masses=3)).as_dict(), **kw)
+    mid = stiff["midpoint_deflection"].values
+    ref = rigid["midpoint_deflection"].values
+    assert np.abs(mid - ref)[5:].max() < 1e-7 * np.abs(ref).max()
+    for name in ("joint_force_A_axial", "joint_force_B_transverse", "crank_torque"):
+        got, want = stiff[name].values, rigid[name].values
+        assert np.abs(got - want)[5:].max() < 1e-6 * np.abs(want).max(), name
+    # The thesis-like rocker (the coupler's section and material) does differ: its
+    # elasticity moves the coupler's midpoint by 5 % of the rigid rocker's peak.
+    elastic = flexmech.simulate(rocker_n_masses=3, linkage="four-bar", cycles=1)
+    plain = flexmech.simulate(
+        **rigid_equivalent(FourBar(rocker_n_masses=3)).as_dict(), linkage="four-bar", cycles=1
+    )
+    ref = plain["midpoint_deflection"].values
+    assert np.abs(elastic["midpoint_deflection"].values - ref).max() > 2e-2 * np.abs(ref).max()
+
+
+def test_the_floquet_multipliers_take_the_rocker_along():
+    # In the linearised model the coupler feels the rocker only through the rigid axial
+    # force at B, so at the same step the coupler's multipliers are the rigid rocker's of
+    # the same inertia; a stiff rocker adds only multipliers of modulus 1 (trapezoidal
+    # rule, undamped): the largest is the rigid rocker's to rounding.
+    omega1 = FourBar(n_masses=3).omega1
+    mech = FourBar(n_masses=3, rocker_n_masses=3, rocker_E=6.9e14, omega2=0.7 * omega1)
+    got = largest_modulus(mech, steps_per_cycle=720)
+    want = largest_modulus(rigid_equivalent(mech), steps_per_cycle=720)
+    assert want > 1.5  # omega2/omega1 = 0.7: inside an instability region
+    assert got == pytest.approx(want, rel=1e-9)
+
+
+def test_the_case_dataset_has_the_rockers_variables():
+    ds = flexmech.simulate(linkage="four-bar", rocker_n_masses=4, n_masses=5, cycles=0.5)
+    assert ds.attrs["rocker"] == "elastic" and "elastic rocker" in ds.attrs["title"]
+    assert dict(ds["rocker_deflection"].sizes) == {"crank_angle": 181, "rocker_station": 4}
+    assert ds["rocker_x"].values[0] == pytest.approx(0.9 * 0.3048 / 8)
+    assert ds["rocker_bending_stress"].attrs["units"] == "Pa"
+    mid = ds["rocker_deflection"].values[:, 1:3].mean(axis=1)  # even n4: the middle pair
+    np.testing.assert_array_equal(ds["rocker_midpoint_deflection"].values, mid)
+    # The pin B: the rocker's force there is the coupler's, reversed, in the other frame.
+    th3, th4 = [], []
+    mech = FourBar(rocker_n_masses=4, n_masses=5)
+    for t in np.radians(ds["crank_angle"].values):
+        c = dense.chords(mech, t)
+        th3.append(c.theta3)
+        th4.append(c.theta4)
+    d = np.array(th3) - np.array(th4)
+    F43_n4 = ds["joint_force_B_axial"] * np.sin(d) + ds["joint_force_B_transverse"] * np.cos(d)
+    np.testing.assert_allclose(
+        ds["rocker_force_B_transverse"], -F43_n4, atol=1e-12 * float(abs(F43_n4).max())
+    )
+
+
+def test_what_does_not_take_an_elastic_rocker_says_so():
+    with pytest.raises(ParameterError, match="rocker_n_masses = 3 is not allowed: sweeps run"):
+        Sweep("s", axes={"omega2": [40.0]}, mechanism={"rocker_n_masses": 3}, linkage="four-bar")
+    with pytest.raises(ParameterError, match="model = 'foreshortening' is not allowed"):
+        flexmech.simulate(linkage="four-bar", rocker_n_masses=3, model="foreshortening")
+    with pytest.raises(ParameterError, match="rocker_n_masses = -1 is not allowed"):
+        FourBar(rocker_n_masses=-1)
+    with pytest.raises(ParameterError, match="rocker_h = 0.0 is not allowed"):
+        FourBar(rocker_n_masses=3, rocker_h=0.0)
