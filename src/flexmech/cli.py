@@ -68,6 +68,11 @@ CASE_FLAGS = {
     "rocker_ratio": "--rocker-ratio",
     "branch": "--branch",
     "rocker_inertia_ratio": "--rocker-inertia-ratio",
+    "rocker_n_masses": "--rocker-masses",
+    "rocker_E": "--rocker-E",
+    "rocker_rho": "--rocker-rho",
+    "rocker_b": "--rocker-b",
+    "rocker_h": "--rocker-h",
 }
 
 
@@ -87,6 +92,8 @@ def _add_case_options(parser: argparse.ArgumentParser) -> None:
         # Not given: the linkage's own default (FourBar has a crank of its own).
         if field in FOUR_BAR_FIELDS:
             value = getattr(four_bar, field)
+            if value is None:
+                value = "the coupler's"
             shown = f"four-bar only; default {value if isinstance(value, str) else f'{value:.4g}'}"
         elif getattr(four_bar, field) != getattr(DEFAULTS, field):
             shown = f"default {getattr(DEFAULTS, field):g}, four-bar {getattr(four_bar, field):g}"
@@ -96,7 +103,7 @@ def _add_case_options(parser: argparse.ArgumentParser) -> None:
             flag,
             dest=field,
             default=None,
-            metavar="N" if field == "n_masses" else "X",
+            metavar="N" if field in ("n_masses", "rocker_n_masses") else "X",
             help=f"{FourBar.describe(field)} ({shown})",
         )
 
