@@ -110,26 +110,33 @@ def per_mass_cost():
     return rows
 
 
-def paired_cost(baseline, other, ns=(9, 31, 127), repeat=7):
+def elastic_four_bar(n_masses: int) -> FourBar:
+    """The default four-bar with its rocker elastic too, n masses in each link."""
+    return FourBar(n_masses=n_masses, rocker_n_masses=n_masses)
+
+
+def paired_cost(baseline, other, ns=(9, 31, 127), repeat=7, per_mass=False):
     """RK4 ns per step (summary only) of two kernels on the same coupler, one case and per
     case in a lockstep block of 64, the two measured in turn in the same run.
 
-    ``baseline`` and ``other`` are (mechanism class, model code); both run the step of the
-    baseline mechanism (80 % of its RK4 limit: the same coupler, the same highest frequency).
+    ``baseline`` and ``other`` are (mechanism factory of n, model code); both run the
+    smaller of their steps (80 % of the RK4 limit: with the same links, the same highest
+    frequency). ``per_mass``: ns per step per elastic coordinate (every link's masses).
     """
     rows = []
     for n in ns:
         kinds = [(kind(n_masses=n), model) for kind, model in (baseline, other)]
-        period = math.ceil(kinds[0][0].cycle_time / (0.8 * rk4_step_limit(kinds[0][0])))
+        period = max(math.ceil(mech.cycle_time / (0.8 * rk4_step_limit(mech))) for mech, _ in kinds)
         row = [n]
         for B, steps in ((1, 20000), (64, 1000)):
-            zero = np.zeros((n, B))
-            none = np.empty((0, n, B))
             status, stop = np.empty(B, np.int64), np.empty(B, np.int64)
             summary = np.empty((B, N_SUMMARY))
             tab = np.zeros(B, np.int64)
             runs = []
             for mech, model in kinds:
+                m = mech.n_coordinates
+                zero = np.zeros((m, B))
+                none = np.empty((0, m, B))
                 p = np.repeat(case_constants(mech), B, axis=0)
                 tables = rigid_tables(mech, period)
                 code = linkage_of(mech).code
@@ -143,8 +150,12 @@ def paired_cost(baseline, other, ns=(9, 31, 127), repeat=7):
                     t0 = time.perf_counter()
                     run()
                     best[k] = min(best[k], time.perf_counter() - t0)
-            base, cost = (b / (steps * B) * 1e9 for b in best)
-            row += [f"{base:.0f}", f"{cost:.0f}", f"{cost / base:.2f}"]
+            base, cost = (
+                b / (steps * B) * 1e9 / (mech.n_coordinates if per_mass else 1)
+                for b, (mech, _) in zip(best, kinds, strict=True)
+            )
+            digits = 1 if per_mass else 0
+            row += [f"{base:.{digits}f}", f"{cost:.{digits}f}", f"{cost / base:.2f}"]
         rows.append(tuple(row))
     return rows
 
@@ -302,6 +313,27 @@ if __name__ == "__main__":
             "ratio",
         ],
         paired_cost((Mechanism, MODEL_NONLINEAR), (FourBar, MODEL_NONLINEAR), ns=(5, 9, 31, 127)),
+    )
+    table(
+        "RK4 cost per step per mass, summary only, thesis model: the slider-crank (n masses) "
+        "against the four-bar with an elastic coupler and an elastic rocker (n masses each, "
+        "the rocker of the coupler's section; same run, in turn, the rocker's step for both): "
+        "one case, and per case in a lockstep block of 64",
+        [
+            "n per link",
+            "slider-crank ns/step/mass",
+            "elastic four-bar ns/step/mass",
+            "ratio",
+            "block: slider-crank ns/step/mass/case",
+            "elastic four-bar",
+            "ratio",
+        ],
+        paired_cost(
+            (Mechanism, MODEL_NONLINEAR),
+            (elastic_four_bar, MODEL_NONLINEAR),
+            ns=(5, 9, 31, 127),
+            per_mass=True,
+        ),
     )
     scipy_comparison()
     implicit_vs_explicit()

@@ -14,7 +14,7 @@ from numba import njit
 
 
 @njit(cache=True)
-def apply_T(work, src, dst, acc, inv2l_row):
+def apply_T(work, src, dst, acc, inv2l_row, n):
     """Apply the tridiagonal T = G^-1 in place: work[dst] = T work[src], every case.
 
     T is 1/(2l) times (3, -1) in the first and last rows, (-1, 2, -1) inside, and 4 for a
@@ -22,7 +22,7 @@ def apply_T(work, src, dst, acc, inv2l_row):
 
     Parameters
     ----------
-    work : ndarray, shape (rows, n, B)
+    work : ndarray, shape (rows, >= n, B)
         Per-station scratch, cases innermost; row ``src`` is read [any unit u] and row
         ``dst`` is overwritten with the result [u/m].
     src, dst : int
@@ -32,12 +32,14 @@ def apply_T(work, src, dst, acc, inv2l_row):
         half the mass spacing.
     inv2l_row : int
         That row of ``acc``.
+    n : int
+        Masses of the link: the first n stations of ``work`` (which may hold more, for a
+        link beside a longer one) [1].
 
     Notes
     -----
     Rows are indexed in place: at small n a view would cost more than the arithmetic.
     """
-    n = work.shape[1]
     B = work.shape[2]
     for c in range(B):
         inv2l = acc[inv2l_row, c]

@@ -78,8 +78,12 @@ def scratch(linkage, n, B):
         Joint forces of the last ``response`` call [N] (slider-crank: ``coupler.N_FORCES``
         = 4 components), uninitialised.
     """
-    if linkage == FOUR_BAR_ELASTIC:  # its kernel keeps its links' scratch itself
-        return np.empty((2, n, B)), np.empty((coupler.N_ACC, B)), np.empty((B, elastic.N_FORCES))
+    if linkage == FOUR_BAR_ELASTIC:  # each link's rows, on the first stations of n
+        return (
+            np.empty((2 * coupler.N_WORK, n, B)),
+            np.empty((2 * coupler.N_ACC, B)),
+            np.empty((B, elastic.N_FORCES)),
+        )
     return (
         np.empty((max(coupler.N_WORK, foreshortening.N_WORK), n, B)),
         np.empty((max(coupler.N_ACC, foreshortening.N_ACC), B)),

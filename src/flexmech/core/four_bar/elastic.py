@@ -6,23 +6,24 @@ at theta3, the rocker on the chord O4->B at theta4, the chords closing the rigid
 (``kinematics``). The links meet at B; the derivation is in ``docs/model.md``, Section 13.
 
 The coupling is of rank one. The rocker's solve is affine in the axial force on it at B,
-phi = F34 . e4 (it enters its equations only as the slider's force enters the coupler's),
-so two solves of the rocker, at phi = 0 and phi = 1, give its transverse force at B,
-F34 . n4 = c + d phi, and its accelerations, w'' = w''_0 + phi (w''_1 - w''_0). With
+phi = F34 . e4 (it enters its equations only as the slider's force enters the coupler's,
+as phi w_j in its moments): one solve at phi = 0 and the derivative in phi, which is
+-(T w)_j / m (``_unit_axial``), give its transverse force at B, F34 . n4 = c + d phi,
+and its accelerations. With
 F34 = -F43 that is one linear condition on the force F43 the coupler gets at B,
 F43 . (d e4 - n4) = c, which in the coupler's frame has the form of the slider's,
 F43_x = acc[5] + acc[6] F43_y: the coupler's solve runs unchanged with it, gives F43, so
 phi, and the rocker's accelerations follow. O(n3 + n4) an evaluation.
 
 Same array protocol as ``coupler.coupler_response``, on a state of n3 + n4 rows (the
-coupler's first), constants (B, N_CONSTANTS_ELASTIC) (``flexmech.core.layout``), and
-forces (B, 8): the coupler's four, then the rocker's (F14_x, F14_y by the ground at O4,
-F34_x, F34_y by the coupler at B) in the rocker's frame.
+coupler's first), constants (B, N_CONSTANTS_ELASTIC) (``flexmech.core.layout``), the
+scratch of ``eom.scratch`` (the coupler's rows of ``work`` and ``acc``, then the rocker's:
+``N_WORK``, ``N_ACC`` each) and forces (B, 8): the coupler's four, then the rocker's
+(F14_x, F14_y by the ground at O4, F34_x, F34_y by the coupler at B) in its frame.
 """
 
 from __future__ import annotations
 
-import numpy as np
 from numba import njit
 
 from ..layout import (
@@ -87,118 +88,85 @@ def response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, 
         ``MODEL_NONLINEAR`` or ``MODEL_LINEAR``, for both links.
     vdd : ndarray, shape (n3 + n4, B)
         Output: the accelerations [m/s^2].
-    work : ndarray, shape (>= 2, n3 + n4, B)
-        Scratch; row 1 holds z = T v of each link afterwards (the coupler's rows, then
-        the rocker's), which ``bending_moments`` reads.
-    acc : ndarray, shape (>= coupler.N_ACC, B)
-        The coupler's per-case scratch (``coupler_solve``); rows 0-1 hold the crank pin's
-        acceleration in the coupler's frame afterwards [m/s^2].
+    work : ndarray, shape (2 N_WORK, n3 + n4, B)
+        Scratch: rows 0 .. N_WORK - 1 the coupler's, the next N_WORK the rocker's (each on
+        its first stations); rows 1 and N_WORK + 1 hold each link's z = T v afterwards,
+        which ``bending_moments`` reads.
+    acc : ndarray, shape (2 N_ACC, B)
+        Per-case scratch, the coupler's rows then the rocker's; rows 0-1 hold the crank
+        pin's acceleration in the coupler's frame afterwards [m/s^2].
     forces : ndarray, shape (B, N_FORCES)
         Output: the joint forces [N], the coupler's in its frame, then the rocker's in its.
     """
-    n3 = split(p)
-    n = v.shape[0]
-    n4 = n - n3
-    B = v.shape[1]
-    work_c = np.empty((coupler.N_WORK, n3, B))
-    work_r = np.empty((coupler.N_WORK, n4, B))
-    acc_r = np.empty((coupler.N_ACC, B))
-    f0 = np.empty((B, coupler.N_FORCES))
-    f1 = np.empty((B, coupler.N_FORCES))
-    wdd1 = np.empty((n4, B))
-    _rocker_frame(rigid_tables, table_of_case, row, p, acc_r)
+    _rocker_frame(rigid_tables, table_of_case, row, p, acc[coupler.N_ACC :])
     if model == MODEL_LINEAR:
-        _linear(
-            rigid_tables, table_of_case, row, v, vd, p, vdd, work_c, acc, forces, acc_r, work_r, f0
-        )
+        _linear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
     else:
-        _nonlinear(
-            rigid_tables,
-            table_of_case,
-            row,
-            v,
-            vd,
-            p,
-            vdd,
-            work_c,
-            acc,
-            forces,
-            acc_r,
-            work_r,
-            f0,
-            f1,
-            wdd1,
-        )
-    for i in range(n3):
-        for c in range(B):
-            work[1, i, c] = work_c[1, i, c]
-    for j in range(n4):
-        for c in range(B):
-            work[1, n3 + j, c] = work_r[1, j, c]
+        _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
 
 
 @njit(cache=True)
-def _nonlinear(
-    rigid_tables,
-    table_of_case,
-    row,
-    v,
-    vd,
-    p,
-    vdd,
-    work_c,
-    acc,
-    forces,
-    acc_r,
-    work_r,
-    f0,
-    f1,
-    wdd1,
-):
-    """All the terms: the rocker twice (phi = 0, 1), the coupler with its condition at B."""
+def _unit_axial(p, work_r, c, n4):
+    """The rocker's d(F34 . n4)/d phi and sum_j (T w)_j of case c (``_nonlinear``):
+    phi adds -phi w_j to its moments, so -phi (T w)_j / m to its accelerations (its
+    solve's step after the moments is T, then 1/m: no rank-one term, the condition at B
+    having no F34_y), -phi sum x_j (T w)_j / L4 to F34 . n4 (its moment about O4)."""
+    l = p[c, P_ROCKER + P_L]
+    moment = 0.0
+    total = 0.0
+    for j in range(n4):
+        z = work_r[1, j, c]
+        moment += (2.0 * j + 1.0) * l * z
+        total += z
+    return -moment / p[c, P_ROCKER + P_L3], total
+
+
+@njit(cache=True)
+def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
+    """All the terms: the rocker at phi = 0 and its derivative in phi, then the coupler
+    with the rocker's condition at B, then phi and the rocker's state at it."""
     n3 = split(p)
     n4 = v.shape[0] - n3
     B = v.shape[1]
     pr = p[:, P_ROCKER : P_ROCKER + N_CONSTANTS]
-    w, wd, wdd = v[n3:], vd[n3:], vdd[n3:]
-    # The rocker at phi = 0 and at phi = 1: c = F34_y(0), d = F34_y(1) - F34_y(0).
-    coupler.coupler_solve(w, wd, pr, MODEL_NONLINEAR, wdd, work_r, acc_r, f0)
-    for c in range(B):
-        acc_r[5, c] = 1.0
-    coupler.coupler_solve(w, wd, pr, MODEL_NONLINEAR, wdd1, work_r, acc_r, f1)
+    work_c, work_r = work[: coupler.N_WORK], work[coupler.N_WORK :]
+    acc_c, acc_r = acc[: coupler.N_ACC], acc[coupler.N_ACC :]
+    fr = forces[:, coupler.N_FORCES :]
+    coupler.coupler_solve(v[n3:], vd[n3:], pr, MODEL_NONLINEAR, vdd[n3:], work_r, acc_r, fr)
     # The coupler, with the rocker's condition at B in the slider's places: with
     # s = sin(theta3 - theta4), k = cos(theta3 - theta4), n4 . i = s, n4 . j = k,
-    # e4 . i = k, e4 . j = -s, F43 . (d e4 - n4) = c reads
+    # e4 . i = k, e4 . j = -s, and F34 . n4 = c + d phi, F43 . (d e4 - n4) = c reads
     # F43_x (d k - s) - F43_y (d s + k) = c.
-    coupler.case_rigid(rigid_tables, table_of_case, row, p, acc)
+    coupler.case_rigid(rigid_tables, table_of_case, row, p, acc_c)
     for c in range(B):
         t = table_of_case[c]
         s = rigid_tables[t, row, R_S34]
         k = rigid_tables[t, row, R_C34]
-        cc = f0[c, 3]
-        d = f1[c, 3] - cc
+        d, _ = _unit_axial(p, work_r, c, n4)
         den = d * k - s
-        acc[5, c] = cc / den
-        acc[6, c] = (d * s + k) / den
-    coupler.coupler_solve(v[:n3], vd[:n3], p, MODEL_NONLINEAR, vdd[:n3], work_c, acc, forces)
-    # phi = F34 . e4 = -(F43_x k - F43_y s), and the rocker's state at it.
+        acc_c[5, c] = fr[c, 3] / den
+        acc_c[6, c] = (d * s + k) / den
+    coupler.coupler_solve(v[:n3], vd[:n3], p, MODEL_NONLINEAR, vdd[:n3], work_c, acc_c, forces)
+    # phi = F34 . e4 = -(F43_x k - F43_y s); the rocker's forces and accelerations at it
+    # (F14 = -F34 - sum D: F14_x moves by -phi, F14_y by -phi (d + sum (T w)_j)).
     for c in range(B):
         t = table_of_case[c]
         s = rigid_tables[t, row, R_S34]
         k = rigid_tables[t, row, R_C34]
         phi = -(forces[c, 2] * k - forces[c, 3] * s)
-        for j in range(coupler.N_FORCES):
-            forces[c, 4 + j] = f0[c, j] + phi * (f1[c, j] - f0[c, j])
-        acc_r[5, c] = phi
+        d, total = _unit_axial(p, work_r, c, n4)
+        fr[c, 0] -= phi
+        fr[c, 1] -= phi * (d + total)
+        fr[c, 2] = phi
+        fr[c, 3] += phi * d
+        acc_r[5, c] = phi / pr[c, P_M]
     for j in range(n4):
         for c in range(B):
-            wdd[j, c] += acc_r[5, c] * (wdd1[j, c] - wdd[j, c])
+            vdd[n3 + j, c] -= acc_r[5, c] * work_r[1, j, c]
 
 
 @njit(cache=True)
-def _linear(
-    rigid_tables, table_of_case, row, v, vd, p, vdd, work_c, acc, forces, acc_r, work_r, f0
-):
+def _linear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
     """The linearised variant: every force that multiplies a deflection at its rigid-body
     value. The axial forces at B multiply the deflections (F43_x v_i, F34_x w_j), so each
     link is driven by the rigid linkage's: the coupler with the rigid rocker's condition
@@ -207,8 +175,11 @@ def _linear(
     n3 = split(p)
     B = v.shape[1]
     pr = p[:, P_ROCKER : P_ROCKER + N_CONSTANTS]
-    coupler.case_rigid(rigid_tables, table_of_case, row, p, acc)
-    coupler.coupler_solve(v[:n3], vd[:n3], p, MODEL_LINEAR, vdd[:n3], work_c, acc, forces)
+    work_c, work_r = work[: coupler.N_WORK], work[coupler.N_WORK :]
+    acc_c, acc_r = acc[: coupler.N_ACC], acc[coupler.N_ACC :]
+    fr = forces[:, coupler.N_FORCES :]
+    coupler.case_rigid(rigid_tables, table_of_case, row, p, acc_c)
+    coupler.coupler_solve(v[:n3], vd[:n3], p, MODEL_LINEAR, vdd[:n3], work_c, acc_c, forces)
     for c in range(B):
         t = table_of_case[c]
         s = rigid_tables[t, row, R_S34]
@@ -218,10 +189,10 @@ def _linear(
         # 1/(12 n^2)); F43_x from the condition at B.
         M3 = p[c, P_M] * n3
         L3 = p[c, P_L3]
-        Fy = 0.5 * M3 * acc[1, c] + M3 * L3 * (1.0 / 3.0 - 1.0 / (12.0 * n3 * n3)) * acc[3, c]
-        Fx = acc[5, c] + acc[6, c] * Fy
+        Fy = 0.5 * M3 * acc_c[1, c] + M3 * L3 * (1.0 / 3.0 - 1.0 / (12.0 * n3 * n3)) * acc_c[3, c]
+        Fx = acc_c[5, c] + acc_c[6, c] * Fy
         acc_r[5, c] = -(Fx * k - Fy * s)
-    coupler.coupler_solve(v[n3:], vd[n3:], pr, MODEL_LINEAR, vdd[n3:], work_r, acc_r, f0)
+    coupler.coupler_solve(v[n3:], vd[n3:], pr, MODEL_LINEAR, vdd[n3:], work_r, acc_r, fr)
     # The forces at B of the linear solution: F43 . n4 = -F34_y (the rocker's moment
     # about O4) with the coupler's F43_y (its moment about A); the axial forces at A and
     # O4 move with F43_x and F34_x (each link's balance along its chord).
@@ -229,24 +200,22 @@ def _linear(
         t = table_of_case[c]
         s = rigid_tables[t, row, R_S34]
         k = rigid_tables[t, row, R_C34]
-        Fx = -(f0[c, 3] + forces[c, 3] * k) / s
+        Fx = -(fr[c, 3] + forces[c, 3] * k) / s
         forces[c, 0] += forces[c, 2] - Fx
         forces[c, 2] = Fx
         phi = -(Fx * k - forces[c, 3] * s)
-        for j in range(coupler.N_FORCES):
-            forces[c, 4 + j] = f0[c, j]
-        forces[c, 4] += f0[c, 2] - phi
-        forces[c, 6] = phi
+        fr[c, 0] += fr[c, 2] - phi
+        fr[c, 2] = phi
 
 
 @njit(cache=True)
 def bending_moments(work, p, out):
-    """Bending moments of both links, sagging positive, from ``response``'s ``work[1]``.
+    """Bending moments of both links, sagging positive, from ``response``'s scratch.
 
     Parameters
     ----------
-    work : ndarray, shape (>= 2, n3 + n4, B)
-        The scratch of the last ``response`` call.
+    work : ndarray, shape (2 N_WORK, n3 + n4, B)
+        The scratch of the last ``response`` call (each link's z = T v in its row 1).
     p : ndarray, shape (B, N_CONSTANTS_ELASTIC)
         Constants of each case.
     out : ndarray, shape (n3 + n4, B)
@@ -254,11 +223,10 @@ def bending_moments(work, p, out):
     """
     n3 = split(p)
     n = out.shape[0]
-    for lo, hi, base in ((0, n3, 0), (n3, n, P_ROCKER)):
-        count = hi - lo
+    for lo, count, base, row in ((0, n3, 0, 1), (n3, n - n3, P_ROCKER, coupler.N_WORK + 1)):
         end_weight = 2.0 if count == 1 else 4.0 / 3.0
         for i in range(count):
             w_factor = end_weight if (i == 0 or i == count - 1) else 1.0
             for c in range(out.shape[1]):
                 inv2l = 0.5 / p[c, base + P_L]
-                out[lo + i, c] = -p[c, base + P_EI] * work[1, lo + i, c] * w_factor * inv2l
+                out[lo + i, c] = -p[c, base + P_EI] * work[row, i, c] * w_factor * inv2l

@@ -213,12 +213,12 @@ def rayleigh_damping(vd, p, work, acc, vdd):
     for i in range(n):
         for c in range(B):
             work[4, i, c] = vd[i, c]
-    apply_T(work, 4, 0, acc, A_INV2L)
+    apply_T(work, 4, 0, acc, A_INV2L, n)
     for i in range(n):
         w_factor = end_weight if (i == 0 or i == n - 1) else 1.0
         for c in range(B):
             work[0, i, c] *= w_factor * acc[A_INV2L, c]
-    apply_T(work, 0, 2, acc, A_INV2L)
+    apply_T(work, 0, 2, acc, A_INV2L, n)
     for i in range(n):
         for c in range(B):
             s_dv = p[c, P_EI] * acc[A_INV_M, c] * work[2, i, c]
@@ -329,7 +329,7 @@ def coupler_solve(v, vd, p, nonlinear, vdd, work, acc, forces):
     # N_i: the axial terms of the moment (2.78 with 2.73-2.76 substituted; the corrected
     # 2.79): v_i FX sec + sum_{j<=i} v_j Dx_j - (x_i/L3) P + v_i sum_{j>i} Dx_j + c v_i P,
     # c = tan theta3 / L3; then r = EI K v - N with K = -W^-1 T (2.82, 2.83).
-    apply_T(work, 4, 1, acc, A_INV2L)
+    apply_T(work, 4, 1, acc, A_INV2L, n)
     # 1/W_i: 1/(2l) inside, 1/(1.5 l) at the end masses, 1/l for a single mass.
     end_weight = 2.0 if n == 1 else 4.0 / 3.0
     for i in range(n):
@@ -348,7 +348,7 @@ def coupler_solve(v, vd, p, nonlinear, vdd, work, acc, forces):
                 Ni += acc[6, c] * acc[A_INV_L3, c] * v[i, c] * acc[9, c]
             inv_w = w_factor * acc[A_INV2L, c]
             work[2, i, c] = -p[c, P_EI] * work[1, i, c] * inv_w - Ni
-    apply_T(work, 2, 3, acc, A_INV2L)
+    apply_T(work, 2, 3, acc, A_INV2L, n)
 
     if nonlinear:
         # Sherman-Morrison on m (G + c v x^T) w = r, with x^T T = (L3/l) e_n^T.
