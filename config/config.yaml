@@ -91,9 +91,10 @@ stability_charts:
     n_masses: 5
 
 # The four-bar study: flexmech's own crank-rocker with the thesis's coupler (the section
-# and material of mechanism above) and a rigid uniform-bar rocker, drawn to scale, and the
-# coupler's midpoint deflection from rest at a few speeds; its design map and stability
-# chart are sweeps.four_bar and stability_charts.four_bar.
+# and material of mechanism above) and a rocker of the same section, elastic, drawn to
+# scale, and both links' midpoint deflections from rest at a few speeds; its design map and
+# stability chart (a rigid uniform-bar rocker) are sweeps.four_bar and
+# stability_charts.four_bar.
 four_bar:
   length_ratio: 0.3          # crank L2/L3
   ground_ratio: 1.2          # ground L1/L3
@@ -101,6 +102,7 @@ four_bar:
   rocker_inertia_ratio: 0.3333333333333333  # I4/(M4 L4^2): a uniform bar
   mass_ratio: 0.25           # rocker M4/M3
   branch: open
+  rocker_n_masses: 31        # an elastic rocker of the coupler's section (0: rigid)
   speeds: [40.0, 60.0, 80.0] # crank speeds of the midpoint histories [rad/s]
   n_masses: 31
   cycles: 2.0

@@ -84,14 +84,17 @@ def study_config():
     return validate_config(config)
 
 
-def test_the_four_bar_is_drawn_to_its_lengths(study_config):
-    mech = study_mechanism(study_config)
+@pytest.mark.parametrize(
+    "rocker_n_masses, rocker", [(0, "rocker 4 (rigid)"), (3, "rocker 4, undeformed")]
+)
+def test_the_four_bar_is_drawn_to_its_lengths(study_config, rocker_n_masses, rocker):
+    mech = study_mechanism(study_config).replace(rocker_n_masses=rocker_n_masses)
     assert isinstance(mech, FourBar) and mech.lengths[3] == pytest.approx(0.9 * 0.3048)
     fig = plot_four_bar(mech, theta2_deg=60.0)
     ax = fig.axes[0]
     lines = {line.get_label(): np.column_stack(line.get_data()) for line in ax.get_lines()}
     crank, coupler = lines["crank 2 (rigid)"], lines["coupler 3, undeformed"]
-    rocker, ground = lines["rocker 4 (rigid)"], lines["ground 1"]
+    rocker, ground = lines[rocker], lines["ground 1"]
     L3 = 0.3048
     # O2 at the origin, O4 at (L1, 0), A at L2 (cos 60°, sin 60°); the loop closes at B:
     # |AB| = L3 and |O4 B| = L4, with B above the ground (the open branch, crank up).
@@ -120,18 +123,26 @@ def test_the_offset_slider_is_drawn_on_its_line():
 
 
 def test_the_midpoint_figure_is_the_dataset(study_config):
+    # config/config.yaml's study: the rocker elastic (31 masses), so two panels.
     ds = study_histories(study_config)
     assert ds.sizes["case"] == 2 and ds.attrs["linkage"] == "four-bar"
-    ax = plot_four_bar_histories(ds).axes[0]
-    assert ax.get_ylabel() == "coupler midpoint deflection v(L3/2) [mm]"
-    assert ax.get_xlabel() == r"crank angle $\theta_2$ [degree]"
-    *curves, zero = ax.get_lines()
-    assert list(zero.get_ydata()) == [0.0, 0.0]
-    for line, case in zip(curves, ds["case"].values, strict=True):
-        one = ds.sel(case=case)
-        assert line.get_label() == rf"$\omega_2$ = {float(one['omega2']):g} rad/s"
-        np.testing.assert_array_equal(line.get_xdata(), one["crank_angle"].values)
-        np.testing.assert_array_equal(line.get_ydata(), 1e3 * one["midpoint_deflection"].values)
+    assert ds.sizes["rocker_station"] == 31
+    axes = plot_four_bar_histories(ds).axes
+    panels = [
+        ("coupler midpoint deflection v(L3/2) [mm]", "midpoint_deflection"),
+        ("rocker midpoint deflection w(L4/2) [mm]", "rocker_midpoint_deflection"),
+    ]
+    assert len(axes) == 2
+    for ax, (ylabel, var) in zip(axes, panels, strict=True):
+        assert ax.get_ylabel() == ylabel
+        assert ax.get_xlabel() == r"crank angle $\theta_2$ [degree]"
+        *curves, zero = ax.get_lines()
+        assert list(zero.get_ydata()) == [0.0, 0.0]
+        for line, case in zip(curves, ds["case"].values, strict=True):
+            one = ds.sel(case=case)
+            assert line.get_label() == rf"$\omega_2$ = {float(one['omega2']):g} rad/s"
+            np.testing.assert_array_equal(line.get_xdata(), one["crank_angle"].values)
+            np.testing.assert_array_equal(line.get_ydata(), 1e3 * one[var].values)
 
 
 @pytest.mark.parametrize(

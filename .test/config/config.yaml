@@ -107,6 +107,7 @@ four_bar:
   - 40.0
   - 60.0
   n_masses: 5
+  rocker_n_masses: 3
 steady_state:
   damping_ratio: 0.02
   n_masses: 9

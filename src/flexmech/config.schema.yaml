@@ -403,9 +403,9 @@ properties:
     type: object
     additionalProperties: false
     description: >-
-      the four-bar study (an elastic coupler, a rigid rocker): its mechanism drawn, and the
-      coupler's midpoint deflection from rest at a few crank speeds; optional: its
-      presence switches the study on. The section and material are those of `mechanism`
+      the four-bar study (an elastic coupler, a rigid or elastic rocker): its mechanism
+      drawn, and the links' midpoint deflections from rest at a few crank speeds; optional:
+      its presence switches the study on. The section and material are those of `mechanism`
     properties:
       length_ratio:
         type: number
@@ -431,6 +431,13 @@ properties:
         enum: [open, crossed]
         default: open
         description: the assembly branch
+      rocker_n_masses:
+        type: integer
+        minimum: 0
+        default: 0
+        description: >-
+          lumped masses of an elastic rocker of the coupler's section and material [1]; 0,
+          a rigid rocker (of mass_ratio and rocker_inertia_ratio)
       speeds:
         $ref: "#/$defs/axis"
         default: [40.0, 60.0, 80.0]

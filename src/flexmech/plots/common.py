@@ -25,7 +25,7 @@ LABELS = {
 }
 
 
-def draw_elastic_link(ax, start, end, name: str) -> None:
+def draw_elastic_link(ax, start, end, name: str, color: str = "tab:red") -> None:
     """Draw an elastic link from ``start`` to ``end`` [m]: its chord dashed, and the link
     bowed in its first bending mode (exaggerated, 6 % of its length), as Figure 3.1 does.
 
@@ -37,6 +37,8 @@ def draw_elastic_link(ax, start, end, name: str) -> None:
         Its pins [m].
     name : str
         Its name in the legend ("coupler 3").
+    color : str
+        The bowed link's colour.
     """
     start, end = np.asarray(start, float), np.asarray(end, float)
     chord = end - start

@@ -69,13 +69,16 @@ def plot_four_bar(mech: FourBar, theta2_deg: float = 60.0):
         label="crank 2 (rigid)",
     )
     draw_elastic_link(ax, p["A"], p["B"], "coupler 3")
-    ax.plot(
-        *zip(p["O4"], p["B"]),
-        color="tab:green",
-        lw=4,
-        solid_capstyle="round",
-        label="rocker 4 (rigid)",
-    )
+    if mech.rocker_elastic:
+        draw_elastic_link(ax, p["O4"], p["B"], "rocker 4", color="tab:green")
+    else:
+        ax.plot(
+            *zip(p["O4"], p["B"]),
+            color="tab:green",
+            lw=4,
+            solid_capstyle="round",
+            label="rocker 4 (rigid)",
+        )
     ax.plot(*zip(p["O2"], p["O4"]), color="k", lw=0.8, ls=":", label="ground 1")
     for name, point in p.items():
         ax.plot(*point, "ko", ms=5)
@@ -94,8 +97,12 @@ def plot_four_bar(mech: FourBar, theta2_deg: float = 60.0):
         rf"$L_1$ = {mech.ground_ratio:g} $L_3$ = {L1:.4g} m (ground)",
         rf"$L_2$ = {mech.length_ratio:g} $L_3$ = {L2:.4g} m (crank)",
         rf"$L_4$ = {mech.rocker_ratio:g} $L_3$ = {L4:.4g} m (rocker)",
-        rf"$M_4$ = {mech.mass_ratio:g} $M_3$ = {mech.M4 * 1e3:.4g} g (rocker)",
-        rf"$I_4$ = {mech.rocker_inertia_ratio:.4g} $M_4 L_4^2$ = {mech.I4:.4g} kg m$^2$",
+        (
+            rf"$M_4$ = {mech.M4 * 1e3:.4g} g, $n_4$ = {mech.rocker_n_masses} (elastic rocker)"
+            if mech.rocker_elastic
+            else rf"$M_4$ = {mech.mass_ratio:g} $M_3$ = {mech.M4 * 1e3:.4g} g (rocker)"
+        ),
+        rf"$I_4$ = {mech.I4 / (mech.M4 * L4**2):.4g} $M_4 L_4^2$ = {mech.I4:.4g} kg m$^2$",
         rf"$M_3$ = $\rho b h L_3$ = {mech.M3 * 1e3:.4g} g",
         rf"$E$ = {mech.E:.3g} N/m$^2$,  $\rho$ = {mech.rho:g} kg/m$^3$",
         rf"$b$ = {mech.b:g} m,  $h$ = {mech.h:g} m",
@@ -103,49 +110,60 @@ def plot_four_bar(mech: FourBar, theta2_deg: float = 60.0):
         rf"$\omega_1$ = {mech.omega1:.4g} rad/s (pinned-pinned coupler)",
     ]
     tx.text(0.0, 0.95, "\n".join(lines), va="top", fontsize=10, linespacing=1.6)
-    fig.suptitle("The four-bar with an elastic coupler and its properties", fontsize=10)
+    rocker = "an elastic rocker" if mech.rocker_elastic else "a rigid rocker"
+    fig.suptitle(f"The four-bar with an elastic coupler, {rocker}, and its properties", fontsize=10)
     fig.tight_layout()
     return fig
 
 
+#: The links a study's histories may hold: (variable, the axis label).
+LINKS = (
+    ("midpoint_deflection", "coupler midpoint deflection v(L3/2) [mm]"),
+    ("rocker_midpoint_deflection", "rocker midpoint deflection w(L4/2) [mm]"),
+)
+
+
 def plot_four_bar_histories(ds: xr.Dataset):
-    """The coupler's midpoint deflection against crank angle, one curve per crank speed.
+    """The links' midpoint deflections against crank angle, one curve per crank speed: the
+    coupler's, and beside it the rocker's when it is elastic.
 
     Parameters
     ----------
     ds : xarray.Dataset
         The study's histories (``flexmech.studies.four_bar.study_histories``):
-        ``midpoint_deflection`` [m] on (case, crank_angle), ``omega2``, ``status`` and
-        ``failure_crank_angle`` per case.
+        ``midpoint_deflection`` (and ``rocker_midpoint_deflection``) [m] on (case,
+        crank_angle), ``omega2``, ``status`` and ``failure_crank_angle`` per case.
 
     Returns
     -------
     matplotlib.figure.Figure
-        The midpoint deflection [mm] against crank angle [degree]; a failed case is named
-        in the legend, not drawn.
+        One panel a link: the midpoint deflection [mm] against crank angle [degree]; a
+        failed case is named in the legend, not drawn.
     """
-    fig, ax = plt.subplots(figsize=(8, 4.2))
-    for case in ds["case"].values:
-        one = ds.sel(case=case)
-        label = rf"$\omega_2$ = {float(one['omega2']):g} rad/s"
-        status = int(one["status"])
-        if status != 0:
-            angle = float(one["failure_crank_angle"])
-            ax.plot([], [], " ", label=f"{label}: failed at {angle:g}° ({STATUS_FLAGS[status]})")
-            continue
-        ax.plot(
-            one["crank_angle"].values, 1e3 * one["midpoint_deflection"].values, lw=1.2, label=label
-        )
+    links = [(var, label) for var, label in LINKS if var in ds]
+    fig, axes = plt.subplots(1, len(links), figsize=(8 * len(links), 4.2), squeeze=False)
     cycles = float(ds["crank_angle"].values[-1]) / 360.0
-    ax.set_xticks(np.arange(0, 360 * cycles + 1, 90))
-    ax.set_xlabel(r"crank angle $\theta_2$ [degree]")
-    ax.set_ylabel("coupler midpoint deflection v(L3/2) [mm]")
-    ax.axhline(0.0, color="0.6", lw=0.6)
-    ax.grid(True, lw=0.3, alpha=0.5)
-    ax.legend(fontsize=9)
+    for ax, (var, ylabel) in zip(axes[0], links, strict=True):
+        for case in ds["case"].values:
+            one = ds.sel(case=case)
+            label = rf"$\omega_2$ = {float(one['omega2']):g} rad/s"
+            status = int(one["status"])
+            if status != 0:
+                angle = float(one["failure_crank_angle"])
+                ax.plot(
+                    [], [], " ", label=f"{label}: failed at {angle:g}° ({STATUS_FLAGS[status]})"
+                )
+                continue
+            ax.plot(one["crank_angle"].values, 1e3 * one[var].values, lw=1.2, label=label)
+        ax.set_xticks(np.arange(0, 360 * cycles + 1, 90))
+        ax.set_xlabel(r"crank angle $\theta_2$ [degree]")
+        ax.set_ylabel(ylabel)
+        ax.axhline(0.0, color="0.6", lw=0.6)
+        ax.grid(True, lw=0.3, alpha=0.5)
+        ax.legend(fontsize=9)
     n = int(np.ravel(ds["n_masses"].values)[0])
     fig.suptitle(
-        f"Four-bar: coupler midpoint deflection from rest over {cycles:g} revolutions (n = {n}, "
+        f"Four-bar: midpoint deflections from rest over {cycles:g} revolutions (n = {n}, "
         f"{ds.attrs['model']} model)",
         fontsize=10,
     )

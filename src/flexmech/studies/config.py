@@ -23,7 +23,7 @@ from ..solve.settings import Settings, resolve_steps, rk4_step_limit
 # sweep (which, like the other studies, takes the validated config as a dict).
 from .axes import axis, chart_points
 from .figures import check_figures
-from .four_bar import study_sweep
+from .four_bar import check_study
 from .sweep import MAP_AXES, Sweep, map_axis
 
 SCHEMA = Path(__file__).resolve().parents[1] / "config.schema.yaml"
@@ -215,7 +215,7 @@ def validate_config(config: dict) -> dict:
     if "steady_state" in config:
         _check_steady_state(config)
     if "four_bar" in config:
-        _check("four_bar", lambda: study_sweep(config))
+        _check("four_bar", lambda: check_study(config))
     if config["validation"]["enabled"]:
         cases = validation_grid(config)
         for key, values in cases.items():

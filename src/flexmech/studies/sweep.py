@@ -547,13 +547,45 @@ def chunk_histories(sweep: Sweep, index: int) -> xr.Dataset | None:
     settings = Settings(
         cycles=sweep.cycles, model=sweep.model, steps_per_cycle=sweep.steps_per_cycle
     )
-    parts = []
-    for i in np.flatnonzero(keep):
-        part = case_or_failure(sweep.mechanism_of({k: v[i] for k, v in values.items()}), settings)
-        parts.append(part.drop_vars(["x", "time"]).expand_dims(case=[lo + i]))
-    if not parts:
-        return None
-    return label(xr.concat(parts, dim="case", join="outer", combine_attrs="override"))
+    cases = {
+        lo + i: sweep.mechanism_of({k: v[i] for k, v in values.items()})
+        for i in np.flatnonzero(keep)
+    }
+    return stacked_cases(cases, settings) if cases else None
+
+
+def stacked_cases(cases: dict, settings: Settings) -> xr.Dataset:
+    """The case datasets (``io.case.case_or_failure``) of several cases, on ``case``.
+
+    Parameters
+    ----------
+    cases : dict
+        Case number -> mechanism.
+    settings : Settings
+        How each is integrated.
+
+    Returns
+    -------
+    xarray.Dataset
+        Their histories on (case, crank_angle[, station]), labelled; a failed case keeps
+        its place with its status.
+    """
+    parts = [
+        case_or_failure(mech, settings)
+        .drop_vars(["x", "time"], errors="ignore")
+        .expand_dims(case=[k])
+        for k, mech in cases.items()
+    ]
+    return label(
+        xr.concat(
+            parts,
+            dim="case",
+            coords="different",
+            compat="equals",
+            join="outer",
+            combine_attrs="override",
+        )
+    )
 
 
 def histories(sweep: Sweep) -> xr.Dataset | None:
@@ -561,7 +593,16 @@ def histories(sweep: Sweep) -> xr.Dataset | None:
     parts = [h for k in range(sweep.n_chunks) if (h := chunk_histories(sweep, k)) is not None]
     if not parts:
         return None
-    ds = label(xr.concat(parts, dim="case", join="outer", combine_attrs="override"))
+    ds = label(
+        xr.concat(
+            parts,
+            dim="case",
+            coords="different",
+            compat="equals",
+            join="outer",
+            combine_attrs="override",
+        )
+    )
     ds.attrs.update(sweep_attributes(sweep, "histories"))
     return ds
 
