@@ -194,3 +194,51 @@ def test_what_does_not_take_an_elastic_rocker_says_so():
         FourBar(rocker_n_masses=-1)
     with pytest.raises(ParameterError, match="rocker_h = 0.0 is not allowed"):
         FourBar(rocker_n_masses=3, rocker_h=0.0)
+
+
+def test_the_rockers_free_decay_has_its_rayleigh_damping_ratio():
+    """Rayleigh damping acts on the rocker as on the coupler: its mode k, started alone at
+    rest (the crank-angle terms zeroed, the linear model: the links uncoupled), decays with
+    zeta_k = alpha/(2 omega_k) + beta omega_k/2, omega_k the rocker's own lumped frequencies
+    (the eigenpairs of the dense reference's S of the rocker's beam), alpha and beta those
+    the coupler's ratio 0.02 sets (tests/test_steady.py, the coupler's; the same bound of
+    RK4's error, (omega_k h)^4 (1 + omega_k h)/120)."""
+    from flexmech.core import eom, layout
+    from flexmech.core.rk4 import rk4
+    from flexmech.solve.drivers import case_constants
+    from flexmech.solve.linkages import linkage_of
+    from flexmech.verification import reference
+
+    from .test_steady import decay_fit
+
+    mech = FourBar(n_masses=3, rocker_n_masses=6).with_damping_ratio(0.02)
+    S = reference.stiffness_per_mass(mech.rocker_beam())
+    omega_sq, shapes = np.linalg.eigh(0.5 * (S + S.T))
+    omega = np.sqrt(omega_sq)
+    modes = 2
+    steps = math.ceil(mech.cycle_time * omega[modes - 1] / 0.1)
+    h = mech.cycle_time / steps
+    code = linkage_of(mech).code
+    table = np.empty((1, 2 * steps, eom.table_width(code)))
+    eom.rigid_table(code, 0.0, math.pi / steps, linkage_of(mech).geometry(mech.as_dict()), table[0])
+    frozen = table[0, 0].copy()
+    table[:] = 0.0  # the linkage at rest at theta2 = 0: only its angles remain
+    table[..., 9:] = frozen[9:]
+    n = mech.n_coordinates
+    v0 = np.zeros((n, modes))
+    v0[3:, :] = 1e-3 * mech.L3 * shapes[:, :modes]
+    p = np.repeat(case_constants(mech), modes, axis=0)
+    V, VD = np.zeros((2, 2 * steps + 1, n, modes))
+    status, stop = np.zeros((2, modes), np.int64)
+    args = (v0, np.zeros((n, modes)), steps, 2 * steps, 1, V, VD, status, stop)
+    rk4(code, p, table, np.zeros(modes, np.int64), layout.MODEL_LINEAR, *args, np.zeros((modes, 6)))
+    assert (status == layout.OK).all()
+    assert np.abs(V[:, :3]).max() == 0.0  # the coupler stays at rest
+    for k in range(modes):
+        zeta = mech.rayleigh_alpha / (2 * omega[k]) + mech.rayleigh_beta * omega[k] / 2
+        q = V[:, 3:, k] @ shapes[:, k]
+        stride = max(1, round(0.6 / (omega[k] * h)))
+        zeta_measured, omega_measured = decay_fit(q[::stride], stride * h)
+        eps = (omega[k] * h) ** 4 * (1 + omega[k] * h) / 120
+        assert abs(zeta_measured - zeta) <= eps, (k + 1, zeta_measured, zeta)
+        assert abs(omega_measured / omega[k] - 1) <= eps
