@@ -242,3 +242,24 @@ def test_the_rockers_free_decay_has_its_rayleigh_damping_ratio():
         eps = (omega[k] * h) ** 4 * (1 + omega[k] * h) / 120
         assert abs(zeta_measured - zeta) <= eps, (k + 1, zeta_measured, zeta)
         assert abs(omega_measured / omega[k] - 1) <= eps
+
+
+@pytest.mark.parametrize("rocker_n_masses", [0, 4])
+def test_shooting_finds_the_four_bars_steady_state(rocker_n_masses):
+    """The damped four-bar's periodic state by Newton shooting equals the one integration
+    from rest settles to (``shooting.settled``, the brute force, to 1e-9 of the last two
+    revolutions): the rigid rocker's and the elastic one's (periodic in every coordinate)."""
+    from flexmech.solve import shooting
+    from flexmech.solve.drivers import midpoint, run_case
+    from flexmech.solve.settings import Settings
+
+    mech = FourBar(n_masses=5, rocker_n_masses=rocker_n_masses).with_damping_ratio(0.05)
+    v0, vd0, residuals = shooting.shoot(mech)
+    assert residuals[-1] <= 1e-10
+    run = run_case(mech, Settings(cycles=1.0), v0, vd0)
+    scale = np.abs(run.V).max()
+    assert np.abs(run.V[-1] - v0).max() <= 1e-9 * scale  # y(T) = y(0)
+    settled, revolutions = shooting.settled(mech)
+    shot = midpoint(run.V[:, :5])
+    assert revolutions > 5
+    assert np.abs(shot - settled).max() <= 1e-7 * np.abs(settled).max()
