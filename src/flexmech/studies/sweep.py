@@ -576,6 +576,13 @@ def stacked_cases(cases: dict, settings: Settings) -> xr.Dataset:
         .expand_dims(case=[k])
         for k, mech in cases.items()
     ]
+    return _on_case(parts)
+
+
+def _on_case(parts) -> xr.Dataset:
+    """Datasets of cases (each with its ``case``) as one, labelled: a variable one lacks
+    is NaN there, and the first one's attributes stand (xarray's current defaults, given
+    as its future ones differ)."""
     return label(
         xr.concat(
             parts,
@@ -593,16 +600,7 @@ def histories(sweep: Sweep) -> xr.Dataset | None:
     parts = [h for k in range(sweep.n_chunks) if (h := chunk_histories(sweep, k)) is not None]
     if not parts:
         return None
-    ds = label(
-        xr.concat(
-            parts,
-            dim="case",
-            coords="different",
-            compat="equals",
-            join="outer",
-            combine_attrs="override",
-        )
-    )
+    ds = _on_case(parts)
     ds.attrs.update(sweep_attributes(sweep, "histories"))
     return ds
 

@@ -164,8 +164,8 @@ def rigid_table(theta0, dtheta, geometry, table):
         First crank angle and spacing of the grid [rad].
     geometry : ndarray, shape (N_GEOMETRY,)
         The four-bar's geometry row (``G_*``) [1].
-    table : ndarray, shape (rows, 7)
-        Output: table[k] = rigid_terms(theta0 + k dtheta, geometry).
+    table : ndarray, shape (rows, >= 7)
+        Output: table[k, :7] = rigid_terms(theta0 + k dtheta, geometry).
     """
     for k in range(table.shape[0]):
         terms = rigid_terms(theta0 + k * dtheta, geometry)
@@ -190,13 +190,11 @@ def elastic_rigid_table(theta0, dtheta, geometry, table):
     table : ndarray, shape (rows, N_ELASTIC_RIGID)
         Output.
     """
+    rigid_table(theta0, dtheta, geometry, table)  # its first seven columns
     lam = geometry[G_LAMBDA]
     g4 = geometry[G_ROCKER]
     for k in range(table.shape[0]):
         theta2 = theta0 + k * dtheta
-        terms = rigid_terms(theta2, geometry)
-        for c in range(7):
-            table[k, c] = terms[c]
         th3, th4 = angles(theta2, geometry[G_GROUND], lam, 1.0, g4, geometry[G_BRANCH])
         _, om4, _, al4 = rates(theta2, th3, th4, lam, 1.0, g4, 1.0)
         table[k, R_OM4] = om4
