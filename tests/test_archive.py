@@ -109,11 +109,12 @@ def case_file(tmp_path_factory):
 
 def test_a_case_dataset_has_what_acdd_asks(case_file):
     # Before the ACDD attributes: 30 of 100 points (title alone of the highly recommended
-    # globals; no coverage_content_type). Now 43 of 86: every point but the standard_name
-    # of each of the 18 variables (3 points each; possible points count 1 of 3 for a
+    # globals; no coverage_content_type). Now 45 of 89: every point but the standard_name
+    # of each of the 19 variables (3 points each; possible points count 1 of 3 for a
     # missing one) and the recommended attributes that do not apply (NOT_WRITTEN). (17
-    # variables, 42 of 84, before the slider's offset, slider_offset.)
-    assert check_acdd(case_file) == (43, 86)
+    # variables, 42 of 84, before the slider's offset, slider_offset; 18, 43 of 86, before
+    # the crank's driving torque, crank_torque.)
+    assert check_acdd(case_file) == (45, 89)
     attrs = read_dataset(case_file).attrs
     assert attrs["Conventions"] == "CF-1.11, ACDD-1.3"
     assert attrs["date_created"] == provenance.source_date()

@@ -164,8 +164,9 @@ def test_a_bad_study_is_refused_in_one_line(study_config, change, message):
     assert str(err.value).startswith(message) and "\n" not in str(err.value)
 
 
-def test_a_map_needs_a_geometry_axis_of_two_values(study_config):
+def test_a_map_needs_a_geometry_axis(study_config):
     config = copy.deepcopy(study_config)
-    config["sweeps"]["four_bar"]["parameters"]["rocker_ratio"] = [0.9]
+    for key in ("rocker_ratio", "ground_ratio", "length_ratio"):
+        del config["sweeps"]["four_bar"]["parameters"][key]
     with pytest.raises(ParameterError, match="sweeps.four_bar.map: true is not allowed"):
         validate_config(config)

@@ -150,8 +150,9 @@ def test_every_dataset_has_what_acdd_asks(runs):
     # Before the ACDD attributes chapter3.nc scored 35 of 107; now all but the standard
     # names and what cannot apply (tests/test_archive.py, check_acdd). The slider's offset
     # (the variable slider_offset, since the offset slider-crank) adds two checks, of which
-    # it passes one: 48 of 92, from 47 of 90.
-    assert scores["datasets/chapter3.nc"] == (48, 92)
+    # it passes one: 48 of 92, from 47 of 90; the crank's driving torque (crank_torque)
+    # adds three, of which it passes two: 50 of 95.
+    assert scores["datasets/chapter3.nc"] == (50, 95)
 
 
 def test_the_manifest_lists_every_file_written_and_sha256sum_accepts_it(runs):

@@ -118,8 +118,8 @@ def _check_sweep(config: dict, name: str) -> None:
     if spec["map"] and ("omega2" not in sweep.axes or map_axis(sizes) is None):
         raise ParameterError(
             f"config key sweeps.{name}.map: true is not allowed without an omega2 axis and one "
-            f"of {', '.join(MAP_AXES)} of two values or more: a design map is drawn over "
-            "omega2 and the first of them (one column per mass_ratio)"
+            f"of {', '.join(MAP_AXES)}: a design map is drawn over omega2 and the first of "
+            "them that has two values or more (one column per mass_ratio)"
         )
     if sweep.steps_per_cycle is not None:
         # The RK4 step limit is 2 sqrt 2 over the highest lumped frequency, which grows with

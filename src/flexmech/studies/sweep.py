@@ -648,14 +648,15 @@ MAP_AXES = ("length_ratio", "rocker_ratio", "ground_ratio", "offset_ratio")
 
 def map_axis(sizes) -> str | None:
     """The vertical axis of a design map: the first of ``MAP_AXES`` with more than one
-    value, or None.
+    value, else the first swept one, or None.
 
     Parameters
     ----------
     sizes : mapping
         The number of values of each swept axis (a sweep's axes' lengths, a grid's sizes).
     """
-    return next((k for k in MAP_AXES if sizes.get(k, 0) > 1), None)
+    swept = [k for k in MAP_AXES if sizes.get(k, 0) >= 1]
+    return next((k for k in swept if sizes[k] > 1), swept[0] if swept else None)
 
 
 def _band_label(kind, columns: dict) -> str:

@@ -24,6 +24,14 @@ Exudyn (optional dependency, extra ``fe``) integrates the same mechanism with
 The midpoint deflection is measured as ``flexmech`` defines it: the distance of the
 coupler's material midpoint (node ``n_elements/2``) from the line through the current A
 and B, along j = k x (B - A)/|B - A|.
+
+The four-bar (``FourBar``, ``docs/model.md``, Sections 11 and 13) puts a rocker at B in the
+slider's place: rigid, a body turning about O4 with the inertia I4; elastic
+(``rocker_n_masses`` >= 1), ``rocker_elements`` ANCF cables of its own section
+(``FourBar.rocker_beam``) from O4 to B, the node at O4 held there (a pin to the ground, its
+slope free), the node at B pinned to the coupler's last node, every node starting as the
+rigid rocker turns; its midpoint deflection (``fe_midpoints``) is measured from the chord
+O4 B along j4 = k x (B - O4)/|B - O4|, as ``rocker_midpoint_deflection``.
 """
 
 from __future__ import annotations
@@ -58,11 +66,53 @@ NEWTON_TOLERANCES = (1e-8, 1e-6)
 AXIAL_DAMPING_RATIO = 0.05
 
 
-def _build(mech: Mechanism, n_elements: int, axial_damping_ratio: float):
-    """The assembled system and its sensors of A, the midpoint and B."""
+def _axial_damping(beam: Mechanism, ratio: float) -> float:
+    """Axial damping c of ``beam`` with c omega_a/(2 EA) = ratio in its bar mode omega_a =
+    (pi/L) sqrt(E/rho), L its length (``beam.L3``)."""
+    return 2.0 * ratio * beam.E * beam.A * beam.L3 / (np.pi * np.sqrt(beam.E / beam.rho))
+
+
+def _cable(mbs, beam, n_elements, origin, velocity, c, s, omega, axial_damping_ratio):
+    """Nodes of ``n_elements`` ANCF cables of ``beam`` (its L3, rho A, EI, EA), straight
+    from ``origin`` at the angle (c, s), moving rigidly: the origin at ``velocity``, the
+    chord (and the slope) turning at ``omega`` about it."""
+    le = beam.L3 / n_elements
+    (x0, y0), (u0, w0) = origin, velocity
+    nodes = [
+        mbs.AddNode(
+            item.NodePoint2DSlope1(
+                referenceCoordinates=[x0 + k * le * c, y0 + k * le * s, c, s],
+                initialVelocities=[
+                    u0 - omega * k * le * s,
+                    w0 + omega * k * le * c,
+                    -omega * s,
+                    omega * c,
+                ],
+            )
+        )
+        for k in range(n_elements + 1)
+    ]
+    damping = _axial_damping(beam, axial_damping_ratio)
+    for a, b in zip(nodes[:-1], nodes[1:]):
+        mbs.AddObject(
+            item.ObjectANCFCable2D(
+                length=le,
+                massPerLength=beam.rho * beam.A,
+                bendingStiffness=beam.EI,
+                axialStiffness=beam.E * beam.A,
+                axialDamping=damping,
+                nodeNumbers=[a, b],
+            )
+        )
+    return nodes
+
+
+def _build(mech: Mechanism, n_elements: int, axial_damping_ratio: float, rocker_elements: int):
+    """The assembled system and its sensors of A, the coupler's midpoint and B, and for an
+    elastic rocker of O4, its midpoint and B (its own end node)."""
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
-    L2, L3, w = mech.L2, mech.L3, mech.omega2
+    L2, w = mech.L2, mech.omega2
     if isinstance(mech, FourBar):
         # The rigid four-bar at theta2 = 0, from the dense reference's own solution.
         theta3, omega3 = reference.four_bar_state(mech, 0.0)[:2]
@@ -94,38 +144,11 @@ def _build(mech: Mechanism, n_elements: int, axial_damping_ratio: float):
     hold(crank_node, 1)
     hold(crank_node, 2, w, velocity=True)
 
-    le = L3 / n_elements
-    # Axial damping c with c omega_a/(2 EA) = ratio in the bar mode omega_a = (pi/L3) sqrt(E/rho).
-    axial_damping = (
-        2.0 * axial_damping_ratio * mech.E * mech.A * L3 / (np.pi * np.sqrt(mech.E / mech.rho))
+    # The coupler from A = (L2, 0), which moves at L2 omega2 along Y (theta2 = 0); its chord
+    # turns at omega3 about A, and so does the slope.
+    nodes = _cable(
+        mbs, mech, n_elements, (L2, 0.0), (0.0, L2 * w), c3, s3, omega3, axial_damping_ratio
     )
-    nodes = [
-        mbs.AddNode(
-            item.NodePoint2DSlope1(
-                referenceCoordinates=[L2 + k * le * c3, k * le * s3, c3, s3],
-                # Rigid-body velocity at theta2 = 0: A moves at L2 omega2 along Y, the
-                # chord turns at omega3 about A, and so does the slope.
-                initialVelocities=[
-                    -omega3 * k * le * s3,
-                    L2 * w + omega3 * k * le * c3,
-                    -omega3 * s3,
-                    omega3 * c3,
-                ],
-            )
-        )
-        for k in range(n_elements + 1)
-    ]
-    for a, b in zip(nodes[:-1], nodes[1:]):
-        mbs.AddObject(
-            item.ObjectANCFCable2D(
-                length=le,
-                massPerLength=mech.rho * mech.A,
-                bendingStiffness=mech.EI,
-                axialStiffness=mech.E * mech.A,
-                axialDamping=axial_damping,
-                nodeNumbers=[a, b],
-            )
-        )
     pin_a = mbs.AddMarker(item.MarkerBodyPosition(bodyNumber=crank, localPosition=[L2, 0.0, 0.0]))
     mbs.AddObject(
         item.ObjectJointRevolute2D(
@@ -133,7 +156,29 @@ def _build(mech: Mechanism, n_elements: int, axial_damping_ratio: float):
         )
     )
     end_b = mbs.AddMarker(item.MarkerNodePosition(nodeNumber=nodes[-1]))
-    if isinstance(mech, FourBar):
+    rocker_nodes = []
+    if isinstance(mech, FourBar) and mech.rocker_elastic:
+        # The elastic rocker: cables of its own section from O4 = (L1, 0) at theta4, turning
+        # rigidly at omega4 about O4; the node at O4 held there (a pin: its slope is free),
+        # the node at B pinned to the coupler's last node (both slopes free).
+        L1 = mech.lengths[0]
+        theta4, omega4 = reference.four_bar_state(mech, 0.0)[2:4]
+        rocker_nodes = _cable(
+            mbs,
+            mech.rocker_beam(),
+            rocker_elements,
+            (L1, 0.0),
+            (0.0, 0.0),
+            math.cos(theta4),
+            math.sin(theta4),
+            omega4,
+            axial_damping_ratio,
+        )
+        hold(rocker_nodes[0], 0)
+        hold(rocker_nodes[0], 1)
+        pin_b = mbs.AddMarker(item.MarkerNodePosition(nodeNumber=rocker_nodes[-1]))
+        mbs.AddObject(item.ObjectJointRevolute2D(markerNumbers=[end_b, pin_b]))
+    elif isinstance(mech, FourBar):
         # The rocker: a rigid body turning about its node, held at O4, with the inertia I4
         # about O4 (its mass there does nothing: the pivot carries it); B on it at L4.
         L1, L4 = mech.lengths[0], mech.lengths[3]
@@ -153,7 +198,7 @@ def _build(mech: Mechanism, n_elements: int, axial_damping_ratio: float):
     else:
         slider = mbs.AddNode(
             item.NodePoint2D(
-                referenceCoordinates=[L2 + L3 * c3, L3 * s3],
+                referenceCoordinates=[L2 + mech.L3 * c3, mech.L3 * s3],
                 initialVelocities=[L2 * w * s3 / c3, 0.0],
             )
         )
@@ -164,6 +209,9 @@ def _build(mech: Mechanism, n_elements: int, axial_damping_ratio: float):
             )
         )
         hold(slider, 1)
+    watched = (nodes[0], nodes[n_elements // 2], nodes[-1])
+    if rocker_nodes:
+        watched += (rocker_nodes[0], rocker_nodes[rocker_elements // 2], rocker_nodes[-1])
     sensors = [
         mbs.AddSensor(
             item.SensorNode(
@@ -173,62 +221,35 @@ def _build(mech: Mechanism, n_elements: int, axial_damping_ratio: float):
                 outputVariableType=exu.OutputVariableType.Position,
             )
         )
-        for n in (nodes[0], nodes[n_elements // 2], nodes[-1])
+        for n in watched
     ]
     mbs.Assemble()
     return sc, mbs, sensors
 
 
-def fe_midpoint(
+def _deflection(a: np.ndarray, p: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance of the points p from the lines through a and b, along k x (b - a)/|b - a|."""
+    chord = b - a
+    i = chord / np.linalg.norm(chord, axis=1)[:, None]
+    j = np.stack([-i[:, 1], i[:, 0]], axis=1)
+    return np.sum((p - a) * j, axis=1)
+
+
+def _run(
     mech: Mechanism,
-    cycles: float = 2.0,
-    samples_per_cycle: int = 360,
-    n_elements: int = 16,
-    steps_per_cycle: int = 8640,
-    rho_inf: float = RHO_INF,
-    axial_damping_ratio: float = AXIAL_DAMPING_RATIO,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Midpoint deflection history of the finite-element slider-crank from theta2 = 0.
-
-    Parameters
-    ----------
-    mech : Mechanism
-        The case (SI units): L2, L3, omega2, E, rho, b, h, M4 are used; ``n_masses`` and
-        Rayleigh damping are not (the FE coupler is undamped).
-    cycles : float
-        Crank revolutions [1]; ``cycles * samples_per_cycle`` must be a whole number.
-    samples_per_cycle : int
-        Output samples per revolution [1], as ``flexmech.Settings``.
-    n_elements : int
-        ANCF cable elements on the coupler [1], even (a node sits at the midpoint).
-    steps_per_cycle : int
-        Generalized-alpha steps per revolution [1], a multiple of ``samples_per_cycle``.
-        The defaults (16, 8640) are within 1.5e-5 of the peak of the converged run on the
-        thesis example (about 1 s for two revolutions).
-    rho_inf : float
-        Spectral radius at infinite step [1], in (0, 1).
-    axial_damping_ratio : float
-        Damping ratio of the coupler's first axial mode [1], >= 0 (see
-        ``AXIAL_DAMPING_RATIO``); bending is undamped.
-
-    Returns
-    -------
-    theta2 : ndarray, shape (cycles * samples_per_cycle + 1,)
-        Crank angle of each sample [rad], 0 .. 2 pi cycles (the angles of ``simulate``).
-    v_mid : ndarray, shape (cycles * samples_per_cycle + 1,)
-        Deflection of the coupler's midpoint from the chord AB along +j [m].
-
-    Raises
-    ------
-    ParameterError
-        If ``n_elements`` is odd or < 2, the samples do not fall on steps, ``rho_inf``
-        is outside (0, 1) or ``axial_damping_ratio`` < 0.
-    SolverError
-        If Exudyn's Newton iterations failed (status 2, crank angle unknown: NaN).
-    """
+    cycles: float,
+    samples_per_cycle: int,
+    n_elements: int,
+    steps_per_cycle: int,
+    rho_inf: float,
+    axial_damping_ratio: float,
+    rocker_elements: int,
+) -> tuple[np.ndarray, list[np.ndarray]]:
+    """The sample angles and the watched nodes' positions (X, Y) at them (``_build``)."""
     n_samples = round(cycles * samples_per_cycle)
-    if n_elements < 2 or n_elements % 2:
-        raise ParameterError(f"n_elements = {n_elements} is not allowed: it must be even, >= 2")
+    for name, n in (("n_elements", n_elements), ("rocker_elements", rocker_elements)):
+        if n < 2 or n % 2:
+            raise ParameterError(f"{name} = {n} is not allowed: it must be even, >= 2")
     if steps_per_cycle % samples_per_cycle or abs(n_samples - cycles * samples_per_cycle) > 1e-9:
         raise ParameterError(
             f"steps_per_cycle = {steps_per_cycle} and cycles = {cycles} are not allowed with "
@@ -240,7 +261,8 @@ def fe_midpoint(
         raise ParameterError(
             f"axial_damping_ratio = {axial_damping_ratio} is not allowed: it must be >= 0"
         )
-    sc, mbs, sensors = _build(mech, n_elements, axial_damping_ratio)  # sc owns mbs: kept
+    # sc owns mbs: kept
+    sc, mbs, sensors = _build(mech, n_elements, axial_damping_ratio, rocker_elements)
     stride = steps_per_cycle // samples_per_cycle
     n_steps = n_samples * stride
     h = mech.cycle_time / steps_per_cycle
@@ -260,12 +282,124 @@ def fe_midpoint(
         mbs.SolveDynamic(s)
     except exu.SolverError as failure:
         raise SolverError(f"the FE model failed: {failure}", 2, math.nan) from failure
-    a, p, b = (mbs.GetSensorStoredData(k)[::stride] for k in sensors)
+    stored = [mbs.GetSensorStoredData(k)[::stride] for k in sensors]
     theta2 = np.linspace(0.0, 2.0 * np.pi * cycles, n_samples + 1)
+    a = stored[0]
     if a.shape[0] != theta2.size or np.abs(a[:, 0] - theta2 / mech.omega2).max() > 1e-3 * h:
         raise SolverError("the FE model's stored steps are not the sample angles", 2, math.nan)
-    a, p, b = (x[:, 1:3] for x in (a, p, b))
-    chord = b - a
-    i = chord / np.linalg.norm(chord, axis=1)[:, None]
-    j = np.stack([-i[:, 1], i[:, 0]], axis=1)
-    return theta2, np.sum((p - a) * j, axis=1)
+    return theta2, [x[:, 1:3] for x in stored]
+
+
+def fe_midpoint(
+    mech: Mechanism,
+    cycles: float = 2.0,
+    samples_per_cycle: int = 360,
+    n_elements: int = 16,
+    steps_per_cycle: int = 8640,
+    rho_inf: float = RHO_INF,
+    axial_damping_ratio: float = AXIAL_DAMPING_RATIO,
+    rocker_elements: int = 16,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Midpoint deflection history of the finite-element slider-crank from theta2 = 0.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case (SI units): L2, L3, omega2, E, rho, b, h, M4 are used; ``n_masses`` and
+        Rayleigh damping are not (the FE coupler is undamped). A ``FourBar`` puts its
+        rocker at B: rigid, or with ``rocker_n_masses`` >= 1 elastic (``rocker_elements``
+        cables of ``mech.rocker_beam()``'s section; ``rocker_n_masses`` itself is not used).
+    cycles : float
+        Crank revolutions [1]; ``cycles * samples_per_cycle`` must be a whole number.
+    samples_per_cycle : int
+        Output samples per revolution [1], as ``flexmech.Settings``.
+    n_elements : int
+        ANCF cable elements on the coupler [1], even (a node sits at the midpoint).
+    steps_per_cycle : int
+        Generalized-alpha steps per revolution [1], a multiple of ``samples_per_cycle``.
+        The defaults (16, 8640) are within 1.5e-5 of the peak of the converged run on the
+        thesis example (about 1 s for two revolutions).
+    rho_inf : float
+        Spectral radius at infinite step [1], in (0, 1).
+    axial_damping_ratio : float
+        Damping ratio of the coupler's first axial mode [1], >= 0 (see
+        ``AXIAL_DAMPING_RATIO``); bending is undamped. An elastic rocker's first axial
+        mode gets the same.
+    rocker_elements : int
+        ANCF cable elements on an elastic rocker [1], even (a node sits at its midpoint);
+        not used otherwise.
+
+    Returns
+    -------
+    theta2 : ndarray, shape (cycles * samples_per_cycle + 1,)
+        Crank angle of each sample [rad], 0 .. 2 pi cycles (the angles of ``simulate``).
+    v_mid : ndarray, shape (cycles * samples_per_cycle + 1,)
+        Deflection of the coupler's midpoint from the chord AB along +j [m].
+
+    Raises
+    ------
+    ParameterError
+        If ``n_elements`` or ``rocker_elements`` is odd or < 2, the samples do not fall on
+        steps, ``rho_inf`` is outside (0, 1) or ``axial_damping_ratio`` < 0.
+    SolverError
+        If Exudyn's Newton iterations failed (status 2, crank angle unknown: NaN).
+    """
+    theta2, (a, p, b, *_) = _run(
+        mech,
+        cycles,
+        samples_per_cycle,
+        n_elements,
+        steps_per_cycle,
+        rho_inf,
+        axial_damping_ratio,
+        rocker_elements,
+    )
+    return theta2, _deflection(a, p, b)
+
+
+def fe_midpoints(
+    mech: FourBar,
+    cycles: float = 2.0,
+    samples_per_cycle: int = 360,
+    n_elements: int = 16,
+    steps_per_cycle: int = 8640,
+    rho_inf: float = RHO_INF,
+    axial_damping_ratio: float = AXIAL_DAMPING_RATIO,
+    rocker_elements: int = 16,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Midpoint deflection histories of the coupler and of the elastic rocker of the
+    finite-element four-bar from theta2 = 0 (one run; parameters as ``fe_midpoint``).
+
+    Returns
+    -------
+    theta2 : ndarray, shape (cycles * samples_per_cycle + 1,)
+        Crank angle of each sample [rad].
+    v_mid : ndarray, shape (cycles * samples_per_cycle + 1,)
+        Deflection of the coupler's midpoint from the chord AB along +j [m].
+    w_mid : ndarray, shape (cycles * samples_per_cycle + 1,)
+        Deflection of the rocker's midpoint from the chord O4 B along +j4 [m], as
+        ``rocker_midpoint_deflection``.
+
+    Raises
+    ------
+    ParameterError
+        If ``mech`` is not a ``FourBar`` with an elastic rocker, or as ``fe_midpoint``.
+    SolverError
+        As ``fe_midpoint``.
+    """
+    if not (isinstance(mech, FourBar) and mech.rocker_elastic):
+        raise ParameterError(
+            "fe_midpoints needs a FourBar with an elastic rocker (rocker_n_masses >= 1); "
+            "fe_midpoint gives the coupler's midpoint of any other linkage"
+        )
+    theta2, (a, p, b, o4, q, b4) = _run(
+        mech,
+        cycles,
+        samples_per_cycle,
+        n_elements,
+        steps_per_cycle,
+        rho_inf,
+        axial_damping_ratio,
+        rocker_elements,
+    )
+    return theta2, _deflection(a, p, b), _deflection(o4, q, b4)

@@ -44,6 +44,10 @@ from .kinematics import R_AL4, R_C34, R_OM4, R_S34
 #: Joint force components of ``forces``: the coupler's, then the rocker's.
 N_FORCES = 8
 
+# Each link's solve, compiled once as a function of its own: inlined (as the slider-crank's
+# kernel has it), its four calls here doubled the kernels' compile time from cold.
+_link_solve = njit(cache=True)(coupler.coupler_solve.py_func)
+
 
 @njit(cache=True)
 def split(p):
@@ -132,7 +136,10 @@ def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, force
     work_c, work_r = work[: coupler.N_WORK], work[coupler.N_WORK :]
     acc_c, acc_r = acc[: coupler.N_ACC], acc[coupler.N_ACC :]
     fr = forces[:, coupler.N_FORCES :]
-    coupler.coupler_solve(v[n3:], vd[n3:], pr, MODEL_NONLINEAR, vdd[n3:], work_r, acc_r, fr)
+    # The links' constants and forces as views of one type, so that their solve compiles
+    # once.
+    pc, fc = p[:, :N_CONSTANTS], forces[:, : coupler.N_FORCES]
+    _link_solve(v[n3:], vd[n3:], pr, MODEL_NONLINEAR, vdd[n3:], work_r, acc_r, fr)
     # The coupler, with the rocker's condition at B in the slider's places: with
     # s = sin(theta3 - theta4), k = cos(theta3 - theta4), n4 . i = s, n4 . j = k,
     # e4 . i = k, e4 . j = -s, and F34 . n4 = c + d phi, F43 . (d e4 - n4) = c reads
@@ -146,7 +153,7 @@ def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, force
         den = d * k - s
         acc_c[5, c] = fr[c, 3] / den
         acc_c[6, c] = (d * s + k) / den
-    coupler.coupler_solve(v[:n3], vd[:n3], p, MODEL_NONLINEAR, vdd[:n3], work_c, acc_c, forces)
+    _link_solve(v[:n3], vd[:n3], pc, MODEL_NONLINEAR, vdd[:n3], work_c, acc_c, fc)
     # phi = F34 . e4 = -(F43_x k - F43_y s); the rocker's forces and accelerations at it
     # (F14 = -F34 - sum D: F14_x moves by -phi, F14_y by -phi (d + sum (T w)_j)).
     for c in range(B):
@@ -178,8 +185,11 @@ def _linear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
     work_c, work_r = work[: coupler.N_WORK], work[coupler.N_WORK :]
     acc_c, acc_r = acc[: coupler.N_ACC], acc[coupler.N_ACC :]
     fr = forces[:, coupler.N_FORCES :]
+    # The links' constants and forces as views of one type, so that their solve compiles
+    # once.
+    pc, fc = p[:, :N_CONSTANTS], forces[:, : coupler.N_FORCES]
     coupler.case_rigid(rigid_tables, table_of_case, row, p, acc_c)
-    coupler.coupler_solve(v[:n3], vd[:n3], p, MODEL_LINEAR, vdd[:n3], work_c, acc_c, forces)
+    _link_solve(v[:n3], vd[:n3], pc, MODEL_LINEAR, vdd[:n3], work_c, acc_c, fc)
     for c in range(B):
         t = table_of_case[c]
         s = rigid_tables[t, row, R_S34]
@@ -192,7 +202,7 @@ def _linear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
         Fy = 0.5 * M3 * acc_c[1, c] + M3 * L3 * (1.0 / 3.0 - 1.0 / (12.0 * n3 * n3)) * acc_c[3, c]
         Fx = acc_c[5, c] + acc_c[6, c] * Fy
         acc_r[5, c] = -(Fx * k - Fy * s)
-    coupler.coupler_solve(v[n3:], vd[n3:], pr, MODEL_LINEAR, vdd[n3:], work_r, acc_r, fr)
+    _link_solve(v[n3:], vd[n3:], pr, MODEL_LINEAR, vdd[n3:], work_r, acc_r, fr)
     # The forces at B of the linear solution: F43 . n4 = -F34_y (the rocker's moment
     # about O4) with the coupler's F43_y (its moment about A); the axial forces at A and
     # O4 move with F43_x and F34_x (each link's balance along its chord).
