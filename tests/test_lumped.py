@@ -32,7 +32,7 @@ def T_times(columns, l):
     work[0] = columns
     acc = np.zeros((N_ACC, B))
     acc[A_INV2L] = 0.5 / l
-    apply_T(work, 0, 1, acc, A_INV2L)
+    apply_T(work, 0, 1, acc, A_INV2L, n)
     return work[1]
 
 

@@ -368,7 +368,27 @@ def fe_midpoints(
     rocker_elements: int = 16,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Midpoint deflection histories of the coupler and of the elastic rocker of the
-    finite-element four-bar from theta2 = 0 (one run; parameters as ``fe_midpoint``).
+    finite-element four-bar from theta2 = 0 (one run).
+
+    Parameters
+    ----------
+    mech : FourBar
+        The four-bar, its rocker elastic (``rocker_n_masses`` >= 1; the rocker's beam is
+        ``mech.rocker_beam()``, its n4 not used here).
+    cycles : float
+        Crank revolutions [1].
+    samples_per_cycle : int
+        Stored samples per revolution [1].
+    n_elements : int
+        ANCF cable elements of the coupler (even) [1].
+    steps_per_cycle : int
+        Time steps per revolution, a multiple of ``samples_per_cycle`` [1].
+    rho_inf : float
+        Spectral radius at infinity of Exudyn's generalized-alpha [1].
+    axial_damping_ratio : float
+        Damping ratio given to each link's first axial mode [1], as ``fe_midpoint``.
+    rocker_elements : int
+        ANCF cable elements of the rocker (even) [1].
 
     Returns
     -------
