@@ -36,13 +36,12 @@ MATHIEU = 1
 FOUR_BAR = 2
 #: The four-bar with an elastic coupler and an elastic rocker
 #: (``flexmech.core.four_bar.elastic``): its state holds the coupler's n3 deflections,
-#: then the rocker's n4, and its constants the coupler's row of ``P_*``, then the rocker's
-#: in the same layout (from ``P_ROCKER``: its length in the place of L3, its lumped mass,
-#: EI, half spacing, ...), then n3 (``P_SPLIT``).
+#: then the rocker's n4, and its constants (2B, N_CONSTANTS) the coupler's rows of
+#: ``P_*``, then the rocker's in the same layout (its length in the place of L3, its
+#: lumped mass, EI, half spacing, ...), whose ``P_SPLIT`` column, the crank's in the
+#: coupler's rows, holds n3: each link's rows a contiguous block.
 FOUR_BAR_ELASTIC = 3
-P_ROCKER = N_CONSTANTS
-P_SPLIT = 2 * N_CONSTANTS
-N_CONSTANTS_ELASTIC = 2 * N_CONSTANTS + 1
+P_SPLIT = P_L2
 
 #: The models of the elastic coupler, by code (``flexmech.solve.settings.MODELS`` by
 #: name): the thesis model linearised in v, the thesis model with all its terms (eq.

@@ -96,16 +96,19 @@ def case_constants(mech: Mechanism) -> np.ndarray:
 
     Returns
     -------
-    ndarray, shape (1, N_CONSTANTS) or (1, N_CONSTANTS_ELASTIC)
+    ndarray, shape (1, N_CONSTANTS), or (2, N_CONSTANTS)
         Its row of constants (``flexmech.core.layout``, ``P_*``; SI units); a four-bar
-        with an elastic rocker: the coupler's, the rocker's beam's, then n3.
+        with an elastic rocker: the coupler's row, then the rocker's beam's, n3 in its
+        ``P_SPLIT`` column (``layout.FOUR_BAR_ELASTIC``). Blocks of B cases repeat each
+        row B times (``np.repeat(..., B, axis=0)``).
     """
     own = kernel_constants(mech.as_dict(), 1)
     if linkage_of(mech).code != layout.FOUR_BAR_ELASTIC:
         return own
     own[:, layout.P_M4] = mech.M4  # the elastic rocker's mass, rho4 b4 h4 L4
     rocker = kernel_constants(mech.rocker_beam().as_dict(), 1)
-    return np.hstack([own, rocker, [[float(mech.n_masses)]]])
+    rocker[:, layout.P_SPLIT] = mech.n_masses
+    return np.vstack([own, rocker])
 
 
 def rigid_tables(mech: Mechanism, steps: int) -> np.ndarray:

@@ -16,7 +16,7 @@ F43_x = acc[5] + acc[6] F43_y: the coupler's solve runs unchanged with it, gives
 phi, and the rocker's accelerations follow. O(n3 + n4) an evaluation.
 
 Same array protocol as ``coupler.coupler_response``, on a state of n3 + n4 rows (the
-coupler's first), constants (B, N_CONSTANTS_ELASTIC) (``flexmech.core.layout``), the
+coupler's first), constants (2B, N_CONSTANTS) (``flexmech.core.layout``), the
 scratch of ``eom.scratch`` (the coupler's rows of ``work`` and ``acc``, then the rocker's:
 ``N_WORK``, ``N_ACC`` each) and forces (B, 8): the coupler's four, then the rocker's
 (F14_x, F14_y by the ground at O4, F34_x, F34_y by the coupler at B) in its frame.
@@ -29,13 +29,11 @@ from numba import njit
 from ..layout import (
     MODEL_LINEAR,
     MODEL_NONLINEAR,
-    N_CONSTANTS,
     P_EI,
     P_L,
     P_L3,
     P_M,
     P_OMEGA2,
-    P_ROCKER,
     P_SPLIT,
 )
 from ..slider_crank import coupler
@@ -52,7 +50,7 @@ _link_solve = njit(cache=True)(coupler.coupler_solve.py_func)
 @njit(cache=True)
 def split(p):
     """n3, the coupler's masses: the first n3 rows of the state are the coupler's."""
-    return int(p[0, P_SPLIT])
+    return int(p[p.shape[0] // 2, P_SPLIT])
 
 
 @njit(cache=True)
@@ -86,8 +84,9 @@ def response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, 
         The row of the tables at the crank angle of this evaluation.
     v, vd : ndarray, shape (n3 + n4, B)
         The coupler's deflections, then the rocker's [m], and their rates [m/s].
-    p : ndarray, shape (B, N_CONSTANTS_ELASTIC)
-        Constants of each case (``flexmech.core.layout``: the coupler's, the rocker's, n3).
+    p : ndarray, shape (2B, N_CONSTANTS)
+        Constants of each case (``flexmech.core.layout``: the coupler's rows, then the
+        rocker's, n3 in their ``P_SPLIT`` column).
     model : int
         ``MODEL_NONLINEAR`` or ``MODEL_LINEAR``, for both links.
     vdd : ndarray, shape (n3 + n4, B)
@@ -96,13 +95,13 @@ def response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, 
         Scratch: rows 0 .. N_WORK - 1 the coupler's, the next N_WORK the rocker's (each on
         its first stations); rows 1 and N_WORK + 1 hold each link's z = T v afterwards,
         which ``bending_moments`` reads.
-    acc : ndarray, shape (2 N_ACC, B)
-        Per-case scratch, the coupler's rows then the rocker's; rows 0-1 hold the crank
-        pin's acceleration in the coupler's frame afterwards [m/s^2].
+    acc : ndarray, shape (2 N_ACC + 4, B)
+        Per-case scratch, the coupler's rows, the rocker's, then its forces; rows 0-1 hold
+        the crank pin's acceleration in the coupler's frame afterwards [m/s^2].
     forces : ndarray, shape (B, N_FORCES)
         Output: the joint forces [N], the coupler's in its frame, then the rocker's in its.
     """
-    _rocker_frame(rigid_tables, table_of_case, row, p, acc[coupler.N_ACC :])
+    _rocker_frame(rigid_tables, table_of_case, row, p[: v.shape[1]], acc[coupler.N_ACC :])
     if model == MODEL_LINEAR:
         _linear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
     else:
@@ -110,19 +109,19 @@ def response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, 
 
 
 @njit(cache=True)
-def _unit_axial(p, work_r, c, n4):
+def _unit_axial(pr, work_r, c, n4):
     """The rocker's d(F34 . n4)/d phi and sum_j (T w)_j of case c (``_nonlinear``):
     phi adds -phi w_j to its moments, so -phi (T w)_j / m to its accelerations (its
     solve's step after the moments is T, then 1/m: no rank-one term, the condition at B
     having no F34_y), -phi sum x_j (T w)_j / L4 to F34 . n4 (its moment about O4)."""
-    l = p[c, P_ROCKER + P_L]
+    l = pr[c, P_L]
     moment = 0.0
     total = 0.0
     for j in range(n4):
         z = work_r[1, j, c]
         moment += (2.0 * j + 1.0) * l * z
         total += z
-    return -moment / p[c, P_ROCKER + P_L3], total
+    return -moment / pr[c, P_L3], total
 
 
 @njit(cache=True)
@@ -132,28 +131,29 @@ def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, force
     n3 = split(p)
     n4 = v.shape[0] - n3
     B = v.shape[1]
-    pr = p[:, P_ROCKER : P_ROCKER + N_CONSTANTS]
+    pc, pr = p[:B], p[B:]
     work_c, work_r = work[: coupler.N_WORK], work[coupler.N_WORK :]
-    acc_c, acc_r = acc[: coupler.N_ACC], acc[coupler.N_ACC :]
-    fr = forces[:, coupler.N_FORCES :]
-    # The links' constants and forces as views of one type, so that their solve compiles
-    # once.
-    pc, fc = p[:, :N_CONSTANTS], forces[:, : coupler.N_FORCES]
+    acc_c, acc_r = acc[: coupler.N_ACC], acc[coupler.N_ACC : 2 * coupler.N_ACC]
+    # The rocker's forces in scratch rows of acc seen as (B, 4): every argument of the
+    # links' solve is then C-contiguous, so that it compiles once and vectorises.
+    fr = acc[2 * coupler.N_ACC : 2 * coupler.N_ACC + coupler.N_FORCES].reshape(
+        (B, coupler.N_FORCES)
+    )
     _link_solve(v[n3:], vd[n3:], pr, MODEL_NONLINEAR, vdd[n3:], work_r, acc_r, fr)
     # The coupler, with the rocker's condition at B in the slider's places: with
     # s = sin(theta3 - theta4), k = cos(theta3 - theta4), n4 . i = s, n4 . j = k,
     # e4 . i = k, e4 . j = -s, and F34 . n4 = c + d phi, F43 . (d e4 - n4) = c reads
     # F43_x (d k - s) - F43_y (d s + k) = c.
-    coupler.case_rigid(rigid_tables, table_of_case, row, p, acc_c)
+    coupler.case_rigid(rigid_tables, table_of_case, row, pc, acc_c)
     for c in range(B):
         t = table_of_case[c]
         s = rigid_tables[t, row, R_S34]
         k = rigid_tables[t, row, R_C34]
-        d, _ = _unit_axial(p, work_r, c, n4)
+        d, _ = _unit_axial(pr, work_r, c, n4)
         den = d * k - s
         acc_c[5, c] = fr[c, 3] / den
         acc_c[6, c] = (d * s + k) / den
-    _link_solve(v[:n3], vd[:n3], pc, MODEL_NONLINEAR, vdd[:n3], work_c, acc_c, fc)
+    _link_solve(v[:n3], vd[:n3], pc, MODEL_NONLINEAR, vdd[:n3], work_c, acc_c, forces)
     # phi = F34 . e4 = -(F43_x k - F43_y s); the rocker's forces and accelerations at it
     # (F14 = -F34 - sum D: F14_x moves by -phi, F14_y by -phi (d + sum (T w)_j)).
     for c in range(B):
@@ -161,7 +161,7 @@ def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, force
         s = rigid_tables[t, row, R_S34]
         k = rigid_tables[t, row, R_C34]
         phi = -(forces[c, 2] * k - forces[c, 3] * s)
-        d, total = _unit_axial(p, work_r, c, n4)
+        d, total = _unit_axial(pr, work_r, c, n4)
         fr[c, 0] -= phi
         fr[c, 1] -= phi * (d + total)
         fr[c, 2] = phi
@@ -170,6 +170,7 @@ def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, force
     for j in range(n4):
         for c in range(B):
             vdd[n3 + j, c] -= acc_r[5, c] * work_r[1, j, c]
+    _rocker_forces(fr, forces)
 
 
 @njit(cache=True)
@@ -181,15 +182,16 @@ def _linear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
     phi = -F43 . e4; the joint forces then follow from both links' balances."""
     n3 = split(p)
     B = v.shape[1]
-    pr = p[:, P_ROCKER : P_ROCKER + N_CONSTANTS]
+    pc, pr = p[:B], p[B:]
     work_c, work_r = work[: coupler.N_WORK], work[coupler.N_WORK :]
-    acc_c, acc_r = acc[: coupler.N_ACC], acc[coupler.N_ACC :]
-    fr = forces[:, coupler.N_FORCES :]
-    # The links' constants and forces as views of one type, so that their solve compiles
-    # once.
-    pc, fc = p[:, :N_CONSTANTS], forces[:, : coupler.N_FORCES]
-    coupler.case_rigid(rigid_tables, table_of_case, row, p, acc_c)
-    _link_solve(v[:n3], vd[:n3], pc, MODEL_LINEAR, vdd[:n3], work_c, acc_c, fc)
+    acc_c, acc_r = acc[: coupler.N_ACC], acc[coupler.N_ACC : 2 * coupler.N_ACC]
+    # The rocker's forces in scratch rows of acc seen as (B, 4): every argument of the
+    # links' solve is then C-contiguous, so that it compiles once and vectorises.
+    fr = acc[2 * coupler.N_ACC : 2 * coupler.N_ACC + coupler.N_FORCES].reshape(
+        (B, coupler.N_FORCES)
+    )
+    coupler.case_rigid(rigid_tables, table_of_case, row, pc, acc_c)
+    _link_solve(v[:n3], vd[:n3], pc, MODEL_LINEAR, vdd[:n3], work_c, acc_c, forces)
     for c in range(B):
         t = table_of_case[c]
         s = rigid_tables[t, row, R_S34]
@@ -216,6 +218,15 @@ def _linear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
         phi = -(Fx * k - forces[c, 3] * s)
         fr[c, 0] += fr[c, 2] - phi
         fr[c, 2] = phi
+    _rocker_forces(fr, forces)
+
+
+@njit(cache=True)
+def _rocker_forces(fr, forces):
+    """The rocker's forces, kept in scratch during the solve, into their columns 4-7."""
+    for c in range(forces.shape[0]):
+        for j in range(coupler.N_FORCES):
+            forces[c, coupler.N_FORCES + j] = fr[c, j]
 
 
 @njit(cache=True)
@@ -226,17 +237,17 @@ def bending_moments(work, p, out):
     ----------
     work : ndarray, shape (2 N_WORK, n3 + n4, B)
         The scratch of the last ``response`` call (each link's z = T v in its row 1).
-    p : ndarray, shape (B, N_CONSTANTS_ELASTIC)
-        Constants of each case.
+    p : ndarray, shape (2B, N_CONSTANTS)
+        Constants of each case: the coupler's rows, then the rocker's.
     out : ndarray, shape (n3 + n4, B)
         Output: M_i of the coupler's stations, then the rocker's [N m].
     """
     n3 = split(p)
-    n = out.shape[0]
-    for lo, count, base, row in ((0, n3, 0, 1), (n3, n - n3, P_ROCKER, coupler.N_WORK + 1)):
+    n, B = out.shape
+    for lo, count, base, row in ((0, n3, 0, 1), (n3, n - n3, B, coupler.N_WORK + 1)):
         end_weight = 2.0 if count == 1 else 4.0 / 3.0
         for i in range(count):
             w_factor = end_weight if (i == 0 or i == count - 1) else 1.0
-            for c in range(out.shape[1]):
-                inv2l = 0.5 / p[c, base + P_L]
-                out[lo + i, c] = -p[c, base + P_EI] * work[row, i, c] * w_factor * inv2l
+            for c in range(B):
+                inv2l = 0.5 / p[base + c, P_L]
+                out[lo + i, c] = -p[base + c, P_EI] * work[row, i, c] * w_factor * inv2l
