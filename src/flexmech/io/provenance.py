@@ -94,8 +94,9 @@ REFERENCES = (
 
 #: The ``keywords`` global attribute (ACDD: comma-separated).
 KEYWORDS = (
-    "slider-crank, elastic coupler, flexible mechanism, kinetoelastodynamics, lumped mass "
-    "model, Euler-Bernoulli beam, elastic deflection, bending stress, joint forces"
+    "slider-crank, four-bar linkage, planar linkage, elastic coupler, elastic rocker, flexible "
+    "mechanism, kinetoelastodynamics, lumped mass model, Euler-Bernoulli beam, elastic "
+    "deflection, bending stress, joint forces"
 )
 
 #: The ``license`` global attribute: flexmech's own (``pyproject.toml``, ``project.license``).
