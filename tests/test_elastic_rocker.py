@@ -16,6 +16,7 @@ from flexmech.solve.drivers import response
 from flexmech.solve.floquet import largest_modulus
 from flexmech.studies.sweep import Sweep
 from flexmech.verification import four_bar_elastic as dense
+from flexmech.verification import reference
 
 from .test_four_bar import branches, lengths
 from .test_lumped import highest_frequency, modal_state
@@ -112,11 +113,18 @@ def test_the_rockers_frequencies_converge_to_the_pinned_beams_at_order_2():
     beam = mech.replace(rocker_n_masses=1).rocker_beam()
     exact = (math.pi / mech.lengths[3]) ** 2 * math.sqrt(beam.EI / (beam.rho * beam.A))
     assert exact == pytest.approx(315.3 / 0.81, rel=2e-4)
-    errors = [abs(rocker_first_frequency(n) - exact) / exact for n in (8, 16, 32)]
+    ns = (8, 16, 32)
+    kernel = [rocker_first_frequency(n) for n in ns]
+    # The dense reference's own, from its mass and stiffness matrices of the linkage held
+    # at rest (verification.four_bar_elastic.rest_matrices): the same lumped model.
+    for n, got in zip(ns, kernel, strict=True):
+        mech = FourBar(n_masses=3, rocker_n_masses=n)
+        mass, stiffness = dense.rest_matrices(mech, dense.ElasticRocker(n_masses=n))
+        lowest = np.sqrt(np.linalg.eigvals(np.linalg.solve(mass[3:, 3:], stiffness[3:, 3:])).real)
+        assert got == pytest.approx(lowest.min(), rel=1e-9)
+    errors = [abs(f - exact) / exact for f in kernel]
     orders = [math.log2(errors[k] / errors[k + 1]) for k in range(2)]
-    # The dense reference's own: 1.043e-2, 2.909e-3, 7.653e-4 (orders 1.84, 1.93), the
-    # coupler's lumped beam's at the same n.
-    np.testing.assert_allclose(errors, [1.043e-2, 2.909e-3, 7.653e-4], rtol=2e-3)
+    # Measured: 1.043e-2, 2.909e-3, 7.653e-4, orders 1.84 and 1.93, tending to 2.
     assert 1.8 < orders[0] < orders[1] < 2.0
 
 
@@ -171,9 +179,18 @@ def test_the_case_dataset_has_the_rockers_variables():
     assert ds["rocker_bending_stress"].attrs["units"] == "Pa"
     mid = ds["rocker_deflection"].values[:, 1:3].mean(axis=1)  # even n4: the middle pair
     np.testing.assert_array_equal(ds["rocker_midpoint_deflection"].values, mid)
+    # Each link's moments are EI K v with the reference's own difference matrix (2.82 on
+    # the node spacings): measured to 1.3e-15 of the largest.
+    mech = FourBar(rocker_n_masses=4, n_masses=5)
+    for var, defl, beam in (
+        ("bending_moment", "deflection", mech),
+        ("rocker_bending_moment", "rocker_deflection", mech.rocker_beam()),
+    ):
+        K = reference.difference_matrix(beam.n_masses, beam.L3)
+        want = beam.EI * ds[defl].values @ K.T
+        assert np.abs(ds[var].values - want).max() <= 1e-13 * np.abs(want).max(), var
     # The pin B: the rocker's force there is the coupler's, reversed, in the other frame.
     th3, th4 = [], []
-    mech = FourBar(rocker_n_masses=4, n_masses=5)
     for t in np.radians(ds["crank_angle"].values):
         c = dense.chords(mech, t)
         th3.append(c.theta3)
@@ -207,7 +224,6 @@ def test_the_rockers_free_decay_has_its_rayleigh_damping_ratio():
     from flexmech.core.rk4 import rk4
     from flexmech.solve.drivers import case_constants
     from flexmech.solve.linkages import linkage_of
-    from flexmech.verification import reference
 
     from .test_steady import decay_fit
 

@@ -205,7 +205,7 @@ def moments(linkage, work, p, acc, out):
     if coupler_kernels(linkage):
         coupler.bending_moments(work, p, acc, out)
     elif linkage == FOUR_BAR_ELASTIC:
-        elastic.bending_moments(work, p, out)
+        elastic.bending_moments(work, p, acc, out)
 
 
 @njit(cache=True)

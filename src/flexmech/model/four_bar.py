@@ -317,6 +317,19 @@ class FourBar(Mechanism):
             rayleigh_beta=self.rayleigh_beta,
         )
 
+    def link_beams(self) -> tuple[Mechanism, ...]:
+        """The elastic links as beams: the coupler (this four-bar, its rocker rigid), and
+        an elastic rocker's ``rocker_beam``.
+
+        Returns
+        -------
+        tuple of Mechanism
+            One per elastic link, in the order of the state's coordinates.
+        """
+        if self.rocker_elastic:
+            return self.replace(rocker_n_masses=0), self.rocker_beam()
+        return (self,)
+
     @property
     def n_coordinates(self) -> int:
         """Elastic coordinates of the state: the coupler's n, and an elastic rocker's n4."""

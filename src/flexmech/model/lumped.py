@@ -123,6 +123,23 @@ def stiffness_operator(n: int, l: float) -> np.ndarray:
     return T @ (T / station_weights(n, l)[:, None])
 
 
+def stiffness_per_mass(mech: Mechanism) -> np.ndarray:
+    """S = (EI/m) T W^-1 T of the lumped coupler at rest [1/s^2]: ddv = -S v.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The coupler's length, section, material and ``n_masses``.
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+        The stiffness per lumped mass [1/s^2].
+    """
+    n = mech.n_masses
+    return mech.EI / (mech.M3 / n) * stiffness_operator(n, mech.L3 / (2 * n))
+
+
 def lumped_frequencies(mech: Mechanism) -> np.ndarray:
     """All n natural frequencies of the lumped model at rest, ascending [rad/s].
 
@@ -138,10 +155,7 @@ def lumped_frequencies(mech: Mechanism) -> np.ndarray:
     ndarray, shape (n,)
         omega_1 .. omega_n of the lumped model [rad/s].
     """
-    n = mech.n_masses
-    m = mech.M3 / n
-    S = stiffness_operator(n, mech.L3 / (2 * n))
-    return np.sqrt(np.linalg.eigvalsh(mech.EI / m * S))
+    return np.sqrt(np.linalg.eigvalsh(stiffness_per_mass(mech)))
 
 
 def highest_frequency(mech: Mechanism) -> float:

@@ -317,6 +317,17 @@ class Mechanism:
         """Elastic coordinates of the state: the coupler's n lumped deflections."""
         return self.n_masses
 
+    def link_beams(self) -> tuple[Mechanism, ...]:
+        """The elastic links as beams, in the order of the state's coordinates: each a
+        ``Mechanism`` whose coupler is the link (the slider-crank: itself).
+
+        Returns
+        -------
+        tuple of Mechanism
+            One per elastic link.
+        """
+        return (self,)
+
     @property
     def omega1(self) -> float:
         """First natural frequency of the pinned-pinned coupler at rest, omega1 [rad/s]."""

@@ -19,7 +19,7 @@ from ..core.banded import band_cholesky
 from ..core.generalized_alpha import generalized_alpha
 from ..core.rk4 import rk4
 from ..errors import SolverError
-from ..model.lumped import stiffness_operator
+from ..model.lumped import stiffness_per_mass
 from ..model.mechanism import Mechanism
 from . import budget
 from .linkages import check_model, kernel_constants, linkage_of
@@ -198,12 +198,6 @@ def _rk4(mech, settings, p, start_v, start_vd, steps, n_steps, stride, V, VD):
     return layout.OK, n_steps
 
 
-def stiffness_per_mass(mech: Mechanism) -> np.ndarray:
-    """S = (EI/m) T W^-1 T of the lumped coupler at rest [1/s^2] (``model.lumped``)."""
-    n = mech.n_masses
-    return mech.EI / (mech.M3 / n) * stiffness_operator(n, mech.L3 / (2 * n))
-
-
 def iteration_matrix(mech: Mechanism, dt: float, coeffs) -> np.ndarray:
     """Band Cholesky factor of the constant Newton matrix of generalized-alpha,
     I + beta' S + gamma' (alpha I + beta_R S), S = (EI/m) T W^-1 T [1/s^2].
@@ -241,10 +235,13 @@ def iteration_matrix(mech: Mechanism, dt: float, coeffs) -> np.ndarray:
         budget.dense_bytes(n, budget.ITERATION_MATRICES),
     )
     bp = dt * dt * beta * (1.0 - af) / (1.0 - am)
-    S = stiffness_per_mass(mech)
-    if getattr(mech, "rocker_elastic", False):  # the links' blocks: banded as one
-        S4 = stiffness_per_mass(mech.rocker_beam())
-        S = np.block([[S, np.zeros((len(S), len(S4)))], [np.zeros((len(S4), len(S))), S4]])
+    # Each link's block on the diagonal (banded as one): the links couple only through
+    # the crank-angle terms, which the matrix leaves out.
+    S = np.zeros((n, n))
+    at = 0
+    for beam in mech.link_beams():
+        S[at : at + beam.n_masses, at : at + beam.n_masses] = stiffness_per_mass(beam)
+        at += beam.n_masses
     if mech.rayleigh_alpha == 0.0 and mech.rayleigh_beta == 0.0:
         return band_cholesky(np.eye(n) + bp * S)
     gp = dt * gamma * (1.0 - af) / (1.0 - am)

@@ -292,18 +292,10 @@ def rk4_step_limit_bound(mech: Mechanism) -> float:
         2 sqrt(2) / ``highest_frequency_bound`` [s]: the limit is never above the undamped
         one, 2 sqrt(2) / omega_n; with an elastic rocker, the smaller of its links'.
     """
-    links = _links(mech)
+    links = mech.link_beams()
     if len(links) > 1:
         return min(rk4_step_limit_bound(link) for link in links)
     return RK4_STABILITY_BOUND / highest_frequency_bound(mech)
-
-
-def _links(mech: Mechanism) -> tuple:
-    """The elastic links as beams: the coupler (the mechanism itself, rigid rocker), and
-    an elastic rocker's beam (``FourBar.rocker_beam``)."""
-    if getattr(mech, "rocker_elastic", False):
-        return mech.replace(rocker_n_masses=0), mech.rocker_beam()
-    return (mech,)
 
 
 @functools.lru_cache(maxsize=256)
@@ -334,7 +326,7 @@ def rk4_step_limit(mech: Mechanism) -> float:
         If the dense eigenproblem of the spectrum would not fit in memory
         (``budget.require_memory``), or the damping leaves RK4 no stable step.
     """
-    links = _links(mech)
+    links = mech.link_beams()
     if len(links) > 1:  # the highest frequency of all the elastic links
         return min(rk4_step_limit(link) for link in links)
     n = mech.n_masses

@@ -29,7 +29,6 @@ from numba import njit
 from ..layout import (
     MODEL_LINEAR,
     MODEL_NONLINEAR,
-    P_EI,
     P_L,
     P_L3,
     P_M,
@@ -41,6 +40,9 @@ from .kinematics import R_AL4, R_C34, R_OM4, R_S34
 
 #: Joint force components of ``forces``: the coupler's, then the rocker's.
 N_FORCES = 8
+#: Rows of the rocker's ``acc`` (after its solve) with d(F34 . n4)/d phi [1] and
+#: sum_j (T w)_j [1/m] (``_unit_axial``).
+R_D, R_TOTAL = 7, 8
 
 # Each link's solve, compiled once as a function of its own: inlined (as the slider-crank's
 # kernel has it), its four calls here doubled the kernels' compile time from cold.
@@ -109,19 +111,40 @@ def response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, 
 
 
 @njit(cache=True)
-def _unit_axial(pr, work_r, c, n4):
-    """The rocker's d(F34 . n4)/d phi and sum_j (T w)_j of case c (``_nonlinear``):
-    phi adds -phi w_j to its moments, so -phi (T w)_j / m to its accelerations (its
-    solve's step after the moments is T, then 1/m: no rank-one term, the condition at B
-    having no F34_y), -phi sum x_j (T w)_j / L4 to F34 . n4 (its moment about O4)."""
-    l = pr[c, P_L]
-    moment = 0.0
-    total = 0.0
+def _views(p, work, acc, B):
+    """Each link's constants, scratch and (the rocker's) forces, as views of the block's:
+    the rocker's forces in scratch rows of acc seen as (B, 4), so that every argument of
+    the links' solve is C-contiguous (it compiles once, and vectorises)."""
+    n_acc = coupler.N_ACC
+    fr = acc[2 * n_acc : 2 * n_acc + coupler.N_FORCES].reshape((B, coupler.N_FORCES))
+    return (
+        p[:B],
+        p[B:],
+        work[: coupler.N_WORK],
+        work[coupler.N_WORK :],
+        acc[:n_acc],
+        acc[n_acc : 2 * n_acc],
+        fr,
+    )
+
+
+@njit(cache=True)
+def _unit_axial(pr, work_r, acc_r, n4):
+    """The rocker's d = d(F34 . n4)/d phi and sum_j (T w)_j of each case, into its acc rows
+    ``R_D``, ``R_TOTAL`` (``_nonlinear``): phi adds -phi w_j to its moments, so -phi
+    (T w)_j / m to its accelerations (its solve's step after the moments is T, then 1/m:
+    no rank-one term, the condition at B having no F34_y), -phi sum x_j (T w)_j / L4 to
+    F34 . n4 (its moment about O4). Rows 7-14 are its solve's sums, spent by then."""
+    for c in range(pr.shape[0]):
+        acc_r[R_D, c] = 0.0
+        acc_r[R_TOTAL, c] = 0.0
     for j in range(n4):
-        z = work_r[1, j, c]
-        moment += (2.0 * j + 1.0) * l * z
-        total += z
-    return -moment / pr[c, P_L3], total
+        for c in range(pr.shape[0]):
+            z = work_r[1, j, c]
+            acc_r[R_D, c] += (2.0 * j + 1.0) * pr[c, P_L] * z
+            acc_r[R_TOTAL, c] += z
+    for c in range(pr.shape[0]):
+        acc_r[R_D, c] = -acc_r[R_D, c] / pr[c, P_L3]
 
 
 @njit(cache=True)
@@ -131,15 +154,9 @@ def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, force
     n3 = split(p)
     n4 = v.shape[0] - n3
     B = v.shape[1]
-    pc, pr = p[:B], p[B:]
-    work_c, work_r = work[: coupler.N_WORK], work[coupler.N_WORK :]
-    acc_c, acc_r = acc[: coupler.N_ACC], acc[coupler.N_ACC : 2 * coupler.N_ACC]
-    # The rocker's forces in scratch rows of acc seen as (B, 4): every argument of the
-    # links' solve is then C-contiguous, so that it compiles once and vectorises.
-    fr = acc[2 * coupler.N_ACC : 2 * coupler.N_ACC + coupler.N_FORCES].reshape(
-        (B, coupler.N_FORCES)
-    )
+    pc, pr, work_c, work_r, acc_c, acc_r, fr = _views(p, work, acc, B)
     _link_solve(v[n3:], vd[n3:], pr, MODEL_NONLINEAR, vdd[n3:], work_r, acc_r, fr)
+    _unit_axial(pr, work_r, acc_r, n4)
     # The coupler, with the rocker's condition at B in the slider's places: with
     # s = sin(theta3 - theta4), k = cos(theta3 - theta4), n4 . i = s, n4 . j = k,
     # e4 . i = k, e4 . j = -s, and F34 . n4 = c + d phi, F43 . (d e4 - n4) = c reads
@@ -149,7 +166,7 @@ def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, force
         t = table_of_case[c]
         s = rigid_tables[t, row, R_S34]
         k = rigid_tables[t, row, R_C34]
-        d, _ = _unit_axial(pr, work_r, c, n4)
+        d = acc_r[R_D, c]
         den = d * k - s
         acc_c[5, c] = fr[c, 3] / den
         acc_c[6, c] = (d * s + k) / den
@@ -161,12 +178,12 @@ def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, force
         s = rigid_tables[t, row, R_S34]
         k = rigid_tables[t, row, R_C34]
         phi = -(forces[c, 2] * k - forces[c, 3] * s)
-        d, total = _unit_axial(pr, work_r, c, n4)
+        d = acc_r[R_D, c]
         fr[c, 0] -= phi
-        fr[c, 1] -= phi * (d + total)
+        fr[c, 1] -= phi * (d + acc_r[R_TOTAL, c])
         fr[c, 2] = phi
         fr[c, 3] += phi * d
-        acc_r[5, c] = phi / pr[c, P_M]
+        acc_r[5, c] = phi * acc_r[coupler.A_INV_M, c]  # phi/m, the rows' factor below
     for j in range(n4):
         for c in range(B):
             vdd[n3 + j, c] -= acc_r[5, c] * work_r[1, j, c]
@@ -182,14 +199,7 @@ def _linear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
     phi = -F43 . e4; the joint forces then follow from both links' balances."""
     n3 = split(p)
     B = v.shape[1]
-    pc, pr = p[:B], p[B:]
-    work_c, work_r = work[: coupler.N_WORK], work[coupler.N_WORK :]
-    acc_c, acc_r = acc[: coupler.N_ACC], acc[coupler.N_ACC : 2 * coupler.N_ACC]
-    # The rocker's forces in scratch rows of acc seen as (B, 4): every argument of the
-    # links' solve is then C-contiguous, so that it compiles once and vectorises.
-    fr = acc[2 * coupler.N_ACC : 2 * coupler.N_ACC + coupler.N_FORCES].reshape(
-        (B, coupler.N_FORCES)
-    )
+    pc, pr, work_c, work_r, acc_c, acc_r, fr = _views(p, work, acc, B)
     coupler.case_rigid(rigid_tables, table_of_case, row, pc, acc_c)
     _link_solve(v[:n3], vd[:n3], pc, MODEL_LINEAR, vdd[:n3], work_c, acc_c, forces)
     for c in range(B):
@@ -230,24 +240,20 @@ def _rocker_forces(fr, forces):
 
 
 @njit(cache=True)
-def bending_moments(work, p, out):
-    """Bending moments of both links, sagging positive, from ``response``'s scratch.
+def bending_moments(work, p, acc, out):
+    """Bending moments of both links, sagging positive, from ``response``'s scratch: each
+    link's ``coupler.bending_moments``.
 
     Parameters
     ----------
-    work : ndarray, shape (2 N_WORK, n3 + n4, B)
-        The scratch of the last ``response`` call (each link's z = T v in its row 1).
+    work, acc : ndarray, shapes (2 N_WORK, n3 + n4, B) and (2 N_ACC + 4, B)
+        The scratch of the last ``response`` call.
     p : ndarray, shape (2B, N_CONSTANTS)
         Constants of each case: the coupler's rows, then the rocker's.
     out : ndarray, shape (n3 + n4, B)
         Output: M_i of the coupler's stations, then the rocker's [N m].
     """
     n3 = split(p)
-    n, B = out.shape
-    for lo, count, base, row in ((0, n3, 0, 1), (n3, n - n3, B, coupler.N_WORK + 1)):
-        end_weight = 2.0 if count == 1 else 4.0 / 3.0
-        for i in range(count):
-            w_factor = end_weight if (i == 0 or i == count - 1) else 1.0
-            for c in range(B):
-                inv2l = 0.5 / p[base + c, P_L]
-                out[lo + i, c] = -p[base + c, P_EI] * work[row, i, c] * w_factor * inv2l
+    pc, pr, work_c, work_r, acc_c, acc_r, _ = _views(p, work, acc, out.shape[1])
+    coupler.bending_moments(work_c, pc, acc_c, out[:n3])
+    coupler.bending_moments(work_r, pr, acc_r, out[n3:])
