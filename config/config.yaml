@@ -66,6 +66,21 @@ sweeps:
     integration: {cycles: 2.0}
     cases_per_job: 1000
     map: true
+  four_bar_elastic:
+    # The same four-bar with its rocker elastic (the coupler's section, 9 masses): 31 x 27
+    # = 837 cases, about 4 s. Beyond L4/L3 = 1.3 and 80 rad/s the slender rocker nears its
+    # own first frequency (omega1 falls as 1/L4^2) and deflects past the model's range.
+    linkage: four-bar
+    rocker_n_masses: 9
+    parameters:
+      omega2: {linspace: [20.0, 80.0, 31]}
+      rocker_ratio: {linspace: [0.52, 1.3, 27]}
+      length_ratio: [0.3]
+      ground_ratio: [1.2]
+      n_masses: [9]
+    integration: {cycles: 2.0}
+    cases_per_job: 1000
+    map: true
 
 # Dynamic stability charts: the largest Floquet multiplier of the linearised equations
 # over omega2/omega1 and (L2/L3, M4/M3) or the axial load parameter M4 L2 omega2^2/P_Euler.
@@ -88,6 +103,16 @@ stability_charts:
     mass_ratio: [0.1, 0.25, 0.5]
     ground_ratio: 1.2
     rocker_ratio: 0.9
+    n_masses: 5
+  four_bar_elastic:
+    # The same with its rocker elastic (the coupler's section, 5 masses; its mass is its
+    # own, so one chart column): 132 monodromies of 10 coordinates, about 15 s.
+    linkage: four-bar
+    speed_ratio: {linspace: [0.05, 2.2, 44]}
+    length_ratio: [0.2, 0.3, 0.4]
+    ground_ratio: 1.2
+    rocker_ratio: 0.9
+    rocker_n_masses: 5
     n_masses: 5
 
 # The four-bar study: flexmech's own crank-rocker with the thesis's coupler (the section

@@ -14,7 +14,8 @@ from flexmech.errors import ParameterError
 from flexmech.model.four_bar import FourBar
 from flexmech.solve.drivers import response
 from flexmech.solve.floquet import largest_modulus
-from flexmech.studies.sweep import Sweep
+from flexmech.studies.axes import chart_points
+from flexmech.studies.sweep import Sweep, chunk_summary, run_summary
 from flexmech.verification import four_bar_elastic as dense
 from flexmech.verification import reference
 
@@ -203,8 +204,20 @@ def test_the_case_dataset_has_the_rockers_variables():
 
 
 def test_what_does_not_take_an_elastic_rocker_says_so():
-    with pytest.raises(ParameterError, match="rocker_n_masses = 3 is not allowed: sweeps run"):
-        Sweep("s", axes={"omega2": [40.0]}, mechanism={"rocker_n_masses": 3}, linkage="four-bar")
+    for name in ("mass_ratio", "rocker_inertia_ratio"):
+        with pytest.raises(ParameterError, match=f"axis '{name}' is not allowed with an elastic"):
+            Sweep(
+                "s",
+                axes={"omega2": [40.0], name: [0.2, 0.3]},
+                mechanism={"rocker_n_masses": 3},
+                linkage="four-bar",
+            )
+    spec = {"linkage": "four-bar", "rocker_n_masses": 3, "n_masses": 3, "speed_ratio": [0.5]}
+    with pytest.raises(ParameterError, match="mass_ratio = .* is not allowed with an elastic"):
+        chart_points({**spec, "length_ratio": [0.3], "mass_ratio": [0.1]}, {})
+    # Without it, the chart's mass ratio is the rocker's own: rho b h L4 / (rho b h L3).
+    (_, _, name, second), _ = chart_points({**spec, "length_ratio": [0.3]}, {})
+    assert name == "mass_ratio" and second.tolist() == pytest.approx([FourBar().rocker_ratio])
     with pytest.raises(ParameterError, match="model = 'foreshortening' is not allowed"):
         flexmech.simulate(linkage="four-bar", rocker_n_masses=3, model="foreshortening")
     with pytest.raises(ParameterError, match="rocker_n_masses = -1 is not allowed"):
@@ -247,7 +260,15 @@ def test_the_rockers_free_decay_has_its_rayleigh_damping_ratio():
     V, VD = np.zeros((2, 2 * steps + 1, n, modes))
     status, stop = np.zeros((2, modes), np.int64)
     args = (v0, np.zeros((n, modes)), steps, 2 * steps, 1, V, VD, status, stop)
-    rk4(code, p, table, np.zeros(modes, np.int64), layout.MODEL_LINEAR, *args, np.zeros((modes, 6)))
+    rk4(
+        code,
+        p,
+        table,
+        np.zeros(modes, np.int64),
+        layout.MODEL_LINEAR,
+        *args,
+        np.zeros((modes, layout.N_SUMMARY)),
+    )
     assert (status == layout.OK).all()
     assert np.abs(V[:, :3]).max() == 0.0  # the coupler stays at rest
     for k in range(modes):
@@ -279,3 +300,75 @@ def test_shooting_finds_the_four_bars_steady_state(rocker_n_masses):
     shot = midpoint(run.V[:, :5])
     assert revolutions > 5
     assert np.abs(shot - settled).max() <= 1e-7 * np.abs(settled).max()
+
+
+def test_a_sweep_block_of_elastic_rockers_is_each_case_on_its_own():
+    """Six four-bars of different rockers (L4/L3, so their constants, their rocker rows and
+    their crank-angle tables) in one lockstep block of a sweep: each case's summary equals
+    the peaks of its own single-case run (``run_case``, every step stored), both links'
+    and the force at O4, to rounding: a block case sees its own rocker's rows."""
+    from flexmech.io.case import case_or_failure
+    from flexmech.solve.settings import Settings
+
+    steps = 600
+    sweep = Sweep(
+        "s",
+        axes={"omega2": [40.0, 70.0], "rocker_ratio": [0.8, 0.9, 1.1]},
+        mechanism={"rocker_n_masses": 5, "n_masses": 3},
+        steps_per_cycle=steps,
+        linkage="four-bar",
+    )
+    ds = run_summary(sweep, 0, sweep.n_cases)
+    assert (ds["status"] == 0).all()
+    assert ds["peak_rocker_midpoint_deflection"].min() > 1e-4  # the rocker bends
+    for i in range(sweep.n_cases):
+        values = {k: float(ds[k][i]) for k in ("omega2", "rocker_ratio")}
+        mech = sweep.mechanism_of(values)
+        one = case_or_failure(mech, Settings(steps_per_cycle=steps, samples_per_cycle=steps))
+        last = one.isel(crank_angle=slice(steps, -1))  # the RMS window: the starts of revolution 2
+        expected = {
+            "peak_midpoint_deflection": abs(one["midpoint_deflection"]).max(),
+            "rms_midpoint_deflection": np.sqrt((last["midpoint_deflection"] ** 2).mean()),
+            "peak_rocker_midpoint_deflection": abs(one["rocker_midpoint_deflection"]).max(),
+            "rms_rocker_midpoint_deflection": np.sqrt(
+                (last["rocker_midpoint_deflection"] ** 2).mean()
+            ),
+            "peak_rocker_bending_stress": abs(one["rocker_bending_stress"]).max(),
+            "peak_joint_force_O4": np.hypot(
+                one["rocker_force_O4_axial"], one["rocker_force_O4_transverse"]
+            ).max(),
+        }
+        for name, value in expected.items():
+            assert float(ds[name][i]) == pytest.approx(float(value), rel=1e-12), (i, name)
+        peak = abs(one["rocker_bending_stress"]).max("crank_angle").argmax("rocker_station")
+        assert float(ds["peak_rocker_bending_stress_x"][i]) == pytest.approx(
+            float(one["rocker_x"][peak])
+        )
+        # The pinned-pinned rocker's first frequency, pi^2 sqrt(E I4/(rho A4 L4^4)).
+        L4 = mech.rocker_ratio * mech.L3
+        omega14 = math.pi**2 * math.sqrt(mech.E * mech.h**2 / 12 / (mech.rho * L4**4))
+        assert float(ds["rocker_first_natural_frequency"][i]) == pytest.approx(omega14)
+
+
+def test_the_sweep_command_takes_the_rocker_masses(tmp_path, monkeypatch):
+    """``flexmech sweep --linkage four-bar --rocker-masses N``: the rocker's summary measures
+    in the file; 0 is the rigid rocker, whose summary has none; -1 is refused in one line
+    (status 2). The cluster is replaced by the in-process run it distributes."""
+    from flexmech.cli import main
+    from flexmech.io.storage import read_dataset, write_dataset
+    from flexmech.studies import distributed
+
+    def run(sw, out, **_):
+        ds = chunk_summary(sw, 0)  # one chunk: every case
+        write_dataset(ds, out)
+        return ds
+
+    monkeypatch.setattr(distributed, "run", run)
+    args = ["sweep", "--linkage", "four-bar", "--omega2", "40", "--n-masses", "3"]
+    for n4, rocker in (("3", True), ("0", False)):
+        out = tmp_path / f"s{n4}.nc"
+        assert main([*args, "--rocker-masses", n4, "--cycles", "0.1", "-o", str(out)]) == 0
+        ds = read_dataset(out)
+        assert ("peak_rocker_midpoint_deflection" in ds) == rocker
+        assert float(ds["peak_midpoint_deflection"][0]) > 0
+    assert main([*args, "--rocker-masses", "-1", "-o", str(tmp_path / "x.nc")]) == 2

@@ -156,7 +156,7 @@ def test_the_coupler_response_tends_to_the_slider_cranks_like_one_over_the_rocke
         eom.rigid_table(code, theta0, math.pi / steps, geometry, table[0])
         V, VD = np.zeros((steps + 1, n, 1)), np.zeros((steps + 1, n, 1))
         zero = np.zeros((n, 1))
-        args = (zero, zero, steps, steps, 1, V, VD, status, stop, np.zeros((1, 6)))
+        args = (zero, zero, steps, steps, 1, V, VD, status, stop, np.zeros((1, layout.N_SUMMARY)))
         rk4(code, p, table, np.zeros(1, np.int64), layout.MODEL_NONLINEAR, *args)
         assert status[0] == layout.OK
         return V[:, n // 2, 0]

@@ -255,7 +255,15 @@ def test_four_bar_study_outputs(runs):
     assert summary.sizes["case"] == 6 and int((summary["status"] != 0).sum()) == 0
     chart = xr.open_dataset(results / "stability" / "four_bar.nc")
     assert (chart["largest_floquet_modulus"].sel(speed_ratio=0.1) <= 1 + 1e-4).all()
-    for name in ("four_bar_mechanism", "four_bar_midpoint", "design_map_four_bar"):
+    # The elastic rocker's sweep (n4 = 3) and chart: the rocker's measures, its own mass.
+    elastic = xr.open_dataset(results / "sweeps" / "four_bar_elastic" / "summary.nc")
+    assert int((elastic["status"] != 0).sum()) == 0
+    assert (elastic["peak_rocker_midpoint_deflection"] > 0).all()
+    chart = xr.open_dataset(results / "stability" / "four_bar_elastic.nc")
+    assert chart.attrs["rocker_n_masses"] == 3
+    assert chart["mass_ratio"].values.tolist() == pytest.approx([0.9])  # L4/L3, one section
+    names = ("four_bar_mechanism", "four_bar_midpoint", "design_map_four_bar")
+    for name in (*names, "design_map_four_bar_elastic", "stability_four_bar_elastic"):
         for ext in ("png", "pdf"):
             assert (results / "figures" / f"{name}.{ext}").stat().st_size > 1000
 

@@ -71,6 +71,19 @@ sweeps:
       - 5
     cases_per_job: 6
     map: true
+  four_bar_elastic:
+    linkage: four-bar
+    rocker_n_masses: 3
+    parameters:
+      omega2:
+      - 30.0
+      - 60.0
+      rocker_ratio:
+      - 0.6
+      - 1.2
+      n_masses:
+      - 3
+    map: true
 stability_charts:
   speed:
     speed_ratio:
@@ -101,6 +114,15 @@ stability_charts:
     - 0.3
     mass_ratio:
     - 0.25
+    n_masses: 3
+  four_bar_elastic:
+    linkage: four-bar
+    speed_ratio:
+    - 0.1
+    - 1.0
+    length_ratio:
+    - 0.3
+    rocker_n_masses: 3
     n_masses: 3
 four_bar:
   speeds:

@@ -252,6 +252,14 @@ def build_parser() -> argparse.ArgumentParser:
         choices=sorted(BRANCHES),
         help="the four-bar's assembly branch (default open)",
     )
+    sw.add_argument(
+        "--rocker-masses",
+        dest="rocker_n_masses",
+        default=None,
+        metavar="N",
+        help="the four-bar's rocker: 0 rigid (default), N >= 1 elastic with N lumped masses "
+        "(the coupler's section)",
+    )
     sw.add_argument("--cycles", default=2.0, help="crank revolutions from rest (default 2)")
     sw.add_argument(
         "--cases-per-job", default=4096, metavar="N", help="cases per dask task (default 4096)"
@@ -412,13 +420,16 @@ def _sweep(args) -> int:
             raise ParameterError(
                 "no sweep given: use --config FILE --name NAME, or ranges such as --omega2 30:70:40"
             )
+        fields = {k: getattr(args, k) for k in ("branch", "rocker_n_masses")}
+        fields = {k: v for k, v in fields.items() if v is not None}
+        checked = FourBar(**fields)  # the four-bar's own checks, its values converted
         sw = sweep.Sweep(
             name=Path(out).stem,
             axes=ranges,
             cycles=args.cycles,
             cases_per_job=args.cases_per_job,
             linkage=args.linkage,
-            mechanism={} if args.branch is None else {"branch": args.branch},
+            mechanism={k: getattr(checked, k) for k in fields},
         )
     workers = None
     if args.workers is not None:

@@ -178,13 +178,21 @@ properties:
           enum: [slider-crank, four-bar]
           default: slider-crank
           description: >-
-            the linkage of every case: the slider-crank, or the four-bar with a rigid rocker
-            (its ground_ratio, rocker_ratio, rocker_inertia_ratio axes, or their defaults
-            1.2, 0.9, 1/3; length_ratio's default 0.3; mass_ratio the rocker's)
+            the linkage of every case: the slider-crank, or the four-bar (its ground_ratio,
+            rocker_ratio, rocker_inertia_ratio axes, or their defaults 1.2, 0.9, 1/3;
+            length_ratio's default 0.3; mass_ratio the rigid rocker's; rocker_n_masses)
         branch:
           enum: [open, crossed]
           default: open
           description: the four-bar's assembly branch (not used by the slider-crank)
+        rocker_n_masses:
+          type: integer
+          minimum: 0
+          default: 0
+          description: >-
+            the four-bar's rocker: 0, rigid (of mass_ratio and rocker_inertia_ratio); n4 >= 1,
+            an elastic rocker of n4 lumped masses, of the coupler's section and material
+            (not used by the slider-crank)
         cases_per_job:
           type: integer
           minimum: 1
@@ -294,8 +302,8 @@ properties:
           enum: [slider-crank, four-bar]
           default: slider-crank
           description: >-
-            the linkage: the slider-crank, or the four-bar with a rigid rocker (its
-            length_ratio the crank's, mass_ratio the rocker's; axial_load is the slider's)
+            the linkage: the slider-crank, or the four-bar (its length_ratio the crank's,
+            mass_ratio the rigid rocker's; axial_load is the slider's)
         ground_ratio:
           type: number
           exclusiveMinimum: 0
@@ -311,6 +319,12 @@ properties:
         branch:
           enum: [open, crossed]
           description: the four-bar's assembly branch; absent, open
+        rocker_n_masses:
+          type: integer
+          minimum: 0
+          description: >-
+            the four-bar's rocker: absent or 0, rigid; n4 >= 1, elastic with n4 lumped
+            masses of the coupler's section (its mass its own: one mass_ratio at most)
       not:
         required: [mass_ratio, axial_load]
   validation:

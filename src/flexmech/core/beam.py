@@ -10,6 +10,8 @@ linkage uses these (``docs/model.md``, "The O(n) evaluation").
 
 from __future__ import annotations
 
+import math
+
 from numba import njit
 
 
@@ -108,3 +110,55 @@ def midpoint(v, c):
     if n % 2:
         return v[n // 2, c]
     return 0.5 * (v[n // 2 - 1, c] + v[n // 2, c])
+
+
+@njit(cache=True)
+def summarise_link(v, sigma, c, last, summary, moments, col):
+    """Fold one link's midpoint deflection and bending stress into case c's summary.
+
+    Parameters
+    ----------
+    v : ndarray, shape (n, B)
+        The link's deflections [m].
+    sigma : float
+        Its stress per bending moment, (h/2)/I of case c [1/m^3].
+    c : int
+        The case.
+    last : bool
+        Whether the evaluation lies in the last revolution (the RMS window).
+    summary : ndarray, shape (B, N_SUMMARY)
+        Running summary, updated in place: columns ``col`` to ``col + 3`` are the link's
+        peak |midpoint| [m], sum of midpoint squares [m^2] (``finish_link``), peak
+        |stress| [Pa] and its 1-based station, in the order of ``layout.S_PEAK_MID`` on.
+    moments : ndarray, shape (n, B)
+        The link's bending moments of the same evaluation [N m].
+    col : int
+        The link's first column (``layout.S_PEAK_MID``, ``layout.S_ROCKER_PEAK_MID``).
+    """
+    mid = midpoint(v, c)
+    summary[c, col] = max(summary[c, col], abs(mid))
+    if last:
+        summary[c, col + 1] += mid * mid
+    for i in range(v.shape[0]):
+        s = abs(moments[i, c]) * sigma
+        if s > summary[c, col + 2]:
+            summary[c, col + 2] = s
+            summary[c, col + 3] = i + 1  # 1-based, as the dataset's station
+
+
+@njit(cache=True)
+def finish_link(summary, c, rms_samples, col):
+    """Turn the link's sum of midpoint squares (column ``col + 1``) into its RMS [m].
+
+    Parameters
+    ----------
+    summary : ndarray, shape (B, N_SUMMARY)
+        Running summary of ``summarise_link``, finished in place.
+    c : int
+        The case.
+    rms_samples : int
+        Number of samples summed (>= 1).
+    col : int
+        The link's first column, as in ``summarise_link``.
+    """
+    summary[c, col + 1] = math.sqrt(summary[c, col + 1] / rms_samples)

@@ -233,9 +233,8 @@ def summarise(linkage, v, forces, p, c, last, summary, moments):
     """
     if coupler_kernels(linkage):
         coupler.summarise(v, forces, p, c, last, summary, moments)
-    elif linkage == FOUR_BAR_ELASTIC:  # the coupler's measures
-        n3 = elastic.split(p)
-        coupler.summarise(v[:n3], forces, p, c, last, summary, moments[:n3])
+    elif linkage == FOUR_BAR_ELASTIC:
+        elastic.summarise(v, forces, p, c, last, summary, moments)
 
 
 @njit(cache=True)
@@ -248,14 +247,16 @@ def finish_summary(linkage, summary, c, rms_samples):
         Linkage code (``flexmech.core.layout``).
     summary : ndarray, shape (B, N_SUMMARY)
         The running summary of ``summarise``, finished in place: RMS [m], peak joint
-        force magnitudes [N].
+        force magnitudes [N] (with an elastic rocker, its columns too).
     c : int
         The case (row of ``summary``).
     rms_samples : int
         Number of samples summed into the RMS column (>= 1).
     """
-    if coupler_kernels(linkage) or linkage == FOUR_BAR_ELASTIC:
+    if coupler_kernels(linkage):
         coupler.finish_summary(summary, c, rms_samples)
+    elif linkage == FOUR_BAR_ELASTIC:
+        elastic.finish_summary(summary, c, rms_samples)
 
 
 @njit(cache=True)

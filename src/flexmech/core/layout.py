@@ -18,9 +18,16 @@ N_CONSTANTS = 11
 
 #: Columns of the per-case summary of a summary-only run: peak |midpoint v| [m], RMS of
 #: the midpoint v over the last revolution [m], peak |bending stress| [Pa] and its station
-#: (1-based), peak |joint force| at A and at B [N].
+#: (1-based), peak |joint force| at A and at B [N]; with an elastic rocker
+#: (``FOUR_BAR_ELASTIC``) the same four measures of the rocker's midpoint and stress
+#: (``S_ROCKER``: its peak, RMS, peak stress, station) and the peak |joint force| at O4
+#: [N]. Each link's four columns are in the order of ``S_PEAK_MID`` onwards.
 S_PEAK_MID, S_RMS_MID, S_PEAK_STRESS, S_PEAK_STRESS_STATION, S_PEAK_FA, S_PEAK_FB = range(6)
-N_SUMMARY = 6
+S_ROCKER_PEAK_MID, S_ROCKER_RMS_MID, S_ROCKER_PEAK_STRESS, S_ROCKER_PEAK_STRESS_STATION = range(
+    6, 10
+)
+S_PEAK_FO4 = 10
+N_SUMMARY = 11
 
 #: Status of a case: integrated to the end, or stopped because its state became
 #: non-finite, Newton did not converge, or |v| grew beyond the bound.

@@ -296,8 +296,11 @@ def rk4_blocks(
     ----------
     linkage : int
         Linkage code.
-    p : ndarray, shape (cases, N_CONSTANTS)
-        Constants of every case, blocks contiguous.
+    p : ndarray, shape (links cases, N_CONSTANTS)
+        Constants of every case, blocks contiguous, each block's as ``rk4`` takes them:
+        with one row per case, the cases' rows; with an elastic rocker (two rows a case),
+        block b's coupler rows, then its rocker rows, at rows 2 block_start[b] to
+        2 block_start[b + 1].
     rigid_tables : ndarray, shape (tables, >= 2 max(block_steps), N_RIGID)
         As in ``rk4``: each case's table on the half-step grid of its block's step.
     table_of_case : ndarray of int64, shape (cases,)
@@ -309,7 +312,8 @@ def rk4_blocks(
     model : int
         The model of the elastic link (``MODEL_*`` of ``flexmech.core.layout``).
     n : int
-        Masses of every case.
+        Elastic coordinates of every case (with an elastic rocker n3 + n4, n3 the same
+        in every case).
     cycles : float
         Revolutions from rest [1]; each block takes round(cycles * block_steps[b]) steps.
     status, stop_step : ndarray of int64, shape (cases,)
@@ -317,6 +321,7 @@ def rk4_blocks(
     summary : ndarray, shape (cases, N_SUMMARY)
         Output per case, as in ``rk4`` (``flexmech.core.layout``, ``S_*``).
     """
+    links = p.shape[0] // table_of_case.shape[0]
     for b in prange(block_start.shape[0] - 1):
         lo = block_start[b]
         hi = block_start[b + 1]
@@ -326,7 +331,7 @@ def rk4_blocks(
         steps = block_steps[b]
         rk4(
             linkage,
-            p[lo:hi],
+            p[links * lo : links * hi],
             rigid_tables,
             table_of_case[lo:hi],
             model,

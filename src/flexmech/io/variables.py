@@ -187,6 +187,26 @@ VARIABLES: dict[str, Variable] = {
             "peak magnitude of the joint force on the coupler at the slider pin B",
         ),
         "speed_ratio": ("1", _SPEED_RATIO),
+        "peak_rocker_midpoint_deflection": (
+            "m",
+            "peak |midpoint deflection| of the elastic rocker over the run",
+        ),
+        "rms_rocker_midpoint_deflection": (
+            "m",
+            "RMS of the elastic rocker's midpoint deflection over the last revolution",
+        ),
+        "peak_rocker_bending_stress": (
+            "Pa",
+            "peak |outer-fibre bending stress| of the elastic rocker over the run and stations",
+        ),
+        "peak_rocker_bending_stress_x": (
+            "m",
+            "position x along the rocker from O4 where its peak bending stress occurs",
+        ),
+        "peak_joint_force_O4": (
+            "N",
+            "peak magnitude of the joint force on the elastic rocker by the ground at O4",
+        ),
         # Dynamic stability.
         "largest_floquet_modulus": ("1", _FLOQUET),
         "floquet_multiplier_real": (

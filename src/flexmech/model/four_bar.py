@@ -187,9 +187,9 @@ class FourBar(Mechanism):
             value = positive(name, getattr(self, name), FOUR_BAR_FIELDS[name])
             object.__setattr__(self, name, value)
         n4 = self.rocker_n_masses
-        if n4 != 0:
+        if n4 not in (0, "0"):  # 0, a rigid rocker, also as the command line gives it
             n4 = positive_int("rocker_n_masses", n4, FOUR_BAR_FIELDS["rocker_n_masses"])
-        object.__setattr__(self, "rocker_n_masses", n4)
+        object.__setattr__(self, "rocker_n_masses", int(n4))
         for name in ROCKER_SECTION:
             value = getattr(self, name)
             if value is not None:

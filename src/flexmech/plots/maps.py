@@ -92,7 +92,8 @@ def plot_design_map(summary: xr.Dataset, name: str):
     Returns
     -------
     matplotlib.figure.Figure
-        Two rows (deflection [mm], stress [MPa]) by one column per mass ratio.
+        Two rows (deflection [mm], stress [MPa]), and two more for an elastic rocker's
+        (``peak_rocker_*``), by one column per mass ratio.
     """
     g = grid(summary)
     y_name = map_axis(dict(g.sizes))
@@ -105,8 +106,18 @@ def plot_design_map(summary: xr.Dataset, name: str):
         ("peak_midpoint_deflection", 1e3, "peak |midpoint deflection| [mm]"),
         ("peak_bending_stress", 1e-6, "peak |bending stress| [MPa]"),
     ]
+    if "peak_rocker_midpoint_deflection" in g:
+        fields += [
+            ("peak_rocker_midpoint_deflection", 1e3, "rocker: peak |midpoint deflection| [mm]"),
+            ("peak_rocker_bending_stress", 1e-6, "rocker: peak |bending stress| [MPa]"),
+        ]
     fig, axes = plt.subplots(
-        2, len(mus), figsize=(4.2 * len(mus), 7), squeeze=False, sharex=True, sharey=True
+        len(fields),
+        len(mus),
+        figsize=(4.2 * len(mus), 3.5 * len(fields)),
+        squeeze=False,
+        sharex=True,
+        sharey=True,
     )
     omega1 = float(g["first_natural_frequency"].mean())
     marks = linkage == "slider-crank" and y_name == "length_ratio"
@@ -136,7 +147,7 @@ def plot_design_map(summary: xr.Dataset, name: str):
                     "top", functions=(lambda x: x / omega1, lambda r: r * omega1)
                 )
                 top.set_xlabel(r"$\omega_2/\omega_1$")
-            if row == 1:
+            if row == len(fields) - 1:
                 ax.set_xlabel(r"crank speed $\omega_2$ [rad/s]")
             if col == 0:
                 ax.set_ylabel(f"length ratio {LABELS[y_name][0]}")

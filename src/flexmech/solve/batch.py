@@ -34,10 +34,11 @@ def summaries(
 
     Parameters
     ----------
-    p : ndarray, shape (cases, N_CONSTANTS)
-        Kernel constants (``linkages.kernel_constants``).
-    n : ndarray of int, shape (cases,)
-        Masses of each case.
+    p : ndarray, shape (links cases, N_CONSTANTS)
+        Kernel constants (``Linkage.constants``): each case's row, or with an elastic
+        rocker every case's coupler row, then every case's rocker row.
+    n : ndarray of int, shape (cases,) or (cases, links)
+        Masses of each case, or of each of its elastic links (the coupler's first).
     geometry : ndarray, shape (cases, g)
         The linkage's dimensionless geometry of each case (``Linkage.geometry_rows``) [1].
     steps : ndarray of int, shape (cases,)
@@ -58,10 +59,13 @@ def summaries(
     summary : ndarray, shape (cases, N_SUMMARY)
         Summary measures (``flexmech.core.layout``, ``S_*``): peak and RMS midpoint
         deflection [m], peak bending stress [Pa] and its 1-based station, peak joint
-        forces at A and B [N]; for a case that stopped, those up to its stop only.
+        forces at A and B [N] (an elastic rocker's measures too); for a case that
+        stopped, those up to its stop only.
     """
     code = linkage.code
-    count = p.shape[0]
+    count = steps.shape[0]
+    n = np.asarray(n, np.int64).reshape(count, -1)
+    p = p.reshape(-1, count, p.shape[-1])  # (links, cases, N_CONSTANTS)
     status = np.zeros(count, np.int64)
     stop_step = np.zeros(count, np.int64)
     summary = np.zeros((count, layout.N_SUMMARY))
@@ -75,22 +79,28 @@ def summaries(
         eom.rigid_table(
             code, 0.0, math.pi / key[-1], np.ascontiguousarray(key[:-1]), tables[t, : 2 * steps_t]
         )
-    for key in np.unique(np.stack([n, steps], axis=1), axis=0):
-        idx = np.flatnonzero((n == key[0]) & (steps == key[1]))
+    # A block shares its links' n (the kernels split the state by it) and its step.
+    groups = np.column_stack([n, steps])
+    for key in np.unique(groups, axis=0):
+        idx = np.flatnonzero((groups == key).all(axis=1))
         starts = np.r_[np.arange(0, idx.size, BLOCK), idx.size].astype(np.int64)
-        block_steps = np.full(starts.size - 1, key[1], np.int64)
+        block_steps = np.full(starts.size - 1, key[-1], np.int64)
+        # Each block's rows as rk4 takes them: its coupler rows, then its next link's.
+        rows = np.concatenate(
+            [p[:, idx[a:b]].reshape(-1, p.shape[-1]) for a, b in zip(starts, starts[1:])]
+        )
         s_status = np.zeros(idx.size, np.int64)
         s_stop = np.zeros(idx.size, np.int64)
         s_summary = np.zeros((idx.size, layout.N_SUMMARY))
         rk4_blocks(
             code,
-            np.ascontiguousarray(p[idx]),
+            rows,
             tables,
             table_of_case[idx],
             starts,
             block_steps,
             model,
-            int(key[0]),
+            int(key[:-1].sum()),
             float(cycles),
             s_status,
             s_stop,

@@ -22,7 +22,7 @@ from ..errors import SolverError
 from ..model.lumped import stiffness_per_mass
 from ..model.mechanism import Mechanism
 from . import budget
-from .linkages import check_model, kernel_constants, linkage_of
+from .linkages import check_model, linkage_of
 from .settings import (
     NEWTON_TOL,
     Settings,
@@ -102,13 +102,7 @@ def case_constants(mech: Mechanism) -> np.ndarray:
         ``P_SPLIT`` column (``layout.FOUR_BAR_ELASTIC``). Blocks of B cases repeat each
         row B times (``np.repeat(..., B, axis=0)``).
     """
-    own = kernel_constants(mech.as_dict(), 1)
-    if linkage_of(mech).code != layout.FOUR_BAR_ELASTIC:
-        return own
-    own[:, layout.P_M4] = mech.M4  # the elastic rocker's mass, rho4 b4 h4 L4
-    rocker = kernel_constants(mech.rocker_beam().as_dict(), 1)
-    rocker[:, layout.P_SPLIT] = mech.n_masses
-    return np.vstack([own, rocker])
+    return linkage_of(mech).constants(mech.as_dict(), 1)
 
 
 def rigid_tables(mech: Mechanism, steps: int) -> np.ndarray:

@@ -15,7 +15,8 @@ import numpy as np
 
 from ..core import layout
 from ..errors import ParameterError
-from ..model.four_bar import BRANCHES
+from ..model.four_bar import BRANCHES, ROCKER_SECTION
+from ..model.mechanism import Mechanism
 
 #: Geometry fields given as text, and the number each stands for in the geometry row.
 TEXT_FIELDS = {"branch": BRANCHES}
@@ -79,6 +80,32 @@ class Linkage:
         """
         return self.geometry_rows(columns, 1)[0]
 
+    #: The mechanism fields the elastic links' lumped beams depend on (their spectra,
+    #: hence RK4's step limit): the coupler's.
+    beam_fields = ("n_masses", "L3", "E", "rho", "b", "h")
+    #: The fields holding each elastic link's number of masses, in the state's order.
+    mass_fields = ("n_masses",)
+
+    def constants(self, columns: Mapping, count: int) -> np.ndarray:
+        """The kernel constants of many cases, every elastic link's rows.
+
+        Parameters
+        ----------
+        columns : mapping
+            Every field of the linkage's mechanism class, each a scalar or an array of
+            ``count`` values (SI units).
+        count : int
+            Number of cases.
+
+        Returns
+        -------
+        ndarray, shape (links count, N_CONSTANTS)
+            The rows of ``kernel_constants`` (links = len(``mass_fields``)), link-major:
+            the coupler's rows of every case, then the next link's (as the kernels take
+            a block's).
+        """
+        return kernel_constants(columns, count)
+
 
 LINKAGES = {
     "slider-crank": Linkage("slider-crank", layout.SLIDER_CRANK, ("length_ratio", "offset_ratio")),
@@ -119,6 +146,71 @@ class ElasticRockerLinkage(Linkage):
         n4 = np.broadcast_to(np.asarray(columns["rocker_n_masses"], float), count)
         rows[:, self.geometry_fields.index("rocker_inertia_ratio")] = 1 / 3 - 1 / (12 * n4**2)
         return rows
+
+    beam_fields = (*Linkage.beam_fields, "rocker_ratio", "rocker_n_masses", *ROCKER_SECTION)
+    mass_fields = ("n_masses", "rocker_n_masses")
+
+    def constants(self, columns: Mapping, count: int) -> np.ndarray:
+        """As ``Linkage.constants``: the coupler's rows, its ``P_M4`` the rocker's mass
+        rho4 b4 h4 L4; then the rocker's beam's rows (``FourBar.rocker_beam``), n3 in
+        their ``P_SPLIT`` column (``layout.FOUR_BAR_ELASTIC``).
+
+        Parameters
+        ----------
+        columns : mapping
+            Every field of ``FourBar`` (``rocker_n_masses`` >= 1), scalars or arrays of
+            ``count`` values; a rocker section field None is the coupler's.
+        count : int
+            Number of cases.
+
+        Returns
+        -------
+        ndarray, shape (2 count, N_CONSTANTS)
+            The coupler's rows, then the rocker's.
+        """
+        rocker = rocker_columns(columns, count)
+        own = kernel_constants(columns, count)
+        own[:, layout.P_M4] = rocker["rho"] * rocker["b"] * rocker["h"] * rocker["L3"]
+        beam = kernel_constants(rocker, count)
+        beam[:, layout.P_SPLIT] = np.broadcast_to(columns["n_masses"], count)
+        return np.vstack([own, beam])
+
+
+def rocker_columns(columns: Mapping, count: int) -> dict:
+    """The fields of an elastic rocker's beam (``FourBar.rocker_beam``) for many cases.
+
+    Parameters
+    ----------
+    columns : mapping
+        Every field of ``FourBar``, scalars or arrays of ``count`` values.
+    count : int
+        Number of cases.
+
+    Returns
+    -------
+    dict
+        The ``kernel_constants`` fields of the rocker as a coupler: L4 in the place of
+        L3, its section (the coupler's where None), n4, the speed and damping; the crank
+        and slider fields, which its rows do not use, the ``Mechanism`` defaults'.
+    """
+
+    def column(name):
+        return np.broadcast_to(np.asarray(columns[name]), count)
+
+    section = {
+        c: np.where(np.equal(column(k), None), column(c), column(k)).astype(float)
+        for k, c in ROCKER_SECTION.items()
+    }
+    return {
+        **section,
+        "L3": column("rocker_ratio") * column("L3"),
+        "n_masses": column("rocker_n_masses"),
+        "omega2": column("omega2"),
+        "rayleigh_alpha": column("rayleigh_alpha"),
+        "rayleigh_beta": column("rayleigh_beta"),
+        "length_ratio": Mechanism.length_ratio,
+        "mass_ratio": Mechanism.mass_ratio,
+    }
 
 
 #: The four-bar whose rocker is elastic too (``FourBar.rocker_n_masses`` >= 1): the same

@@ -175,7 +175,13 @@ def check_selection(axes: dict, selection: dict, where: str) -> None:
 
 
 #: The keys of a stability chart that fix the four-bar's geometry (``FourBar`` fields).
-CHART_FOUR_BAR_KEYS = ("ground_ratio", "rocker_ratio", "branch", "rocker_inertia_ratio")
+CHART_FOUR_BAR_KEYS = (
+    "ground_ratio",
+    "rocker_ratio",
+    "branch",
+    "rocker_inertia_ratio",
+    "rocker_n_masses",
+)
 
 
 def chart_base(spec: dict, mechanism: dict) -> Mechanism:
@@ -255,6 +261,13 @@ def chart_points(spec: dict, mechanism: dict) -> tuple[tuple, list]:
             "mass_ratio",
             axis("mass_ratio", spec.get("mass_ratio", [base.mass_ratio])),
         )
+        if getattr(base, "rocker_elastic", False):
+            if "mass_ratio" in spec:
+                raise ParameterError(
+                    f"mass_ratio = {spec['mass_ratio']} is not allowed with an elastic rocker: "
+                    "its mass is its section's (rho4 b4 h4 L4); leave mass_ratio out"
+                )
+            second = np.array([base.M4 / base.M3])  # the chart's one column: the rocker's
     points = []
     for i, r in enumerate(ratio):
         for j, lam in enumerate(lams):

@@ -189,6 +189,8 @@ def chart(name: str, spec: dict, mechanism: dict) -> xr.Dataset:
             rocker_ratio=base.rocker_ratio,
             rocker_inertia_ratio=base.rocker_inertia_ratio,
         )
+        if base.rocker_elastic:
+            ds.attrs["rocker_n_masses"] = base.rocker_n_masses
     if failures:
         ds.attrs["failures"] = (
             f"{len(failures)} of {out.size} points: the monodromy failed (NaN), first: "

@@ -35,7 +35,7 @@ from ..model.validity import counted_warnings, issue
 from ..solve import budget
 from ..solve.batch import summaries
 from ..solve.floquet import largest_modulus
-from ..solve.linkages import LINKAGES, check_model, kernel_constants, linkage_of
+from ..solve.linkages import check_model, linkage_of, rocker_columns
 from ..solve.settings import Settings, model_code, rk4_step_limit
 from . import chunks
 from .axes import axis, check_selection
@@ -103,6 +103,8 @@ class Sweep:
         mechanism = dict(config["mechanism"])
         if spec["linkage"] == "four-bar":
             mechanism["branch"] = spec["branch"]
+            if spec["rocker_n_masses"]:  # a rigid rocker's sweep keeps the attributes it had
+                mechanism["rocker_n_masses"] = spec["rocker_n_masses"]
         return cls(
             name=name,
             axes={k: axis(k, v) for k, v in spec["parameters"].items()},
@@ -144,11 +146,12 @@ class Sweep:
                 "mapping of Mechanism fields to values"
             )
         fixed = kind().replace(**self.mechanism)  # unknown fields: one line, not a TypeError
-        if getattr(fixed, "rocker_elastic", False):
+        unused = [k for k in ("mass_ratio", "rocker_inertia_ratio") if k in self.axes]
+        if getattr(fixed, "rocker_elastic", False) and unused:
             raise ParameterError(
-                f"sweep {self.name!r}: rocker_n_masses = {fixed.rocker_n_masses} is not allowed: "
-                "sweeps run the four-bar with a rigid rocker (rocker_n_masses = 0); an elastic "
-                "rocker runs one case at a time (flexmech.simulate)"
+                f"sweep {self.name!r}: axis {unused[0]!r} is not allowed with an elastic rocker "
+                f"(rocker_n_masses = {fixed.rocker_n_masses}): its mass and inertia are its "
+                "section's (rho4 b4 h4 L4)"
             )
         # Every axis through ``axis`` (idempotent on its own output): checked, each value once.
         self.axes = {k: axis(k, v) for k, v in self.axes.items()}
@@ -279,11 +282,11 @@ def columns(sweep: Sweep, values: dict, count: int) -> dict:
     }
 
 
-def _steps(sweep: Sweep, values: dict, count: int) -> np.ndarray:
+def _steps(sweep: Sweep, linkage, values: dict, count: int) -> np.ndarray:
     """Steps per revolution of each case: RK4 at STEP_FRACTION of its limit, or the sweep's own."""
     base = sweep.mechanism_of({})
-    # The RK4 limit depends on the beam alone: one eigenvalue problem per distinct beam.
-    beam = ("n_masses", "L3", "E", "rho", "b", "h")
+    # The RK4 limit depends on the links' beams alone: one eigenproblem per distinct set.
+    beam = linkage.beam_fields
     keys = list(zip(*(np.broadcast_to(values.get(k, getattr(base, k)), count) for k in beam)))
     limit = {key: rk4_step_limit(base.replace(**dict(zip(beam, key)))) for key in set(keys)}
     dt_max = np.array([limit[k] for k in keys])
@@ -328,16 +331,13 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
     count = hi - lo
     values = sweep.case_values(lo, hi)
     col = columns(sweep, values, count)
-    p = kernel_constants(col, count)
-    n = col["n_masses"].astype(np.int64)
-    A = col["b"] * col["h"]
-    I = col["b"] * col["h"] ** 3 / 12  # noqa: E741 - the symbol of beam theory
-    omega1 = math.pi**2 * np.sqrt(col["E"] * I / (col["rho"] * A * col["L3"] ** 4))
-    steps = _steps(sweep, values, count)
-    linkage = LINKAGES[sweep.linkage]
+    linkage = linkage_of(sweep.mechanism_of({}))
+    p = linkage.constants(col, count)
+    n = np.column_stack([col[k] for k in linkage.mass_fields]).astype(np.int64)
+    steps = _steps(sweep, linkage, values, count)
     geometry = linkage.geometry_rows(col, count)
     what = f"sweep {sweep.name!r}: cases {lo}..{hi - 1} ({int(steps.max())} steps per revolution)"
-    budget.require_work(what, float(np.sum(sweep.cycles * steps * n)))
+    budget.require_work(what, float(np.sum(sweep.cycles * steps * n.sum(axis=1))))
     tables = len(np.unique(np.column_stack([geometry, steps]), axis=0))
     width = eom.table_width(linkage.code)
     budget.require_memory(what, budget.table_bytes(int(steps.max()), width, tables))
@@ -346,20 +346,31 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
     )
     failed = status != layout.OK
     summary[failed] = np.nan
-    angle = np.where(failed, 360.0 * stop_step / steps, np.nan)
-    station = np.nan_to_num(summary[:, layout.S_PEAK_STRESS_STATION], nan=1.0)
-    x_peak = np.where(failed, np.nan, (2 * station - 1) * p[:, layout.P_L])
     data = {
         "peak_midpoint_deflection": summary[:, layout.S_PEAK_MID],
         "rms_midpoint_deflection": summary[:, layout.S_RMS_MID],
         "peak_bending_stress": summary[:, layout.S_PEAK_STRESS],
-        "peak_bending_stress_x": x_peak,
+        "peak_bending_stress_x": _peak_x(summary, layout.S_PEAK_STRESS_STATION, p[:count]),
         "peak_joint_force_A": summary[:, layout.S_PEAK_FA],
         "peak_joint_force_B": summary[:, layout.S_PEAK_FB],
-        "speed_ratio": p[:, layout.P_OMEGA2] / omega1,
-        "first_natural_frequency": omega1,
+        "speed_ratio": p[:count, layout.P_OMEGA2] / _omega1(col),
+        "first_natural_frequency": _omega1(col),
+    }
+    if len(linkage.mass_fields) > 1:  # the elastic rocker's rows follow the coupler's
+        rocker = p[count:]
+        data |= {
+            "peak_rocker_midpoint_deflection": summary[:, layout.S_ROCKER_PEAK_MID],
+            "rms_rocker_midpoint_deflection": summary[:, layout.S_ROCKER_RMS_MID],
+            "peak_rocker_bending_stress": summary[:, layout.S_ROCKER_PEAK_STRESS],
+            "peak_rocker_bending_stress_x": _peak_x(
+                summary, layout.S_ROCKER_PEAK_STRESS_STATION, rocker
+            ),
+            "peak_joint_force_O4": summary[:, layout.S_PEAK_FO4],
+            "rocker_first_natural_frequency": _omega1(rocker_columns(col, count)),
+        }
+    data |= {
         "steps_per_cycle": steps.astype(np.int32),
-        "failure_crank_angle": angle,
+        "failure_crank_angle": np.where(failed, 360.0 * stop_step / steps, np.nan),
         "status": status.astype(np.int8),
     }
     if sweep.stability:
@@ -374,6 +385,23 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
     coords["case"] = np.arange(lo, hi, dtype=np.int64)
     ds = xr.Dataset({k: ("case", v) for k, v in data.items()}, coords=coords)
     return label(ds)
+
+
+def _omega1(col: dict) -> np.ndarray:
+    """First natural frequency of each case's pinned-pinned link at rest [rad/s], from
+    its fields (``columns``; the rocker's: ``rocker_columns``)."""
+    A = col["b"] * col["h"]
+    I = col["b"] * col["h"] ** 3 / 12  # noqa: E741 - the symbol of beam theory
+    return math.pi**2 * np.sqrt(col["E"] * I / (col["rho"] * A * col["L3"] ** 4))
+
+
+def _peak_x(summary: np.ndarray, column: int, p: np.ndarray) -> np.ndarray:
+    """Where along its link each case's peak stress occurs: x = (2 i - 1) l of its 1-based
+    station i [m]; NaN for a failed case."""
+    station = summary[:, column]
+    return np.where(
+        np.isnan(station), np.nan, (2 * np.nan_to_num(station, nan=1.0) - 1) * p[:, layout.P_L]
+    )
 
 
 def _modulus_or_nan(mech: Mechanism) -> float:
@@ -414,6 +442,15 @@ def summary_warnings(ds: xr.Dataset) -> list[str]:
         ds["speed_ratio"].values,
         ds["peak_midpoint_deflection"].values / L3,
     )
+    if "peak_rocker_midpoint_deflection" in ds:  # the elastic rocker's own checks
+        L4 = _column("rocker_ratio") * L3
+        h4 = _column("h") if base.rocker_h is None else base.rocker_h
+        out += counted_warnings(
+            h4 / L4 * np.ones(ds.sizes["case"]),
+            _column("omega2") / ds["rocker_first_natural_frequency"].values,
+            ds["peak_rocker_midpoint_deflection"].values / L4,
+            unit="cases (the elastic rocker)",
+        )
     if "largest_floquet_modulus" in ds:
         failed = int(np.count_nonzero(np.isnan(ds["largest_floquet_modulus"].values)))
         if failed:
@@ -504,14 +541,17 @@ def sweep_attributes(sweep: Sweep, content: str = "summary measures") -> dict:
     # The slider-crank's wording is that of the datasets before the four-bar (their
     # digests, tests/test_workflow.py); a four-bar sweep names its linkage.
     what = "slider-crank" if sweep.linkage == "slider-crank" else "four-bar's"
+    links = "coupler"
+    if getattr(sweep.mechanism_of({}), "rocker_elastic", False):
+        links = "coupler and rocker"
     attrs = {
         **global_attributes(
-            f"flexmech sweep {sweep.name!r}: {content} of the elastic {what} coupler",
-            f"The design-space sweep {sweep.name!r} of the elastic {what} coupler over "
-            f"{', '.join(sweep.axes)}, one case per point of their product: per case the peak "
-            "and RMS midpoint deflection, the peak bending stress and where it occurs, the "
-            "peak joint forces, omega2/omega1 and the status (the summary); the full "
-            "histories of the cases the sweep selects (the histories).",
+            f"flexmech sweep {sweep.name!r}: {content} of the elastic {what} {links}",
+            f"The design-space sweep {sweep.name!r} of the elastic {what} {links} over "
+            f"{', '.join(sweep.axes)}, one case per point of their product: per case (of each "
+            "elastic link) the peak and RMS midpoint deflection, the peak bending stress and "
+            "where it occurs, the peak joint forces, omega2/omega1 and the status (the "
+            "summary); the full histories of the cases the sweep selects (the histories).",
         ),
         "sweep_name": sweep.name,
         "sweep": json.dumps(spec, sort_keys=True),

@@ -24,8 +24,11 @@ scratch of ``eom.scratch`` (the coupler's rows of ``work`` and ``acc``, then the
 
 from __future__ import annotations
 
+import math
+
 from numba import njit
 
+from ..beam import finish_link, summarise_link
 from ..layout import (
     MODEL_LINEAR,
     MODEL_NONLINEAR,
@@ -33,7 +36,10 @@ from ..layout import (
     P_L3,
     P_M,
     P_OMEGA2,
+    P_SIGMA,
     P_SPLIT,
+    S_PEAK_FO4,
+    S_ROCKER_PEAK_MID,
 )
 from ..slider_crank import coupler
 from .kinematics import R_AL4, R_C34, R_OM4, R_S34
@@ -257,3 +263,52 @@ def bending_moments(work, p, acc, out):
     pc, pr, work_c, work_r, acc_c, acc_r, _ = _views(p, work, acc, out.shape[1])
     coupler.bending_moments(work_c, pc, acc_c, out[:n3])
     coupler.bending_moments(work_r, pr, acc_r, out[n3:])
+
+
+@njit(cache=True)
+def summarise(v, forces, p, c, last, summary, moments):
+    """Fold one evaluation of case c into its summary: the coupler's measures
+    (``coupler.summarise``), the rocker's midpoint and stress, the force at O4.
+
+    Parameters
+    ----------
+    v : ndarray, shape (n3 + n4, B)
+        Deflections of both links [m].
+    forces : ndarray, shape (B, N_FORCES)
+        Joint forces of the same evaluation (``response``) [N].
+    p : ndarray, shape (2B, N_CONSTANTS)
+        Constants: the coupler's rows, then the rocker's.
+    c : int
+        The case.
+    last : bool
+        Whether the evaluation lies in the last revolution (the RMS window).
+    summary : ndarray, shape (B, N_SUMMARY)
+        Running summary (``flexmech.core.layout``, ``S_*``), updated in place.
+    moments : ndarray, shape (n3 + n4, B)
+        Bending moments of both links of the same evaluation [N m].
+    """
+    n3 = split(p)
+    sigma4 = p[p.shape[0] // 2 + c, P_SIGMA]
+    coupler.summarise(v[:n3], forces, p, c, last, summary, moments[:n3])
+    summarise_link(v[n3:], sigma4, c, last, summary, moments[n3:], S_ROCKER_PEAK_MID)
+    f = forces[c, coupler.N_FORCES] ** 2 + forces[c, coupler.N_FORCES + 1] ** 2
+    summary[c, S_PEAK_FO4] = max(summary[c, S_PEAK_FO4], f)
+
+
+@njit(cache=True)
+def finish_summary(summary, c, rms_samples):
+    """Close case c's summary: the coupler's (``coupler.finish_summary``), the rocker's RMS
+    and the peak force magnitude at O4.
+
+    Parameters
+    ----------
+    summary : ndarray, shape (B, N_SUMMARY)
+        Running summary of ``summarise``, finished in place.
+    c : int
+        The case.
+    rms_samples : int
+        Number of samples summed into the RMS columns (>= 1).
+    """
+    coupler.finish_summary(summary, c, rms_samples)
+    finish_link(summary, c, rms_samples, S_ROCKER_PEAK_MID)
+    summary[c, S_PEAK_FO4] = math.sqrt(summary[c, S_PEAK_FO4])

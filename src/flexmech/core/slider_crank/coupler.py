@@ -38,7 +38,7 @@ import math
 
 from numba import njit
 
-from ..beam import apply_T, midpoint
+from ..beam import apply_T, finish_link, summarise_link
 from ..layout import (
     P_ALPHA,
     P_BETA,
@@ -52,9 +52,6 @@ from ..layout import (
     S_PEAK_FA,
     S_PEAK_FB,
     S_PEAK_MID,
-    S_PEAK_STRESS,
-    S_PEAK_STRESS_STATION,
-    S_RMS_MID,
 )
 from .kinematics import coupler_angle
 
@@ -435,15 +432,7 @@ def summarise(v, forces, p, c, last, summary, moments):
     moments : ndarray, shape (n, B)
         Bending moments of the same evaluation [N m].
     """
-    mid = midpoint(v, c)
-    summary[c, S_PEAK_MID] = max(summary[c, S_PEAK_MID], abs(mid))
-    if last:
-        summary[c, S_RMS_MID] += mid * mid
-    for i in range(v.shape[0]):
-        s = abs(moments[i, c]) * p[c, P_SIGMA]
-        if s > summary[c, S_PEAK_STRESS]:
-            summary[c, S_PEAK_STRESS] = s
-            summary[c, S_PEAK_STRESS_STATION] = i + 1  # 1-based, as the dataset's station
+    summarise_link(v, p[c, P_SIGMA], c, last, summary, moments, S_PEAK_MID)
     summary[c, S_PEAK_FA] = max(summary[c, S_PEAK_FA], forces[c, 0] ** 2 + forces[c, 1] ** 2)
     summary[c, S_PEAK_FB] = max(summary[c, S_PEAK_FB], forces[c, 2] ** 2 + forces[c, 3] ** 2)
 
@@ -462,6 +451,6 @@ def finish_summary(summary, c, rms_samples):
     rms_samples : int
         Number of samples summed into the RMS column (>= 1).
     """
-    summary[c, S_RMS_MID] = math.sqrt(summary[c, S_RMS_MID] / rms_samples)
+    finish_link(summary, c, rms_samples, S_PEAK_MID)
     summary[c, S_PEAK_FA] = math.sqrt(summary[c, S_PEAK_FA])
     summary[c, S_PEAK_FB] = math.sqrt(summary[c, S_PEAK_FB])
