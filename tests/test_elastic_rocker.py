@@ -138,7 +138,10 @@ def test_a_stiff_rocker_is_the_rigid_rocker_of_the_same_inertia():
     kw = dict(linkage="four-bar", cycles=1, integrator="generalized-alpha", rho_inf=0.5)
     peaks = []
     for E4 in (6.9e14, 6.9e16):
-        stiff = flexmech.simulate(rocker_n_masses=3, rocker_E=E4, **kw)
+        # As the stiff coupler's (tests/test_four_bar.py): the step does not resolve the
+        # stiff rocker's modes, which is the point; their vibration is not the result.
+        with pytest.warns(flexmech.FlexmechWarning, match="the elastic rocker: time step"):
+            stiff = flexmech.simulate(rocker_n_masses=3, rocker_E=E4, **kw)
         peaks.append(float(np.abs(stiff["rocker_deflection"]).max()))
     # The rocker's deflection falls as 1/E4 (measured 1.73e-7, 1.69e-9 m: order 1.00).
     assert math.log10(peaks[0] / peaks[1]) / 2 == pytest.approx(1.0, abs=0.02)
@@ -302,11 +305,13 @@ def test_shooting_finds_the_four_bars_steady_state(rocker_n_masses):
     assert np.abs(shot - settled).max() <= 1e-7 * np.abs(settled).max()
 
 
-def test_a_sweep_block_of_elastic_rockers_is_each_case_on_its_own():
+@pytest.mark.parametrize("n3", [3, 0])
+def test_a_sweep_block_of_elastic_rockers_is_each_case_on_its_own(n3):
     """Six four-bars of different rockers (L4/L3, so their constants, their rocker rows and
     their crank-angle tables) in one lockstep block of a sweep: each case's summary equals
     the peaks of its own single-case run (``run_case``, every step stored), both links'
-    and the force at O4, to rounding: a block case sees its own rocker's rows."""
+    (a rigid coupler, n3 = 0: the rocker's alone) and the force at O4, to rounding: a
+    block case sees its own rocker's rows."""
     from flexmech.io.case import case_or_failure
     from flexmech.solve.settings import Settings
 
@@ -314,7 +319,7 @@ def test_a_sweep_block_of_elastic_rockers_is_each_case_on_its_own():
     sweep = Sweep(
         "s",
         axes={"omega2": [40.0, 70.0], "rocker_ratio": [0.8, 0.9, 1.1]},
-        mechanism={"rocker_n_masses": 5, "n_masses": 3},
+        mechanism={"rocker_n_masses": 5, "n_masses": n3},
         steps_per_cycle=steps,
         linkage="four-bar",
     )
@@ -327,8 +332,6 @@ def test_a_sweep_block_of_elastic_rockers_is_each_case_on_its_own():
         one = case_or_failure(mech, Settings(steps_per_cycle=steps, samples_per_cycle=steps))
         last = one.isel(crank_angle=slice(steps, -1))  # the RMS window: the starts of revolution 2
         expected = {
-            "peak_midpoint_deflection": abs(one["midpoint_deflection"]).max(),
-            "rms_midpoint_deflection": np.sqrt((last["midpoint_deflection"] ** 2).mean()),
             "peak_rocker_midpoint_deflection": abs(one["rocker_midpoint_deflection"]).max(),
             "rms_rocker_midpoint_deflection": np.sqrt(
                 (last["rocker_midpoint_deflection"] ** 2).mean()
@@ -338,6 +341,16 @@ def test_a_sweep_block_of_elastic_rockers_is_each_case_on_its_own():
                 one["rocker_force_O4_axial"], one["rocker_force_O4_transverse"]
             ).max(),
         }
+        if n3:
+            expected["peak_midpoint_deflection"] = abs(one["midpoint_deflection"]).max()
+            mid = last["midpoint_deflection"]
+            expected["rms_midpoint_deflection"] = np.sqrt((mid**2).mean())
+        else:
+            assert "peak_midpoint_deflection" not in ds
+        forces = {"A": "joint_force_A", "B": "joint_force_B"}
+        for pin, name in forces.items():
+            magnitude = np.hypot(one[f"{name}_axial"], one[f"{name}_transverse"])
+            expected[f"peak_joint_force_{pin}"] = magnitude.max()
         for name, value in expected.items():
             assert float(ds[name][i]) == pytest.approx(float(value), rel=1e-12), (i, name)
         peak = abs(one["rocker_bending_stress"]).max("crank_angle").argmax("rocker_station")

@@ -144,8 +144,9 @@ def test_every_dataset_has_what_acdd_asks(runs):
     # parts (16 cases, 5 a job), 2 stability charts, the validation report and its 2 parts
     # (convergence, Galerkin at one speed), the FE comparison and its part (one speed), the
     # steady state: 20; and the four-bar's: its sweep's summary and one part (6 cases, 6 a
-    # job), its chart and the study's histories: 24.
-    assert len(paths) == 6 + 6 + 2 + 3 + 2 + 1 + 4, paths
+    # job), its chart and the study's histories: 24; the elastic rocker's sweep (its
+    # summary, one part) and chart: 27.
+    assert len(paths) == 6 + 6 + 2 + 3 + 2 + 1 + 4 + 3, paths
     scores = {p.relative_to(results).as_posix(): check_acdd(p) for p in paths}
     # Before the ACDD attributes chapter3.nc scored 35 of 107; now all but the standard
     # names and what cannot apply (tests/test_archive.py, check_acdd). The slider's offset

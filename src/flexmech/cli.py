@@ -73,6 +73,7 @@ CASE_FLAGS = {
     "rocker_rho": "--rocker-rho",
     "rocker_b": "--rocker-b",
     "rocker_h": "--rocker-h",
+    "coupler_inertia_ratio": "--coupler-inertia-ratio",
 }
 
 
@@ -328,11 +329,11 @@ def _simulate(args) -> int:
         rho_inf=args.rho_inf,
     )
     write_dataset(ds, args.output)
-    peak = float(abs(ds["midpoint_deflection"]).max())
-    print(
-        f"wrote {args.output}: peak |midpoint deflection| {peak:.6g} m over "
-        f"{ds.attrs['cycles']:g} revolutions"
-    )
+    name = "midpoint_deflection" if "midpoint_deflection" in ds else "rocker_midpoint_deflection"
+    peak = float(abs(ds[name]).max())
+    what = "midpoint deflection" if name == "midpoint_deflection" else "rocker midpoint deflection"
+    cycles = ds.attrs["cycles"]
+    print(f"wrote {args.output}: peak |{what}| {peak:.6g} m over {cycles:g} revolutions")
     return 0
 
 

@@ -46,7 +46,9 @@ FOUR_BAR = 2
 #: then the rocker's n4, and its constants (2B, N_CONSTANTS) the coupler's rows of
 #: ``P_*``, then the rocker's in the same layout (its length in the place of L3, its
 #: lumped mass, EI, half spacing, ...), whose ``P_SPLIT`` column, the crank's in the
-#: coupler's rows, holds n3: each link's rows a contiguous block.
+#: coupler's rows, holds n3: each link's rows a contiguous block. n3 = 0 is a rigid
+#: coupler (with the elastic rocker): its rows hold its mass M3 in ``P_M`` and its
+#: moment of inertia about A in ``P_EI``.
 FOUR_BAR_ELASTIC = 3
 P_SPLIT = P_L2
 

@@ -58,6 +58,15 @@ ELASTIC_ROCKER_SUMMARY = (
     "driving torque, with the case's mechanism and integration step."
 )
 
+RIGID_COUPLER_TITLE = "flexmech case: four-bar with a rigid coupler and an elastic rocker"
+RIGID_COUPLER_SUMMARY = (
+    "One case of the four-bar O2 A B O4 whose coupler AB is rigid (a bar of the given "
+    "inertia) and whose rocker O4B is elastic (the lumped-mass beam of Çömen 2011): over "
+    "crank angle, the rocker's transverse deflection, bending moment and bending stress at "
+    "each lumped mass and its midpoint deflection, the joint forces at A, B and O4, and the "
+    "crank's driving torque, with the case's mechanism and integration step."
+)
+
 
 def linkage_part(mech: Mechanism) -> tuple[dict, dict, tuple[str, str]]:
     """What a dataset of one mechanism records of its linkage.
@@ -86,6 +95,9 @@ def linkage_part(mech: Mechanism) -> tuple[dict, dict, tuple[str, str]]:
             "rocker_inertia": ((), mech.I4),
         }
         attrs = {"linkage": "four-bar", "branch": mech.branch, "mechanism_source": FOUR_BAR_SOURCE}
+        if not mech.coupler_elastic:
+            attrs.update(coupler="rigid", rocker="elastic")
+            return data, attrs, (RIGID_COUPLER_TITLE, RIGID_COUPLER_SUMMARY)
         if mech.rocker_elastic:
             attrs["rocker"] = "elastic"
             return data, attrs, (ELASTIC_ROCKER_TITLE, ELASTIC_ROCKER_SUMMARY)
@@ -142,6 +154,39 @@ def rocker_part(mech: Mechanism, W: np.ndarray, moments: np.ndarray, forces: np.
     return data
 
 
+def link_warnings(mech: Mechanism, run: Run, integrator: str, completed: bool) -> list[str]:
+    """The validity checks of each elastic link: its slenderness and speed ratio, the step
+    and, for a completed run, its peak deflection (``flexmech.model.validity``).
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The case.
+    run : Run
+        Its stored states.
+    integrator : str
+        The integrator of the run.
+    completed : bool
+        Whether the run completed (a failed one's deflections are NaN).
+
+    Returns
+    -------
+    list of str
+        The messages; an elastic rocker's begin "the elastic rocker: " (its h4/L4, its own
+        omega1, its deflection over L4).
+    """
+    out, at = [], 0
+    for k, beam in enumerate(mech.link_beams()):
+        found = input_warnings(beam) + step_warnings(beam, run.dt, integrator)
+        if completed:
+            V = run.V[:, at : at + beam.n_masses]
+            found += response_warnings(beam, float(np.max(np.abs(V))))
+        at += beam.n_masses
+        elastic_rocker = k > 0 or not mech.coupler_elastic
+        out += [f"the elastic rocker: {m}" if elastic_rocker else m for m in found]
+    return out
+
+
 def case_dataset(
     mech: Mechanism, settings: Settings, run: Run, failure: SolverError | None = None
 ) -> xr.Dataset:
@@ -174,12 +219,20 @@ def case_dataset(
     hist = ("crank_angle",)
     per_station = ("crank_angle", "station")
     V = run.V[:, :n]
-    data = {
-        "deflection": (per_station, V),
-        "midpoint_deflection": (hist, midpoint(V)),
-        "bending_moment": (per_station, moments[:, :n]),
-        "bending_stress": (per_station, moments[:, :n] * (0.5 * mech.h) / mech.I),
-    }
+    data, coupler_coords = {}, {}
+    if mech.coupler_elastic:
+        data = {
+            "deflection": (per_station, V),
+            "midpoint_deflection": (hist, midpoint(V)),
+            "bending_moment": (per_station, moments[:, :n]),
+            "bending_stress": (per_station, moments[:, :n] * (0.5 * mech.h) / mech.I),
+        }
+        coupler_coords = {
+            "station": ("station", np.arange(1, n + 1, dtype=np.int32)),
+            "x": ("station", stations(n, mech.L3)),
+        }
+    else:  # a rigid coupler (a four-bar's): its inertia, no deflection
+        data["coupler_inertia"] = ((), mech.I3)
     data.update({name: (hist, forces[:, k]) for k, name in enumerate(JOINT_FORCES)})
     data["crank_torque"] = (hist, torque)
     rocker_coords = {}
@@ -207,8 +260,7 @@ def case_dataset(
     coords = {
         "crank_angle": ("crank_angle", np.degrees(run.theta)),
         "time": ("crank_angle", run.theta / mech.omega2),
-        "station": ("station", np.arange(1, n + 1, dtype=np.int32)),
-        "x": ("station", stations(n, mech.L3)),
+        **coupler_coords,
         "omega2": mech.omega2,
         "mass_ratio": mech.mass_ratio,
         "length_ratio": mech.length_ratio,
@@ -227,9 +279,7 @@ def case_dataset(
     )
     if settings.integrator == "generalized-alpha":
         ds.attrs["rho_inf"] = settings.rho_inf
-    doubts = input_warnings(mech) + step_warnings(mech, run.dt, settings.integrator)
-    if failure is None:
-        doubts += response_warnings(mech, float(np.max(np.abs(V))))
+    doubts = link_warnings(mech, run, settings.integrator, failure is None)
     if doubts:
         ds.attrs["warnings"] = "; ".join(doubts)
     ds = label(ds)

@@ -547,7 +547,7 @@ _RANGES = {
     "axial_load": (0.0, math.inf, True, False),
     "case": (0, math.inf, True, True),
     "station": (1, math.inf, True, True),
-    "n_masses": (1, math.inf, True, True),
+    "n_masses": (0, math.inf, True, True),  # 0: a four-bar's rigid coupler
     "multiplier": (1, math.inf, True, True),
     "mode": (1, math.inf, True, True),
     "n_ladder": (1, math.inf, True, True),

@@ -152,6 +152,10 @@ VARIABLES: dict[str, Variable] = {
         "ground_length": ("m", "four-bar ground length L1, from the crank pivot O2 to O4"),
         "rocker_length": ("m", "four-bar rocker length L4, from O4 to the pin B"),
         "rocker_inertia": ("kg m2", "four-bar rigid rocker's moment of inertia I4 about O4"),
+        "coupler_inertia": (
+            "kg m2",
+            "four-bar rigid coupler's moment of inertia I3 about its centre",
+        ),
         "youngs_modulus": ("Pa", "Young's modulus E of the coupler"),
         "density": ("kg m-3", "density rho of the coupler"),
         "section_width": ("m", "width b of the coupler's rectangular section"),

@@ -28,6 +28,7 @@ FOUR_BAR_FIELDS = {
     "rocker_rho": "density of an elastic rocker [kg/m^3] (None: the coupler's)",
     "rocker_b": "section width of an elastic rocker [m] (None: the coupler's)",
     "rocker_h": "section height of an elastic rocker [m] (None: the coupler's)",
+    "coupler_inertia_ratio": "a rigid coupler's inertia about its centre over M3 L3^2 [1]",
 }
 
 #: The elastic rocker's section and material fields, and the coupler's they default to.
@@ -161,6 +162,13 @@ class FourBar(Mechanism):
     rocker_E, rocker_rho, rocker_b, rocker_h : float or None
         The elastic rocker's Young's modulus [Pa], density [kg/m^3], section width and
         height [m], each > 0; None (default): the coupler's ``E``, ``rho``, ``b``, ``h``.
+    n_masses : int
+        The coupler's lumped masses, as ``Mechanism``'s (default 9); 0 with an elastic
+        rocker: the coupler is rigid, a bar of mass M3 = rho b h L3 (its section's) with
+        its centre at mid-chord and the inertia below (``docs/model.md``, Section 14).
+    coupler_inertia_ratio : float
+        A rigid coupler's moment of inertia about its centre over M3 L3^2 [1], > 0; 1/12
+        (default) is a uniform bar. Not used by an elastic coupler.
 
     Raises
     ------
@@ -181,9 +189,11 @@ class FourBar(Mechanism):
     rocker_rho: float | None = None
     rocker_b: float | None = None
     rocker_h: float | None = None
+    coupler_inertia_ratio: float = 1.0 / 12.0
 
     def __post_init__(self):
-        for name in ("ground_ratio", "rocker_ratio", "rocker_inertia_ratio"):
+        ratios = ("ground_ratio", "rocker_ratio", "rocker_inertia_ratio", "coupler_inertia_ratio")
+        for name in ratios:
             value = positive(name, getattr(self, name), FOUR_BAR_FIELDS[name])
             object.__setattr__(self, name, value)
         n4 = self.rocker_n_masses
@@ -205,6 +215,18 @@ class FourBar(Mechanism):
                 "offset is the slider-crank's (the four-bar's ground is ground_ratio)"
             )
         super().__post_init__()
+
+    def _checked_n_masses(self, value, what: str) -> int:
+        """As ``Mechanism``'s, and 0, a rigid coupler, where the rocker is elastic."""
+        if value not in (0, "0"):
+            return super()._checked_n_masses(value, what)
+        if not self.rocker_elastic:
+            raise ParameterError(
+                "n_masses = 0 (a rigid coupler) is not allowed with a rigid rocker: a "
+                "linkage with no elastic link has nothing to integrate; give n_masses >= 1 "
+                "or rocker_n_masses >= 1"
+            )
+        return 0
 
     @classmethod
     def turns_fully(cls, length_ratio, ground_ratio, rocker_ratio, **_):
@@ -276,6 +298,12 @@ class FourBar(Mechanism):
         return self.rocker_inertia_ratio * self.M4 * self.lengths[3] ** 2
 
     @property
+    def I3(self) -> float:
+        """A rigid coupler's moment of inertia about its centre, coupler_inertia_ratio
+        M3 L3^2 [kg m^2]."""
+        return self.coupler_inertia_ratio * self.M3 * self.L3**2
+
+    @property
     def rocker_elastic(self) -> bool:
         """Whether the rocker is an elastic beam (``rocker_n_masses`` >= 1)."""
         return self.rocker_n_masses > 0
@@ -326,9 +354,11 @@ class FourBar(Mechanism):
         tuple of Mechanism
             One per elastic link, in the order of the state's coordinates.
         """
-        if self.rocker_elastic:
-            return self.replace(rocker_n_masses=0), self.rocker_beam()
-        return (self,)
+        if not self.rocker_elastic:
+            return (self,)
+        if not self.coupler_elastic:
+            return (self.rocker_beam(),)
+        return self.replace(rocker_n_masses=0), self.rocker_beam()
 
     @property
     def n_coordinates(self) -> int:

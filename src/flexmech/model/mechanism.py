@@ -107,7 +107,7 @@ class Mechanism:
             elif f.name.startswith("rayleigh_"):
                 checked = non_negative(f.name, value, what)
             elif f.name == "n_masses":
-                checked = positive_int(f.name, value, what)
+                checked = self._checked_n_masses(value, what)
             elif f.name == "offset_ratio":
                 checked = real(f.name, value, what)
             else:
@@ -115,6 +115,11 @@ class Mechanism:
             object.__setattr__(self, f.name, checked)
         self._check_geometry()
         self._check_derived()
+
+    def _checked_n_masses(self, value, what: str) -> int:
+        """The coupler's number of masses, checked: the slider-crank's coupler is elastic,
+        n >= 1 (``FourBar`` also takes 0, a rigid coupler)."""
+        return positive_int("n_masses", value, what)
 
     def _check_geometry(self) -> None:
         """Refuse a linkage whose crank cannot turn through a full revolution.
@@ -155,7 +160,8 @@ class Mechanism:
     def _check_derived(self) -> None:
         """Refuse fields whose derived quantities overflow or underflow (e.g. rho = 1e-300):
         every quantity the model computes from them must be a finite number > 0."""
-        n, L3, E, rho, b, h = self.n_masses, self.L3, self.E, self.rho, self.b, self.h
+        L3, E, rho, b, h = self.L3, self.E, self.rho, self.b, self.h
+        n = max(self.n_masses, 1)  # a rigid coupler (a four-bar's n = 0): its section's M3
         spacing = L3 / (2 * n)  # l: half the mass spacing [m]
         derived = {
             "section area A = b h [m^2]": lambda: b * h,
@@ -316,6 +322,12 @@ class Mechanism:
     def n_coordinates(self) -> int:
         """Elastic coordinates of the state: the coupler's n lumped deflections."""
         return self.n_masses
+
+    @property
+    def coupler_elastic(self) -> bool:
+        """Whether the coupler is an elastic beam (``n_masses`` >= 1; always, but for a
+        four-bar's rigid coupler)."""
+        return self.n_masses > 0
 
     def link_beams(self) -> tuple[Mechanism, ...]:
         """The elastic links as beams, in the order of the state's coordinates: each a

@@ -83,7 +83,8 @@ def plot_design_map(summary: xr.Dataset, name: str):
     ----------
     summary : xarray.Dataset
         A sweep's summary on ``case`` (``flexmech.studies.sweep``): at least
-        ``peak_midpoint_deflection`` [m], ``peak_bending_stress`` [Pa] and
+        ``peak_midpoint_deflection`` [m], ``peak_bending_stress`` [Pa] (or a rigid
+        coupler's elastic rocker's, ``peak_rocker_*``) and
         ``first_natural_frequency`` [rad/s], with omega2 and a geometry ratio swept, and
         the ``sweep`` attribute. Any other swept axis is held at its first value.
     name : str
@@ -92,8 +93,8 @@ def plot_design_map(summary: xr.Dataset, name: str):
     Returns
     -------
     matplotlib.figure.Figure
-        Two rows (deflection [mm], stress [MPa]), and two more for an elastic rocker's
-        (``peak_rocker_*``), by one column per mass ratio.
+        Two rows (deflection [mm], stress [MPa]) per elastic link (an elastic rocker's:
+        ``peak_rocker_*``), by one column per mass ratio.
     """
     g = grid(summary)
     y_name = map_axis(dict(g.sizes))
@@ -103,14 +104,15 @@ def plot_design_map(summary: xr.Dataset, name: str):
     bands, limits = _drawn_bands(summary, y_name, g[y_name].values)
     mus = g["mass_ratio"].values if "mass_ratio" in g.dims else [None]
     fields = [
-        ("peak_midpoint_deflection", 1e3, "peak |midpoint deflection| [mm]"),
-        ("peak_bending_stress", 1e-6, "peak |bending stress| [MPa]"),
-    ]
-    if "peak_rocker_midpoint_deflection" in g:
-        fields += [
+        (var, scale, label)
+        for var, scale, label in (
+            ("peak_midpoint_deflection", 1e3, "peak |midpoint deflection| [mm]"),
+            ("peak_bending_stress", 1e-6, "peak |bending stress| [MPa]"),
             ("peak_rocker_midpoint_deflection", 1e3, "rocker: peak |midpoint deflection| [mm]"),
             ("peak_rocker_bending_stress", 1e-6, "rocker: peak |bending stress| [MPa]"),
-        ]
+        )
+        if var in g
+    ]
     fig, axes = plt.subplots(
         len(fields),
         len(mus),

@@ -152,8 +152,10 @@ class ElasticRockerLinkage(Linkage):
 
     def constants(self, columns: Mapping, count: int) -> np.ndarray:
         """As ``Linkage.constants``: the coupler's rows, its ``P_M4`` the rocker's mass
-        rho4 b4 h4 L4; then the rocker's beam's rows (``FourBar.rocker_beam``), n3 in
-        their ``P_SPLIT`` column (``layout.FOUR_BAR_ELASTIC``).
+        rho4 b4 h4 L4 (a rigid coupler's, n3 = 0: its mass M3 in ``P_M``, its inertia
+        about A, M3 L3^2 (1/4 + coupler_inertia_ratio), in ``P_EI``); then the rocker's
+        beam's rows (``FourBar.rocker_beam``), n3 in their ``P_SPLIT`` column
+        (``layout.FOUR_BAR_ELASTIC``).
 
         Parameters
         ----------
@@ -169,8 +171,14 @@ class ElasticRockerLinkage(Linkage):
             The coupler's rows, then the rocker's.
         """
         rocker = rocker_columns(columns, count)
-        own = kernel_constants(columns, count)
+        n3 = np.broadcast_to(np.asarray(columns["n_masses"]), count)
+        own = kernel_constants({**columns, "n_masses": np.maximum(n3, 1)}, count)
         own[:, layout.P_M4] = rocker["rho"] * rocker["b"] * rocker["h"] * rocker["L3"]
+        # A rigid coupler (n3 = 0): its whole mass in P_M, its inertia about A in P_EI.
+        rigid = n3 == 0
+        M3, L3 = own[:, layout.P_M], own[:, layout.P_L3]
+        kappa = 0.25 + np.broadcast_to(np.asarray(columns["coupler_inertia_ratio"]), count)
+        own[rigid, layout.P_EI] = (kappa * M3 * L3**2)[rigid]
         beam = kernel_constants(rocker, count)
         beam[:, layout.P_SPLIT] = np.broadcast_to(columns["n_masses"], count)
         return np.vstack([own, beam])
@@ -194,20 +202,18 @@ def rocker_columns(columns: Mapping, count: int) -> dict:
         and slider fields, which its rows do not use, the ``Mechanism`` defaults'.
     """
 
-    def column(name):
-        return np.broadcast_to(np.asarray(columns[name]), count)
-
+    col = {k: np.broadcast_to(np.asarray(v), count) for k, v in columns.items()}
     section = {
-        c: np.where(np.equal(column(k), None), column(c), column(k)).astype(float)
+        c: np.where(np.equal(col[k], None), col[c], col[k]).astype(float)
         for k, c in ROCKER_SECTION.items()
     }
     return {
         **section,
-        "L3": column("rocker_ratio") * column("L3"),
-        "n_masses": column("rocker_n_masses"),
-        "omega2": column("omega2"),
-        "rayleigh_alpha": column("rayleigh_alpha"),
-        "rayleigh_beta": column("rayleigh_beta"),
+        "L3": col["rocker_ratio"] * col["L3"],
+        "n_masses": col["rocker_n_masses"],
+        "omega2": col["omega2"],
+        "rayleigh_alpha": col["rayleigh_alpha"],
+        "rayleigh_beta": col["rayleigh_beta"],
         "length_ratio": Mechanism.length_ratio,
         "mass_ratio": Mechanism.mass_ratio,
     }

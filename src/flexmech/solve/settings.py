@@ -290,10 +290,11 @@ def rk4_step_limit_bound(mech: Mechanism) -> float:
     -------
     float
         2 sqrt(2) / ``highest_frequency_bound`` [s]: the limit is never above the undamped
-        one, 2 sqrt(2) / omega_n; with an elastic rocker, the smaller of its links'.
+        one, 2 sqrt(2) / omega_n; with an elastic rocker, the smaller of its elastic
+        links'.
     """
     links = mech.link_beams()
-    if len(links) > 1:
+    if links != (mech,):  # the linkage's elastic links, each a beam of its own
         return min(rk4_step_limit_bound(link) for link in links)
     return RK4_STABILITY_BOUND / highest_frequency_bound(mech)
 
@@ -327,7 +328,7 @@ def rk4_step_limit(mech: Mechanism) -> float:
         (``budget.require_memory``), or the damping leaves RK4 no stable step.
     """
     links = mech.link_beams()
-    if len(links) > 1:  # the highest frequency of all the elastic links
+    if links != (mech,):  # the highest frequency of all the elastic links
         return min(rk4_step_limit(link) for link in links)
     n = mech.n_masses
     budget.require_memory(

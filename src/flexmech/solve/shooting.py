@@ -109,7 +109,8 @@ def settled(
     Returns
     -------
     mid : ndarray, shape (samples_per_cycle + 1,)
-        The coupler's midpoint deflection over the last revolution [m], theta2 from 0 to
+        The first elastic link's midpoint deflection over the last revolution [m] (the
+        coupler's; a rigid coupler's elastic rocker's), theta2 from 0 to
         2 pi.
     revolutions : int
         Revolutions integrated from rest.
@@ -126,7 +127,8 @@ def settled(
     previous = None
     for k in range(1, max_cycles + 1):
         run = run_case(mech, Settings(**{**settings.as_dict(), "cycles": 1.0}), state_v, state_vd)
-        mid = midpoint(run.V[:, : mech.n_masses])  # the coupler's (an elastic rocker's follow)
+        # The first elastic link's (the coupler's, but a rigid one's; the others follow).
+        mid = midpoint(run.V[:, : mech.link_beams()[0].n_masses])
         state_v, state_vd = run.V[-1], run.VD[-1]
         if previous is not None and np.abs(mid - previous).max() <= tol * np.abs(mid).max():
             return mid, k

@@ -356,6 +356,13 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
         "speed_ratio": p[:count, layout.P_OMEGA2] / _omega1(col),
         "first_natural_frequency": _omega1(col),
     }
+    rigid = n[:, 0] == 0  # a rigid coupler (a four-bar's): no deflection, no stress
+    deflection = ("peak_midpoint_deflection", "rms_midpoint_deflection", "peak_bending_stress")
+    for name in (*deflection, "peak_bending_stress_x"):
+        if rigid.all():
+            del data[name]
+        else:
+            data[name] = np.where(rigid, np.nan, data[name])
     if len(linkage.mass_fields) > 1:  # the elastic rocker's rows follow the coupler's
         rocker = p[count:]
         data |= {
@@ -437,11 +444,13 @@ def summary_warnings(ds: xr.Dataset) -> list[str]:
         return np.asarray(ds[name].values if name in ds.coords else getattr(base, name), float)
 
     L3 = _column("L3")
-    out = counted_warnings(
-        _column("h") / L3 * np.ones(ds.sizes["case"]),
-        ds["speed_ratio"].values,
-        ds["peak_midpoint_deflection"].values / L3,
-    )
+    out = []
+    if "peak_midpoint_deflection" in ds:  # an elastic coupler's checks
+        out += counted_warnings(
+            _column("h") / L3 * np.ones(ds.sizes["case"]),
+            ds["speed_ratio"].values,
+            ds["peak_midpoint_deflection"].values / L3,
+        )
     if "peak_rocker_midpoint_deflection" in ds:  # the elastic rocker's own checks
         L4 = _column("rocker_ratio") * L3
         h4 = _column("h") if base.rocker_h is None else base.rocker_h

@@ -32,6 +32,7 @@ from ..beam import finish_link, summarise_link
 from ..layout import (
     MODEL_LINEAR,
     MODEL_NONLINEAR,
+    P_EI,
     P_L,
     P_L3,
     P_M,
@@ -110,7 +111,9 @@ def response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, 
         Output: the joint forces [N], the coupler's in its frame, then the rocker's in its.
     """
     _rocker_frame(rigid_tables, table_of_case, row, p[: v.shape[1]], acc[coupler.N_ACC :])
-    if model == MODEL_LINEAR:
+    if split(p) == 0:
+        _rigid_coupler(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces)
+    elif model == MODEL_LINEAR:
         _linear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
     else:
         _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
@@ -238,6 +241,79 @@ def _linear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
 
 
 @njit(cache=True)
+def _rigid_coupler(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces):
+    """A rigid coupler (n3 = 0: mass M3 in its rows' ``P_M``, inertia about A I_A in their
+    ``P_EI``, its centre at mid-chord) and the elastic rocker: the rocker at phi = 0 and
+    its derivative in phi, the coupler's moment about A, L3 F43_y = M3 (L3/2) aA_y +
+    I_A alpha3, with the rocker's condition at B for F43_x, its force balance for F23 =
+    M3 aG - F43, then phi and the rocker at it (``docs/model.md``, Section 14). The
+    linearised variant drives the rocker with the rigid linkage's phi, its condition at B
+    the rigid rocker's (the table's, for the lumped rocker's inertia), and takes F43 . n4
+    from the rocker's balance."""
+    B = v.shape[1]
+    n4 = v.shape[0]
+    pc, pr, work_c, work_r, acc_c, acc_r, fr = _views(p, work, acc, B)
+    coupler.case_rigid(rigid_tables, table_of_case, row, pc, acc_c)
+    if model == MODEL_LINEAR:
+        for c in range(B):
+            t = table_of_case[c]
+            s = rigid_tables[t, row, R_S34]
+            k = rigid_tables[t, row, R_C34]
+            Fy = _rigid_coupler_Fy(pc, acc_c, c)
+            acc_r[5, c] = -((acc_c[5, c] + acc_c[6, c] * Fy) * k - Fy * s)
+        _link_solve(v, vd, pr, MODEL_LINEAR, vdd, work_r, acc_r, fr)
+        for c in range(B):
+            t = table_of_case[c]
+            s = rigid_tables[t, row, R_S34]
+            k = rigid_tables[t, row, R_C34]
+            Fy = _rigid_coupler_Fy(pc, acc_c, c)
+            Fx = -(fr[c, 3] + Fy * k) / s  # F43 . n4 = -F34_y
+            _rigid_coupler_forces(pc, acc_c, c, Fx, Fy, forces)
+            phi = -(Fx * k - Fy * s)
+            fr[c, 0] += fr[c, 2] - phi
+            fr[c, 2] = phi
+        _rocker_forces(fr, forces)
+        return
+    _link_solve(v, vd, pr, MODEL_NONLINEAR, vdd, work_r, acc_r, fr)
+    _unit_axial(pr, work_r, acc_r, n4)
+    for c in range(B):
+        t = table_of_case[c]
+        s = rigid_tables[t, row, R_S34]
+        k = rigid_tables[t, row, R_C34]
+        d = acc_r[R_D, c]
+        Fy = _rigid_coupler_Fy(pc, acc_c, c)
+        Fx = (fr[c, 3] + Fy * (d * s + k)) / (d * k - s)  # F43 . (d e4 - n4) = c
+        _rigid_coupler_forces(pc, acc_c, c, Fx, Fy, forces)
+        phi = -(Fx * k - Fy * s)
+        fr[c, 0] -= phi
+        fr[c, 1] -= phi * (d + acc_r[R_TOTAL, c])
+        fr[c, 2] = phi
+        fr[c, 3] += phi * d
+        acc_r[5, c] = phi * acc_r[coupler.A_INV_M, c]
+    for j in range(n4):
+        for c in range(B):
+            vdd[j, c] -= acc_r[5, c] * work_r[1, j, c]
+    _rocker_forces(fr, forces)
+
+
+@njit(cache=True, inline="always")
+def _rigid_coupler_Fy(pc, acc_c, c):
+    """F43_y of a rigid coupler from its moment about A: (M3 (L3/2) aA_y + I_A alpha3)/L3."""
+    return 0.5 * pc[c, P_M] * acc_c[1, c] + pc[c, P_EI] * acc_c[3, c] / pc[c, P_L3]
+
+
+@njit(cache=True, inline="always")
+def _rigid_coupler_forces(pc, acc_c, c, Fx, Fy, forces):
+    """A rigid coupler's forces in its frame: F43 = (Fx, Fy) at B, F23 = M3 aG - F43 at A,
+    aG = aA + alpha3 (L3/2) j3 - omega3^2 (L3/2) e3."""
+    half = 0.5 * pc[c, P_L3]
+    forces[c, 0] = pc[c, P_M] * (acc_c[0, c] - acc_c[2, c] * half) - Fx
+    forces[c, 1] = pc[c, P_M] * (acc_c[1, c] + acc_c[3, c] * half) - Fy
+    forces[c, 2] = Fx
+    forces[c, 3] = Fy
+
+
+@njit(cache=True)
 def _rocker_forces(fr, forces):
     """The rocker's forces, kept in scratch during the solve, into their columns 4-7."""
     for c in range(forces.shape[0]):
@@ -289,7 +365,10 @@ def summarise(v, forces, p, c, last, summary, moments):
     """
     n3 = split(p)
     sigma4 = p[p.shape[0] // 2 + c, P_SIGMA]
-    coupler.summarise(v[:n3], forces, p, c, last, summary, moments[:n3])
+    if n3 > 0:  # a rigid coupler has no deflection: its columns stay 0
+        coupler.summarise(v[:n3], forces, p, c, last, summary, moments[:n3])
+    else:
+        coupler.summarise_forces(forces, c, summary)
     summarise_link(v[n3:], sigma4, c, last, summary, moments[n3:], S_ROCKER_PEAK_MID)
     f = forces[c, coupler.N_FORCES] ** 2 + forces[c, coupler.N_FORCES + 1] ** 2
     summary[c, S_PEAK_FO4] = max(summary[c, S_PEAK_FO4], f)

@@ -433,6 +433,23 @@ def summarise(v, forces, p, c, last, summary, moments):
         Bending moments of the same evaluation [N m].
     """
     summarise_link(v, p[c, P_SIGMA], c, last, summary, moments, S_PEAK_MID)
+    summarise_forces(forces, c, summary)
+
+
+@njit(cache=True)
+def summarise_forces(forces, c, summary):
+    """Fold the squared magnitudes of the joint forces at A and B into case c's summary.
+
+    Parameters
+    ----------
+    forces : ndarray, shape (B, >= 4)
+        Joint forces on the coupler at A, then at B, in its frame [N].
+    c : int
+        The case.
+    summary : ndarray, shape (B, N_SUMMARY)
+        Running summary, updated in place (``S_PEAK_FA``, ``S_PEAK_FB``: squares until
+        ``finish_summary``).
+    """
     summary[c, S_PEAK_FA] = max(summary[c, S_PEAK_FA], forces[c, 0] ** 2 + forces[c, 1] ** 2)
     summary[c, S_PEAK_FB] = max(summary[c, S_PEAK_FB], forces[c, 2] ** 2 + forces[c, 3] ** 2)
 
