@@ -32,6 +32,9 @@ from flexmech.solve.linkages import linkage_of  # noqa: E402
 from flexmech.solve.settings import resolve_steps, rk4_step_limit  # noqa: E402
 from flexmech.studies.sweep import Sweep, run_summary  # noqa: E402
 from numpy_baseline import make_rhs  # noqa: E402
+from plain_kernel import check as check_plain  # noqa: E402
+from plain_kernel import plain_rk4  # noqa: E402
+from plain_kernel import setup as plain_setup  # noqa: E402
 
 
 def best_of(fn, repeat=5):
@@ -160,6 +163,56 @@ def paired_cost(baseline, other, ns=(9, 31, 127), repeat=7, per_mass=False):
     return rows
 
 
+def one_case(ns=(5, 9, 31, 127), steps=20000, repeat=7):
+    """RK4 ns per step of one case storing its history (thesis model, undamped): the
+    package's ``rk4`` with a block of one against the plain one-case kernel of
+    ``plain_kernel`` (the same equations on 1-D arrays, the same crank-angle table rows),
+    measured in turn in the same run; the kernel is first checked against ``rk4``."""
+    check_plain()
+    rows = []
+    for n in ns:
+        mech, p, tables, period, _, stride = plain_setup(n)
+        samples = steps // stride + 1
+        zero = np.zeros(n)
+        V, VD = np.zeros((samples, n)), np.zeros((samples, n))
+        Vb, VDb = np.zeros((samples, n, 1)), np.zeros((samples, n, 1))
+        status, stop = np.empty(1, np.int64), np.empty(1, np.int64)
+        summary = np.zeros((1, N_SUMMARY))
+        tab = np.zeros(1, np.int64)
+        runs = [
+            partial(plain_rk4, tables[0], p[0], zero, zero, period, steps, stride, V, VD),
+            partial(
+                rk4,
+                SLIDER_CRANK,
+                p,
+                tables,
+                tab,
+                MODEL_NONLINEAR,
+                zero[:, None],
+                zero[:, None],
+                period,
+                steps,
+                stride,
+                Vb,
+                VDb,
+                status,
+                stop,
+                summary,
+            ),
+        ]
+        best = [math.inf, math.inf]
+        for run in runs:
+            run()
+        for _ in range(repeat):  # in turn, so that both see the same machine load
+            for k, run in enumerate(runs):
+                t0 = time.perf_counter()
+                run()
+                best[k] = min(best[k], time.perf_counter() - t0)
+        plain, block = (b / steps * 1e9 for b in best)
+        rows.append((n, f"{plain:.0f}", f"{block:.0f}", f"{block / plain:.2f}"))
+    return rows
+
+
 def midpoint_error(mid, ref):
     return float(np.max(np.abs(mid - ref)) / np.max(np.abs(ref)))
 
@@ -276,7 +329,21 @@ def implicit_vs_explicit(target=1e-4):
     )
 
 
-if __name__ == "__main__":
+TABLES = {}
+
+
+def bench(name):
+    """Register a table of ``make bench`` under ``name`` (``run.py NAME ...`` runs some)."""
+
+    def register(fn):
+        TABLES[name] = fn
+        return fn
+
+    return register
+
+
+@bench("per_mass")
+def _per_mass():
     table(
         "RK4 cost per step, one case, summary only (4 right-hand sides, O(n) each, crank-angle "
         "terms "
@@ -285,6 +352,22 @@ if __name__ == "__main__":
         ["n", "ns/step", "ns/step/mass", "ns/rhs (Python call)"],
         per_mass_cost(),
     )
+
+
+@bench("one_case")
+def _one_case():
+    table(
+        "One case: block of one against a plain one-case kernel (RK4 ns/step storing the "
+        "history every stride steps, thesis model; the plain kernel of plain_kernel.py, the "
+        "same equations and crank-angle rows on 1-D arrays, checked against rk4 to 1e-12; "
+        "same run, in turn, best of 7)",
+        ["n", "plain kernel ns/step", "rk4 block of one ns/step", "ratio"],
+        one_case(),
+    )
+
+
+@bench("foreshortening")
+def _foreshortening():
     table(
         "RK4 cost per step, summary only, thesis model (nonlinear) against the foreshortening "
         "model (same run, measured in turn): one case, and per case in a lockstep block of 64",
@@ -299,6 +382,10 @@ if __name__ == "__main__":
         ],
         paired_cost((Mechanism, MODEL_NONLINEAR), (Mechanism, MODEL_FORESHORTENING)),
     )
+
+
+@bench("four_bar")
+def _four_bar():
     table(
         "RK4 cost per step, summary only, thesis model: the slider-crank against the four-bar "
         "with a rigid rocker (the same coupler kernel on its own crank-angle table; same run, "
@@ -314,6 +401,10 @@ if __name__ == "__main__":
         ],
         paired_cost((Mechanism, MODEL_NONLINEAR), (FourBar, MODEL_NONLINEAR), ns=(5, 9, 31, 127)),
     )
+
+
+@bench("elastic_four_bar")
+def _elastic_four_bar():
     table(
         "RK4 cost per step per mass, summary only, thesis model: the slider-crank (n masses) "
         "against the four-bar with an elastic coupler and an elastic rocker (n masses each, "
@@ -335,5 +426,18 @@ if __name__ == "__main__":
             per_mass=True,
         ),
     )
+
+
+@bench("scipy")
+def _scipy():
     scipy_comparison()
+
+
+@bench("implicit")
+def _implicit():
     implicit_vs_explicit()
+
+
+if __name__ == "__main__":
+    for name in sys.argv[1:] or TABLES:
+        TABLES[name]()
