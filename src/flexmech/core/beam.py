@@ -15,6 +15,39 @@ import math
 from numba import njit
 
 
+# The rows of T, one station on scalars (units 1/(2l) in inv2l): ``apply_T`` and the
+# kernels that form T x inside loops of their own call these, so that T is written once.
+@njit(cache=True, inline="always")
+def t_single(x, inv2l):
+    """(T x)_1 of a single mass: 4/(2l) x."""
+    return 4.0 * inv2l * x
+
+
+@njit(cache=True, inline="always")
+def t_end(x, x_next, inv2l):
+    """(T x)_i at an end mass: (3 x_i - x_neighbour)/(2l)."""
+    return inv2l * (3.0 * x - x_next)
+
+
+@njit(cache=True, inline="always")
+def t_inner(x_left, x, x_right, inv2l):
+    """(T x)_i inside: (2 x_i - x_{i-1} - x_{i+1})/(2l)."""
+    return inv2l * (2.0 * x - x_left - x_right)
+
+
+@njit(cache=True, inline="always")
+def t_station(x, i, n, inv2l):
+    """(T x)_i of a 1-D run of stations x[0:n] (any indexable of n values, e.g. a column
+    read through a view): the rows of ``apply_T`` by station."""
+    if n == 1:
+        return t_single(x[0], inv2l)
+    if i == 0:
+        return t_end(x[0], x[1], inv2l)
+    if i == n - 1:
+        return t_end(x[n - 1], x[n - 2], inv2l)
+    return t_inner(x[i - 1], x[i], x[i + 1], inv2l)
+
+
 @njit(cache=True)
 def apply_T(work, src, dst, acc, inv2l_row, n):
     """Apply the tridiagonal T = G^-1 in place: work[dst] = T work[src], every case.
@@ -46,14 +79,14 @@ def apply_T(work, src, dst, acc, inv2l_row, n):
     for c in range(B):
         inv2l = acc[inv2l_row, c]
         if n == 1:
-            work[dst, 0, c] = 4.0 * inv2l * work[src, 0, c]
+            work[dst, 0, c] = t_single(work[src, 0, c], inv2l)
             continue
-        work[dst, 0, c] = inv2l * (3.0 * work[src, 0, c] - work[src, 1, c])
-        work[dst, n - 1, c] = inv2l * (3.0 * work[src, n - 1, c] - work[src, n - 2, c])
+        work[dst, 0, c] = t_end(work[src, 0, c], work[src, 1, c], inv2l)
+        work[dst, n - 1, c] = t_end(work[src, n - 1, c], work[src, n - 2, c], inv2l)
     for k in range(1, n - 1):
         for c in range(B):
-            work[dst, k, c] = acc[inv2l_row, c] * (
-                2.0 * work[src, k, c] - work[src, k - 1, c] - work[src, k + 1, c]
+            work[dst, k, c] = t_inner(
+                work[src, k - 1, c], work[src, k, c], work[src, k + 1, c], acc[inv2l_row, c]
             )
 
 

@@ -87,15 +87,87 @@ def rk4(
         Output of a summary-only run (``flexmech.core.layout``, ``S_*``), sampled at the
         start of every step and at the end: peaks over the run [m], [Pa], [N], the RMS
         over the last revolution [m]; zeros for a run that stores histories.
+
+    Notes
+    -----
+    A block of one runs the same code as any block, compiled once more with B = 1 a
+    constant (``_march``), so that its loops over the cases fold away: at n = 31 they cost
+    a block of one as much as its right-hand sides.
     """
+    if v0.shape[1] == 1:
+        _march(
+            linkage,
+            p,
+            rigid_tables,
+            table_of_case,
+            model,
+            v0,
+            vd0,
+            period_steps,
+            n_steps,
+            stride,
+            V,
+            VD,
+            status,
+            stop_step,
+            summary,
+            1,
+        )
+    else:
+        _march(
+            linkage,
+            p,
+            rigid_tables,
+            table_of_case,
+            model,
+            v0,
+            vd0,
+            period_steps,
+            n_steps,
+            stride,
+            V,
+            VD,
+            status,
+            stop_step,
+            summary,
+            v0.shape[1],
+        )
+
+
+# Inlined: ``rk4`` calls it twice, once with a constant block width of one.
+@njit(cache=True, inline="always")
+def _march(
+    linkage,
+    p,
+    rigid_tables,
+    table_of_case,
+    model,
+    v0,
+    vd0,
+    period_steps,
+    n_steps,
+    stride,
+    V,
+    VD,
+    status,
+    stop_step,
+    summary,
+    B,
+):
+    """The body of ``rk4`` for a block of B cases (B = v0.shape[1])."""
     n = v0.shape[0]
-    B = v0.shape[1]
     rows = 2 * period_steps
     work, acc, forces = eom.scratch(linkage, n, B)
     moments = np.empty((n, B))
-    dt = np.empty(B)
+    # Each case's step and the factors of it that the stages use, divided once a run:
+    # h[0] = dt, h[1] = dt/2, h[2] = dt/6, h[3] = dt^2/6.
+    h = np.empty((4, B))
     for c in range(B):
-        dt[c] = 2.0 * math.pi / (p[c, P_OMEGA2] * period_steps)
+        dt = 2.0 * math.pi / (p[c, P_OMEGA2] * period_steps)
+        h[0, c] = dt
+        h[1, c] = 0.5 * dt
+        h[2, c] = dt / 6.0
+        h[3, c] = dt * dt / 6.0
         status[c] = OK
         stop_step[c] = n_steps
         for k in range(N_SUMMARY):
@@ -135,8 +207,8 @@ def rk4(
                     eom.summarise(linkage, v, forces, p, c, step >= last_from, summary, moments)
         for i in range(n):
             for c in range(B):
-                vt[i, c] = v[i, c] + 0.5 * dt[c] * vd[i, c]
-                vdt[i, c] = vd[i, c] + 0.5 * dt[c] * k1[i, c]
+                vt[i, c] = v[i, c] + h[1, c] * vd[i, c]
+                vdt[i, c] = vd[i, c] + h[1, c] * k1[i, c]
         if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
             if model == MODEL_FORESHORTENING:
                 foreshortening.response(
@@ -152,7 +224,7 @@ def rk4(
             )
         for i in range(n):
             for c in range(B):
-                h2 = 0.5 * dt[c]
+                h2 = h[1, c]
                 vt[i, c] = v[i, c] + h2 * (vd[i, c] + h2 * k1[i, c])
                 vdt[i, c] = vd[i, c] + h2 * k2[i, c]
         if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
@@ -170,8 +242,8 @@ def rk4(
             )
         for i in range(n):
             for c in range(B):
-                vt[i, c] = v[i, c] + dt[c] * (vd[i, c] + 0.5 * dt[c] * k2[i, c])
-                vdt[i, c] = vd[i, c] + dt[c] * k3[i, c]
+                vt[i, c] = v[i, c] + h[0, c] * (vd[i, c] + h[1, c] * k2[i, c])
+                vdt[i, c] = vd[i, c] + h[0, c] * k3[i, c]
         if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
             if model == MODEL_FORESHORTENING:
                 foreshortening.response(
@@ -207,11 +279,10 @@ def rk4(
             )
         for i in range(n):
             for c in range(B):
-                h = dt[c]
                 # Position stage velocities are vd + c h k_prev, so the position update
                 # collapses to v + h vd + h^2/6 (k1 + k2 + k3).
-                v[i, c] += h * vd[i, c] + h * h / 6.0 * (k1[i, c] + k2[i, c] + k3[i, c])
-                vd[i, c] += h / 6.0 * (k1[i, c] + 2.0 * k2[i, c] + 2.0 * k3[i, c] + k4[i, c])
+                v[i, c] += h[0, c] * vd[i, c] + h[3, c] * (k1[i, c] + k2[i, c] + k3[i, c])
+                vd[i, c] += h[2, c] * (k1[i, c] + 2.0 * k2[i, c] + 2.0 * k3[i, c] + k4[i, c])
         for c in range(B):
             if status[c] == OK:
                 state = check_state(v, vd, c, p[c, P_BOUND])

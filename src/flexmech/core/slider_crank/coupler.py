@@ -38,7 +38,7 @@ import math
 
 from numba import njit
 
-from ..beam import apply_T, finish_link, summarise_link
+from ..beam import apply_T, finish_link, summarise_link, t_station
 from ..layout import (
     P_ALPHA,
     P_BETA,
@@ -249,7 +249,8 @@ def coupler_response(rigid_tables, table_of_case, row, v, vd, p, nonlinear, vdd,
     work : ndarray, shape (N_WORK, n, B)
         Scratch per station: 0 D_x [N], 1 z = T v [1], 2 r [N m], 3 T r, then w
         [m/s^2], 4 a copy of v [m] (rows 0, 2, 4 are reused by the damping); row 1 is
-        read afterwards by ``bending_moments``.
+        read afterwards by ``bending_moments``. A block of one leaves rows 3 and 4 alone
+        (its T r and w are not stored).
     acc : ndarray, shape (N_ACC, B)
         Scratch per case (rows 0-6 the scaled ``rigid_terms`` of ``case_rigid``, sums,
         and 1/(2l) [1/m], 1/m [1/kg], 1/L3 [1/m] in the rows ``A_INV2L``, ``A_INV_M``,
@@ -265,6 +266,77 @@ def coupler_response(rigid_tables, table_of_case, row, v, vd, p, nonlinear, vdd,
     """
     case_rigid(rigid_tables, table_of_case, row, p, acc)
     coupler_solve(v, vd, p, nonlinear, vdd, work, acc, forces)
+
+
+# The equations of ``coupler_solve``, one station (or one case) at a time, on scalars: the
+# block's loops (cases innermost) and a single case's (sums in registers) call the same
+# functions, so that each equation is written once. Inlined: they are the loops' bodies.
+
+
+@njit(cache=True, inline="always")
+def _axial_station(j, l, m, aAx, w33, alpha3, omega3, vj, vdj, nonlinear, s_dx, s_dxv, s_p):
+    """Axial D'Alembert force D_xj = -m a_xj of mass j (2.69, 2.71) and the running sums.
+
+    Returns (D_xj as it multiplies v: its rigid part alone in the linearised model, sum
+    D_x, sum of the D_x that multiply v, P = sum v D_x), the sums with mass j added.
+    """
+    xj = (2.0 * j + 1.0) * l
+    rigid = -m * (aAx - w33 * xj)
+    elastic = m * (alpha3 * vj + 2.0 * omega3 * vdj)
+    dv = rigid + elastic if nonlinear else rigid
+    return dv, s_dx + (rigid + elastic), s_dxv + dv, s_p + vj * dv
+
+
+@njit(cache=True, inline="always")
+def _moment_station(i, l, vi, dvi, zi, inv_w, EI, fx, tan3, inv_L3, s_dxv, P, nonlinear, s_vd, s_d):
+    """r_i = EI (K v)_i - N_i at mass i, with the prefix sums (sum_{j<=i} v_j D_xj,
+    sum_{j<=i} D_xj) carried in and out: N_i = v_i FX sec + sum_{j<=i} v_j Dx_j -
+    (x_i/L3) P + v_i sum_{j>i} Dx_j + c v_i P, c = tan theta3/L3 (2.78 with 2.73-2.76, the
+    corrected 2.79; K = -W^-1 T, 2.82, 2.83, z = T v, inv_w = 1/W_i)."""
+    xi = (2.0 * i + 1.0) * l
+    s_vd += vi * dvi
+    s_d += dvi
+    Ni = vi * fx + s_vd - xi * P * inv_L3 + vi * (s_dxv - s_d)
+    if nonlinear:
+        Ni += tan3 * inv_L3 * vi * P
+    return -EI * zi * inv_w - Ni, s_vd, s_d
+
+
+@njit(cache=True, inline="always")
+def _gain(tan3, l, r_last, v_last):
+    """Sherman-Morrison gain of m (G + c v x^T) w = r, with x^T T = (L3/l) e_n^T."""
+    k = tan3 / l
+    return k * r_last / (1.0 + k * v_last)
+
+
+@njit(cache=True, inline="always")
+def _rigid_moment_station(j, l, aAy, alpha3, s0):
+    """The linearised model's S0 = x^T (aA_y + alpha3 x), mass j added."""
+    xj = (2.0 * j + 1.0) * l
+    return s0 + xj * (aAy + alpha3 * xj)
+
+
+@njit(cache=True, inline="always")
+def _transverse_station(i, l, tri, zi, vi, g, cc, inv_m, nonlinear, aAy, alpha3, w33, s_w, s_xw):
+    """w_i (transverse acceleration of mass i) from (T r)_i and z_i = (T v)_i, ddv_i, and
+    the running sums (sum w, sum x w): g the Sherman-Morrison gain, or in the linearised
+    model S0 with cc = tan theta3/L3 (the rank-one term at its rigid value)."""
+    if nonlinear:
+        wi = (tri - g * zi) * inv_m
+    else:
+        wi = tri * inv_m - cc * zi * g
+    xi = (2.0 * i + 1.0) * l
+    vddi = wi - (aAy + alpha3 * xi - w33 * vi)
+    return wi, vddi, s_w + wi, s_xw + xi * wi
+
+
+@njit(cache=True, inline="always")
+def _joint_forces(m, s_w, s_xw, P, inv_L3, fx, tan3, s_dx):
+    """Joint forces with D_yj = -m w_j: 2.73, 2.74, 2.75 (corrected), 2.76:
+    (F23_x, F23_y, F43_x, F43_y)."""
+    F43y = (m * s_xw + P) * inv_L3
+    F43x = fx + F43y * tan3
+    return -F43x - s_dx, -F43y + m * s_w, F43x, F43y
 
 
 # Inlined: its callers are one right-hand side each (``coupler_response``, and the elastic
@@ -296,96 +368,140 @@ def coupler_solve(v, vd, p, nonlinear, vdd, work, acc, forces):
         Rows 0-6 as above (read); the rest scratch, as ``coupler_response``.
     forces : ndarray, shape (B, >= 4)
         Output: the forces on the link at its first and second pin in its frame [N].
+
+    Notes
+    -----
+    The equations are the station functions above (``_axial_station`` ...); a block of
+    one runs them in loops of its own, with the per-case constants and sums in scalars
+    (in the block's loops they live in rows of ``acc``, which the compiler must reload
+    at every station), the same arithmetic in the same order: the same numbers.
     """
+    n = v.shape[0]
+    B = v.shape[1]
+    for c in range(B):
+        acc[A_INV2L, c] = 0.5 / p[c, P_L]
+        acc[A_INV_M, c] = 1.0 / p[c, P_M]
+        acc[A_INV_L3, c] = 1.0 / p[c, P_L3]
+    # 1/W_i: 1/(2l) inside, 1/(1.5 l) at the end masses, 1/l for a single mass.
+    end_weight = 2.0 if n == 1 else 4.0 / 3.0
+    if B == 1:
+        _solve_one(v, vd, p, nonlinear, vdd, work, acc, forces, end_weight)
+    else:
+        _solve_block(v, vd, p, nonlinear, vdd, work, acc, forces, end_weight)
+    # Rows 0, 2, 4 of work are free now.
+    rayleigh_damping(vd, p, work, acc, vdd)
+
+
+@njit(cache=True, inline="always")
+def _solve_one(v, vd, p, nonlinear, vdd, work, acc, forces, end_weight):
+    """``coupler_solve`` for a block of one: the station functions in scalar loops."""
+    n = v.shape[0]
+    m = p[0, P_M]
+    l = p[0, P_L]
+    EI = p[0, P_EI]
+    aAx, aAy, w33, alpha3, omega3, fx, tan3 = (
+        acc[0, 0],
+        acc[1, 0],
+        acc[2, 0],
+        acc[3, 0],
+        acc[4, 0],
+        acc[5, 0],
+        acc[6, 0],
+    )
+    inv2l = acc[A_INV2L, 0]
+    inv_m = acc[A_INV_M, 0]
+    inv_L3 = acc[A_INV_L3, 0]
+    s_dx = 0.0
+    s_dxv = 0.0
+    P = 0.0
+    for j in range(n):
+        vj = v[j, 0]
+        dv, s_dx, s_dxv, P = _axial_station(
+            j, l, m, aAx, w33, alpha3, omega3, vj, vd[j, 0], nonlinear, s_dx, s_dxv, P
+        )
+        work[0, j, 0] = dv
+    # z = T v and T r formed in the loops that use them (rows 3 and 4 of work unused).
+    vc = v[:, 0]
+    rc = work[2, :, 0]
+    s_vd = 0.0
+    s_d = 0.0
+    for i in range(n):
+        inv_w = (end_weight if (i == 0 or i == n - 1) else 1.0) * inv2l
+        zi = t_station(vc, i, n, inv2l)
+        work[1, i, 0] = zi
+        rc[i], s_vd, s_d = _moment_station(
+            i, l, vc[i], work[0, i, 0], zi, inv_w, EI, fx, tan3, inv_L3, s_dxv, P,
+            nonlinear, s_vd, s_d,
+        )  # fmt: skip
+    cc = 0.0
+    if nonlinear:
+        g = _gain(tan3, l, rc[n - 1], vc[n - 1])
+    else:
+        g = 0.0
+        for j in range(n):
+            g = _rigid_moment_station(j, l, aAy, alpha3, g)
+        cc = tan3 * inv_L3
+    s_w = 0.0
+    s_xw = 0.0
+    for i in range(n):
+        _, vdd[i, 0], s_w, s_xw = _transverse_station(
+            i, l, t_station(rc, i, n, inv2l), work[1, i, 0], vc[i], g, cc, inv_m,
+            nonlinear, aAy, alpha3, w33, s_w, s_xw,
+        )  # fmt: skip
+    forces[0, 0], forces[0, 1], forces[0, 2], forces[0, 3] = _joint_forces(
+        m, s_w, s_xw, P, inv_L3, fx, tan3, s_dx
+    )
+    # The sums, where the block's loops leave them.
+    acc[7, 0], acc[8, 0], acc[9, 0], acc[10, 0], acc[11, 0] = s_dx, s_dxv, P, s_vd, s_d
+    acc[12, 0], acc[13, 0], acc[14, 0] = g, s_w, s_xw
+
+
+@njit(cache=True, inline="always")
+def _solve_block(v, vd, p, nonlinear, vdd, work, acc, forces, end_weight):
+    """``coupler_solve`` for a block: the station functions, cases innermost, the sums in
+    rows of ``acc``: 7 sum D_x, 8 sum of the D_x that multiply v, 9 P = sum v D_x, 10, 11
+    prefix sums, 12 Sherman-Morrison gain or S0, 13 sum w, 14 sum x w."""
     n = v.shape[0]
     B = v.shape[1]
     for c in range(B):
         for k in range(7, 15):
             acc[k, c] = 0.0
-        acc[A_INV2L, c] = 0.5 / p[c, P_L]
-        acc[A_INV_M, c] = 1.0 / p[c, P_M]
-        acc[A_INV_L3, c] = 1.0 / p[c, P_L3]
-    # acc rows: 0 aA_x, 1 aA_y, 2 omega3^2, 3 alpha3, 4 omega3, 5 F43_X sec, 6 tan theta3,
-    # 7 sum D_x, 8 sum of the D_x that multiply v, 9 P = sum v D_x, 10, 11 prefix sums,
-    # 12 Sherman-Morrison gain or S0, 13 sum w, 14 sum x w.
-
-    # Axial D'Alembert forces D_xj = -m a_xj (2.69, 2.71). Where they multiply v (in P
-    # and N) the linearised model keeps only their rigid part.
     for j in range(n):
         for c in range(B):
-            m = p[c, P_M]
-            xj = (2.0 * j + 1.0) * p[c, P_L]
-            rigid = -m * (acc[0, c] - acc[2, c] * xj)
-            elastic = m * (acc[3, c] * v[j, c] + 2.0 * acc[4, c] * vd[j, c])
-            acc[7, c] += rigid + elastic
-            work[0, j, c] = rigid + elastic if nonlinear else rigid
-            acc[8, c] += work[0, j, c]
-            acc[9, c] += v[j, c] * work[0, j, c]
+            work[0, j, c], acc[7, c], acc[8, c], acc[9, c] = _axial_station(
+                j, p[c, P_L], p[c, P_M], acc[0, c], acc[2, c], acc[3, c], acc[4, c],
+                v[j, c], vd[j, c], nonlinear, acc[7, c], acc[8, c], acc[9, c],
+            )  # fmt: skip
             work[4, j, c] = v[j, c]
-
-    # N_i: the axial terms of the moment (2.78 with 2.73-2.76 substituted; the corrected
-    # 2.79): v_i FX sec + sum_{j<=i} v_j Dx_j - (x_i/L3) P + v_i sum_{j>i} Dx_j + c v_i P,
-    # c = tan theta3 / L3; then r = EI K v - N with K = -W^-1 T (2.82, 2.83).
     apply_T(work, 4, 1, acc, A_INV2L, n)
-    # 1/W_i: 1/(2l) inside, 1/(1.5 l) at the end masses, 1/l for a single mass.
-    end_weight = 2.0 if n == 1 else 4.0 / 3.0
     for i in range(n):
         w_factor = end_weight if (i == 0 or i == n - 1) else 1.0
         for c in range(B):
-            xi = (2.0 * i + 1.0) * p[c, P_L]
-            acc[10, c] += v[i, c] * work[0, i, c]
-            acc[11, c] += work[0, i, c]
-            Ni = (
-                v[i, c] * acc[5, c]
-                + acc[10, c]
-                - xi * acc[9, c] * acc[A_INV_L3, c]
-                + v[i, c] * (acc[8, c] - acc[11, c])
-            )
-            if nonlinear:
-                Ni += acc[6, c] * acc[A_INV_L3, c] * v[i, c] * acc[9, c]
-            inv_w = w_factor * acc[A_INV2L, c]
-            work[2, i, c] = -p[c, P_EI] * work[1, i, c] * inv_w - Ni
+            work[2, i, c], acc[10, c], acc[11, c] = _moment_station(
+                i, p[c, P_L], v[i, c], work[0, i, c], work[1, i, c],
+                w_factor * acc[A_INV2L, c], p[c, P_EI], acc[5, c], acc[6, c],
+                acc[A_INV_L3, c], acc[8, c], acc[9, c], nonlinear, acc[10, c], acc[11, c],
+            )  # fmt: skip
     apply_T(work, 2, 3, acc, A_INV2L, n)
-
     if nonlinear:
-        # Sherman-Morrison on m (G + c v x^T) w = r, with x^T T = (L3/l) e_n^T.
         for c in range(B):
-            k = acc[6, c] / p[c, P_L]
-            acc[12, c] = k * work[2, n - 1, c] / (1.0 + k * v[n - 1, c])
-        for i in range(n):
-            for c in range(B):
-                work[3, i, c] = (work[3, i, c] - acc[12, c] * work[1, i, c]) * acc[A_INV_M, c]
+            acc[12, c] = _gain(acc[6, c], p[c, P_L], work[2, n - 1, c], v[n - 1, c])
     else:
-        # The rank-one term at its rigid value: c v x^T (aA_y + alpha3 x), S0 = x^T (...).
         for j in range(n):
             for c in range(B):
-                xj = (2.0 * j + 1.0) * p[c, P_L]
-                acc[12, c] += xj * (acc[1, c] + acc[3, c] * xj)
-        for i in range(n):
-            for c in range(B):
-                cc = acc[6, c] * acc[A_INV_L3, c]
-                work[3, i, c] = work[3, i, c] * acc[A_INV_M, c] - cc * work[1, i, c] * acc[12, c]
-
+                acc[12, c] = _rigid_moment_station(j, p[c, P_L], acc[1, c], acc[3, c], acc[12, c])
     for i in range(n):
         for c in range(B):
-            xi = (2.0 * i + 1.0) * p[c, P_L]
-            wi = work[3, i, c]
-            vdd[i, c] = wi - (acc[1, c] + acc[3, c] * xi - acc[2, c] * v[i, c])
-            acc[13, c] += wi
-            acc[14, c] += xi * wi
-
-    # Rows 0, 2, 4 of work are free now.
-    rayleigh_damping(vd, p, work, acc, vdd)
-
-    # Joint forces, with D_yj = -m w_j: 2.73, 2.74, 2.75 (corrected), 2.76.
+            work[3, i, c], vdd[i, c], acc[13, c], acc[14, c] = _transverse_station(
+                i, p[c, P_L], work[3, i, c], work[1, i, c], v[i, c], acc[12, c],
+                acc[6, c] * acc[A_INV_L3, c], acc[A_INV_M, c], nonlinear, acc[1, c],
+                acc[3, c], acc[2, c], acc[13, c], acc[14, c],
+            )  # fmt: skip
     for c in range(B):
-        m = p[c, P_M]
-        F43y = (m * acc[14, c] + acc[9, c]) * acc[A_INV_L3, c]
-        F43x = acc[5, c] + F43y * acc[6, c]
-        forces[c, 0] = -F43x - acc[7, c]
-        forces[c, 1] = -F43y + m * acc[13, c]
-        forces[c, 2] = F43x
-        forces[c, 3] = F43y
+        forces[c, 0], forces[c, 1], forces[c, 2], forces[c, 3] = _joint_forces(
+            p[c, P_M], acc[13, c], acc[14, c], acc[9, c], acc[A_INV_L3, c], acc[5, c],
+            acc[6, c], acc[7, c],
+        )  # fmt: skip
 
 
 @njit(cache=True)
