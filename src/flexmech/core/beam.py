@@ -15,37 +15,94 @@ import math
 from numba import njit
 
 
-# The rows of T, one station on scalars (units 1/(2l) in inv2l): ``apply_T`` and the
-# kernels that form T x inside loops of their own call these, so that T is written once.
+# The rows of T, one station on scalars: ``apply_T`` and the kernels that form T x inside
+# loops of their own call these, so that T is written once.
 @njit(cache=True, inline="always")
 def t_single(x, inv2l):
-    """(T x)_1 of a single mass: 4/(2l) x."""
+    """(T x)_1 of a single mass: 4 x/(2l).
+
+    Parameters
+    ----------
+    x : float
+        The value at the mass [any unit u].
+    inv2l : float
+        1/(2l) [1/m].
+
+    Returns
+    -------
+    float
+        (T x)_1 [u/m].
+    """
     return 4.0 * inv2l * x
 
 
 @njit(cache=True, inline="always")
 def t_end(x, x_next, inv2l):
-    """(T x)_i at an end mass: (3 x_i - x_neighbour)/(2l)."""
+    """(T x)_i at an end mass: (3 x_i - x_neighbour)/(2l).
+
+    Parameters
+    ----------
+    x, x_next : float
+        The values at the end mass and at its one neighbour [any unit u].
+    inv2l : float
+        1/(2l) [1/m].
+
+    Returns
+    -------
+    float
+        (T x)_i [u/m].
+    """
     return inv2l * (3.0 * x - x_next)
 
 
 @njit(cache=True, inline="always")
 def t_inner(x_left, x, x_right, inv2l):
-    """(T x)_i inside: (2 x_i - x_{i-1} - x_{i+1})/(2l)."""
+    """(T x)_i inside: (2 x_i - x_{i-1} - x_{i+1})/(2l).
+
+    Parameters
+    ----------
+    x_left, x, x_right : float
+        The values at stations i - 1, i, i + 1 [any unit u].
+    inv2l : float
+        1/(2l) [1/m].
+
+    Returns
+    -------
+    float
+        (T x)_i [u/m].
+    """
     return inv2l * (2.0 * x - x_left - x_right)
 
 
 @njit(cache=True, inline="always")
-def t_station(x, i, n, inv2l):
-    """(T x)_i of a 1-D run of stations x[0:n] (any indexable of n values, e.g. a column
-    read through a view): the rows of ``apply_T`` by station."""
+def t_station(x_left, x, x_right, i, n, inv2l):
+    """(T x)_i of station i of n: the rows of ``apply_T`` by station, for loops that form
+    T x on the way.
+
+    Parameters
+    ----------
+    x_left, x, x_right : float
+        The values at stations i - 1, i, i + 1 [any unit u]; a neighbour beyond a pin is
+        ignored (pass any finite value there, e.g. the station's own).
+    i : int
+        The station, 0-based.
+    n : int
+        Number of masses.
+    inv2l : float
+        1/(2l) [1/m].
+
+    Returns
+    -------
+    float
+        (T x)_i [u/m].
+    """
     if n == 1:
-        return t_single(x[0], inv2l)
+        return t_single(x, inv2l)
     if i == 0:
-        return t_end(x[0], x[1], inv2l)
+        return t_end(x, x_right, inv2l)
     if i == n - 1:
-        return t_end(x[n - 1], x[n - 2], inv2l)
-    return t_inner(x[i - 1], x[i], x[i + 1], inv2l)
+        return t_end(x, x_left, inv2l)
+    return t_inner(x_left, x, x_right, inv2l)
 
 
 @njit(cache=True)

@@ -91,8 +91,9 @@ def rk4(
     Notes
     -----
     A block of one runs the same code as any block, compiled once more with B = 1 a
-    constant (``_march``), so that its loops over the cases fold away: at n = 31 they cost
-    a block of one as much as its right-hand sides.
+    constant (``_march``), so that its loops over the cases fold away (``make bench``,
+    table "One case"); its right-hand sides take their own loops
+    (``coupler.coupler_solve``).
     """
     if v0.shape[1] == 1:
         _march(

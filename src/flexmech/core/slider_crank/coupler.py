@@ -420,22 +420,22 @@ def _solve_one(v, vd, p, nonlinear, vdd, work, acc, forces, end_weight):
             j, l, m, aAx, w33, alpha3, omega3, vj, vd[j, 0], nonlinear, s_dx, s_dxv, P
         )
         work[0, j, 0] = dv
-    # z = T v and T r formed in the loops that use them (rows 3 and 4 of work unused).
-    vc = v[:, 0]
-    rc = work[2, :, 0]
+    # z = T v and T r formed in the loops that use them (rows 3 and 4 of work unused;
+    # no views of the arrays: each would cost a reference count).
     s_vd = 0.0
     s_d = 0.0
     for i in range(n):
         inv_w = (end_weight if (i == 0 or i == n - 1) else 1.0) * inv2l
-        zi = t_station(vc, i, n, inv2l)
+        vi = v[i, 0]
+        zi = t_station(v[max(i - 1, 0), 0], vi, v[min(i + 1, n - 1), 0], i, n, inv2l)
         work[1, i, 0] = zi
-        rc[i], s_vd, s_d = _moment_station(
-            i, l, vc[i], work[0, i, 0], zi, inv_w, EI, fx, tan3, inv_L3, s_dxv, P,
-            nonlinear, s_vd, s_d,
+        work[2, i, 0], s_vd, s_d = _moment_station(
+            i, l, vi, work[0, i, 0], zi, inv_w, EI, fx, tan3, inv_L3, s_dxv, P, nonlinear,
+            s_vd, s_d,
         )  # fmt: skip
     cc = 0.0
     if nonlinear:
-        g = _gain(tan3, l, rc[n - 1], vc[n - 1])
+        g = _gain(tan3, l, work[2, n - 1, 0], v[n - 1, 0])
     else:
         g = 0.0
         for j in range(n):
@@ -444,9 +444,12 @@ def _solve_one(v, vd, p, nonlinear, vdd, work, acc, forces, end_weight):
     s_w = 0.0
     s_xw = 0.0
     for i in range(n):
+        tri = t_station(
+            work[2, max(i - 1, 0), 0], work[2, i, 0], work[2, min(i + 1, n - 1), 0], i, n, inv2l
+        )
         _, vdd[i, 0], s_w, s_xw = _transverse_station(
-            i, l, t_station(rc, i, n, inv2l), work[1, i, 0], vc[i], g, cc, inv_m,
-            nonlinear, aAy, alpha3, w33, s_w, s_xw,
+            i, l, tri, work[1, i, 0], v[i, 0], g, cc, inv_m, nonlinear, aAy, alpha3, w33,
+            s_w, s_xw,
         )  # fmt: skip
     forces[0, 0], forces[0, 1], forces[0, 2], forces[0, 3] = _joint_forces(
         m, s_w, s_xw, P, inv_L3, fx, tan3, s_dx
