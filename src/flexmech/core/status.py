@@ -31,6 +31,14 @@ def check_state(v, vd, c, bound):
         ``OK``, ``NONFINITE`` (a v_i or dv_i is NaN or infinite) or ``DIVERGED``
         (|v_i| > ``bound``), the codes of ``flexmech.core.layout``.
     """
+    # A first pass with no exit per station: |v_i| <= bound is false for a NaN
+    # or infinite v_i too, dv_i - dv_i == 0 false for a NaN or infinite dv_i. Only a case
+    # that fails it is scanned in order, for the station and the kind of its first fault.
+    ok = True
+    for i in range(v.shape[0]):
+        ok &= (abs(v[i, c]) <= bound) & (vd[i, c] - vd[i, c] == 0.0)
+    if ok:
+        return OK
     for i in range(v.shape[0]):
         if not (math.isfinite(v[i, c]) and math.isfinite(vd[i, c])):
             return NONFINITE
