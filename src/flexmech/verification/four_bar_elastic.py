@@ -621,9 +621,26 @@ def joint_forces(
     f = _forces(c, cp, rk, v, vd, vdd, w, wd, wdd, np.zeros(2))
     r = _rigid_forces(c, cp, rk) if linear else f
     P = _pin_force(c, cp, rk, {**f, "Dx": r["Dx"], "Ex": r["Ex"]}, v, w)
-    f = _forces(c, cp, rk, v, vd, vdd, w, wd, wdd, P)
+    return with_crank(c, _forces(c, cp, rk, v, vd, vdd, w, wd, wdd, P))
+
+
+def with_crank(c: Chords, f: dict) -> JointForces:
+    """The joint forces of the links' balances (``F23``, ``F43``, ``F34``, ``F14`` in their
+    frames), with the massless crank's (R10): F12 + F32 = 0 and T + A x F32 = 0, F32 = -F23.
+
+    Parameters
+    ----------
+    c : Chords
+        The rigid loop at the crank angle.
+    f : dict
+        The links' forces by name, each of shape (2,) [N].
+
+    Returns
+    -------
+    JointForces
+        With F12 (global) and the driving torque.
+    """
     F23 = f["F23"][0] * c.e3 + f["F23"][1] * c.j3  # global
-    # The massless crank (R10): F12 + F32 = 0 and T + A x F32 = 0, F32 = -F23.
     torque = float(c.A[0] * F23[1] - c.A[1] * F23[0])
     return JointForces(
         F23=f["F23"],

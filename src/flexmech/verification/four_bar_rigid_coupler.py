@@ -81,6 +81,7 @@ from .four_bar_elastic import (
     _Link,
     chords,
     stations,
+    with_crank,
 )
 from .reference import difference_matrix
 
@@ -385,20 +386,7 @@ def joint_forces(
     f = _forces(c, cp, rk, w, wd, wdd, np.zeros(2))
     r = _rigid_forces(c, cp, rk) if linear else f
     P = _pin_force(c, cp, rk, {**f, "Ex": r["Ex"]}, w)
-    f = _forces(c, cp, rk, w, wd, wdd, P)
-    F23 = f["F23"][0] * c.e3 + f["F23"][1] * c.j3  # global
-    # The massless crank (R10): F12 + F32 = 0 and T + A x F32 = 0, F32 = -F23.
-    torque = float(c.A[0] * F23[1] - c.A[1] * F23[0])
-    return JointForces(
-        F23=f["F23"],
-        F43=f["F43"],
-        F34=f["F34"],
-        F14=f["F14"],
-        F12=F23,
-        torque=torque,
-        theta3=c.theta3,
-        theta4=c.theta4,
-    )
+    return with_crank(c, _forces(c, cp, rk, w, wd, wdd, P))
 
 
 def first_order_rhs(
