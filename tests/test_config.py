@@ -183,6 +183,15 @@ def test_every_key_has_a_description():
         (lambda c: c["steady_state"].pop("damping_ratio"), "steady_state"),
         (lambda c: c.update(validation={"grid": {"n_masses": [5]}}), "validation.grid"),
         (lambda c: c.update(figure_n_masses=7), "figure_n_masses"),
+        # The elastic rocker's step limit (n4 = 3, L4/L3 = 0.6 the stiffest: 262 steps).
+        (
+            lambda c: c["sweeps"]["four_bar_elastic"].update(integration={"steps_per_cycle": 200}),
+            "sweeps.four_bar_elastic.integration.steps_per_cycle",
+        ),
+        (
+            lambda c: c["stability_charts"]["four_bar_elastic"].update(rocker_inertia_ratio=0.2),
+            "stability_charts.four_bar_elastic",
+        ),
     ],
 )
 def test_a_bad_value_names_its_key_in_one_line(change, key):

@@ -215,6 +215,13 @@ def test_what_does_not_take_an_elastic_rocker_says_so():
                 mechanism={"rocker_n_masses": 3},
                 linkage="four-bar",
             )
+        with pytest.raises(ParameterError, match=f"field '{name}' is not allowed with an el"):
+            Sweep(
+                "s",
+                axes={"omega2": [40.0]},
+                mechanism={"rocker_n_masses": 3, name: 0.2},
+                linkage="four-bar",
+            )
     spec = {"linkage": "four-bar", "rocker_n_masses": 3, "n_masses": 3, "speed_ratio": [0.5]}
     with pytest.raises(ParameterError, match="mass_ratio = .* is not allowed with an elastic"):
         chart_points({**spec, "length_ratio": [0.3], "mass_ratio": [0.1]}, {})
@@ -385,3 +392,22 @@ def test_the_sweep_command_takes_the_rocker_masses(tmp_path, monkeypatch):
         assert ("peak_rocker_midpoint_deflection" in ds) == rocker
         assert float(ds["peak_midpoint_deflection"][0]) > 0
     assert main([*args, "--rocker-masses", "-1", "-o", str(tmp_path / "x.nc")]) == 2
+    sc = ["sweep", "--omega2", "40", "--rocker-masses", "3", "-o", str(tmp_path / "y.nc")]
+    assert main(sc) == 2  # the slider-crank's sweep: the option is the four-bar's
+
+
+def test_blocks_of_mixed_links_and_full_blocks_are_each_case_on_its_own():
+    """140 cases, two coupler n (so two groups of 70: a full block of 64 and one of 6,
+    interleaved in the sweep's order): each case's summary equals that of a sweep of it
+    alone (a block of one), to rounding."""
+    common = dict(mechanism={"rocker_n_masses": 3}, steps_per_cycle=400, cycles=0.25)
+    speeds = np.linspace(30.0, 60.0, 70)
+    sweep = Sweep("s", axes={"omega2": speeds, "n_masses": [2, 3]}, linkage="four-bar", **common)
+    ds = run_summary(sweep, 0, sweep.n_cases)
+    for i in range(sweep.n_cases):
+        values = {k: [float(ds[k][i])] for k in ("omega2", "n_masses")}
+        one = run_summary(Sweep("one", axes=values, linkage="four-bar", **common), 0, 1)
+        assert int(ds["status"][i]) == 0
+        for name in one.data_vars:
+            if name != "failure_crank_angle":  # NaN for a case that ran to its end
+                assert float(ds[name][i]) == pytest.approx(float(one[name][0]), rel=1e-12)

@@ -118,6 +118,26 @@ def test_the_rigid_couplers_dataset_and_command_line(tmp_path):
     )
 
 
+def test_the_elastic_rocker_is_what_the_checks_and_the_damping_see():
+    """With the coupler rigid, the rocker's first mode is the one a damping ratio and the
+    speed ratio refer to: Rayleigh's zeta_1 = alpha/(2 w1) + beta w1/2 (Chopra 11.4) is the
+    one asked for at the rocker's w1 = pi^2 sqrt(E I4/(rho A4 L4^4)); the stability
+    dataset's speed ratio is omega2 over it, and its doubts are the rocker's."""
+    from flexmech.studies.stability import stability_dataset
+
+    mech = FourBar(n_masses=0, rocker_n_masses=3, rocker_h=0.001, omega2=120.0)
+    L4 = mech.rocker_ratio * mech.L3
+    w1 = math.pi**2 * math.sqrt(mech.E * 0.001**2 / 12 / (mech.rho * L4**4))
+    damped = mech.with_damping_ratio(0.05)
+    zeta = damped.rayleigh_alpha / (2 * w1) + damped.rayleigh_beta * w1 / 2
+    assert zeta == pytest.approx(0.05, rel=1e-12)
+    ds = stability_dataset(mech)
+    assert float(ds["speed_ratio"]) == pytest.approx(120.0 / w1, rel=1e-12)
+    assert float(ds["coupler_inertia"]) == pytest.approx(mech.I3)
+    assert "the elastic rocker: crank speed near" in ds.attrs["warnings"]
+    assert "coupler too thick" not in ds.attrs.get("warnings", "")
+
+
 def test_what_has_no_elastic_link_says_so():
     with pytest.raises(ParameterError, match=r"n_masses = 0 \(a rigid coupler\) is not allowed"):
         FourBar(n_masses=0)
@@ -125,6 +145,10 @@ def test_what_has_no_elastic_link_says_so():
         flexmech.simulate(n_masses=0)  # the slider-crank's coupler is elastic
     with pytest.raises(ParameterError, match="coupler_inertia_ratio = 0.0 is not allowed"):
         FourBar(n_masses=0, rocker_n_masses=3, coupler_inertia_ratio=0.0)
+    # 0 in the forms every whole number takes: a rigid rocker, then no elastic link.
+    assert FourBar(rocker_n_masses="0.0").rocker_n_masses == 0
+    with pytest.raises(ParameterError, match=r"n_masses = 0 \(a rigid coupler\)"):
+        FourBar(n_masses="0e0", rocker_n_masses=0.0)
 
 
 def test_shooting_and_floquet_take_the_rocker_alone():

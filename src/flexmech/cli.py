@@ -423,6 +423,8 @@ def _sweep(args) -> int:
             )
         fields = {k: getattr(args, k) for k in ("branch", "rocker_n_masses")}
         fields = {k: v for k, v in fields.items() if v is not None}
+        if "rocker_n_masses" in fields and args.linkage != "four-bar":
+            raise ParameterError("--rocker-masses is the four-bar's: give --linkage four-bar")
         checked = FourBar(**fields)  # the four-bar's own checks, its values converted
         sw = sweep.Sweep(
             name=Path(out).stem,
@@ -539,14 +541,16 @@ def _info(args) -> int:
     print(f"{args.dataset}: {ds.attrs.get('title', '')}")
     print(f"  dimensions: {', '.join(f'{k}={v}' for k, v in ds.sizes.items())}")
     _print_provenance(ds.attrs)
-    if "midpoint_deflection" in ds:
-        print(f"  peak |midpoint deflection|: {float(abs(ds['midpoint_deflection']).max()):.6g} m")
-    if "peak_midpoint_deflection" in ds:
-        print(
-            "  largest peak |midpoint deflection|: "
-            f"{float(ds['peak_midpoint_deflection'].max()):.6g} m"
-        )
-        print(f"  largest peak |bending stress|: {float(ds['peak_bending_stress'].max()):.6g} Pa")
+    for link in ("", "rocker_"):  # the coupler's, an elastic rocker's
+        who = "the rocker's " if link else ""
+        if f"{link}midpoint_deflection" in ds:
+            peak = float(abs(ds[f"{link}midpoint_deflection"]).max())
+            print(f"  {who}peak |midpoint deflection|: {peak:.6g} m")
+        if f"peak_{link}midpoint_deflection" in ds:
+            peak = float(ds[f"peak_{link}midpoint_deflection"].max())
+            stress = float(ds[f"peak_{link}bending_stress"].max())
+            print(f"  {who}largest peak |midpoint deflection|: {peak:.6g} m")
+            print(f"  {who}largest peak |bending stress|: {stress:.6g} Pa")
     if "status" in ds:
         print(f"  failed cases: {int((ds['status'] != 0).sum())}")
     if "warnings" in ds.attrs:

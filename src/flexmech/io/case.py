@@ -80,7 +80,8 @@ def linkage_part(mech: Mechanism) -> tuple[dict, dict, tuple[str, str]]:
     -------
     data : dict
         Scalar variables, name -> ((), value): the slider's offset e [m]; for the four-bar
-        the ground and rocker lengths [m] and the rocker's inertia about O4 [kg m^2].
+        the ground and rocker lengths [m] and the rocker's inertia about O4 [kg m^2], an
+        elastic rocker's section, material, n4 and omega1, a rigid coupler's inertia.
     attrs : dict
         Global attributes: ``mechanism_source`` (the source of the defaults); the
         four-bar's also ``linkage`` and ``branch``.
@@ -94,6 +95,18 @@ def linkage_part(mech: Mechanism) -> tuple[dict, dict, tuple[str, str]]:
             "rocker_length": ((), L4),
             "rocker_inertia": ((), mech.I4),
         }
+        if mech.rocker_elastic:
+            beam = mech.rocker_beam()
+            data.update(
+                rocker_youngs_modulus=((), beam.E),
+                rocker_density=((), beam.rho),
+                rocker_section_width=((), beam.b),
+                rocker_section_height=((), beam.h),
+                rocker_n_masses=((), np.int32(beam.n_masses)),
+                rocker_first_natural_frequency=((), beam.omega1),
+            )
+        if not mech.coupler_elastic:
+            data["coupler_inertia"] = ((), mech.I3)
         attrs = {"linkage": "four-bar", "branch": mech.branch, "mechanism_source": FOUR_BAR_SOURCE}
         if not mech.coupler_elastic:
             attrs.update(coupler="rigid", rocker="elastic")
@@ -117,7 +130,7 @@ ROCKER_FORCES = (
 
 
 def rocker_part(mech: Mechanism, W: np.ndarray, moments: np.ndarray, forces: np.ndarray):
-    """The variables of an elastic rocker: its histories and its beam.
+    """The histories of an elastic rocker (its beam's scalars are ``linkage_part``'s).
 
     Parameters
     ----------
@@ -143,27 +156,23 @@ def rocker_part(mech: Mechanism, W: np.ndarray, moments: np.ndarray, forces: np.
         "rocker_midpoint_deflection": (hist, midpoint(W)),
         "rocker_bending_moment": (per_station, moments),
         "rocker_bending_stress": (per_station, moments * (0.5 * beam.h) / beam.I),
-        "rocker_youngs_modulus": ((), beam.E),
-        "rocker_density": ((), beam.rho),
-        "rocker_section_width": ((), beam.b),
-        "rocker_section_height": ((), beam.h),
-        "rocker_n_masses": ((), np.int32(beam.n_masses)),
-        "rocker_first_natural_frequency": ((), beam.omega1),
     }
     data.update({name: (hist, forces[:, k]) for k, name in enumerate(ROCKER_FORCES)})
     return data
 
 
-def link_warnings(mech: Mechanism, run: Run, integrator: str, completed: bool) -> list[str]:
-    """The validity checks of each elastic link: its slenderness and speed ratio, the step
-    and, for a completed run, its peak deflection (``flexmech.model.validity``).
+def link_warnings(
+    mech: Mechanism, run: Run | None = None, integrator: str = "rk4", completed: bool = False
+) -> list[str]:
+    """The validity checks of each elastic link: its slenderness and speed ratio and, for a
+    run, the step and (completed) its peak deflection (``flexmech.model.validity``).
 
     Parameters
     ----------
     mech : Mechanism
         The case.
-    run : Run
-        Its stored states.
+    run : Run or None
+        Its stored states; None checks the input alone.
     integrator : str
         The integrator of the run.
     completed : bool
@@ -172,18 +181,21 @@ def link_warnings(mech: Mechanism, run: Run, integrator: str, completed: bool) -
     Returns
     -------
     list of str
-        The messages; an elastic rocker's begin "the elastic rocker: " (its h4/L4, its own
-        omega1, its deflection over L4).
+        The messages; an elastic rocker's begin "the elastic rocker: " and name its own
+        length (h4/L4, its own omega1, its deflection over L4).
     """
     out, at = [], 0
     for k, beam in enumerate(mech.link_beams()):
-        found = input_warnings(beam) + step_warnings(beam, run.dt, integrator)
-        if completed:
+        found = input_warnings(beam)
+        if run is not None:
+            found += step_warnings(beam, run.dt, integrator)
+        if run is not None and completed:
             V = run.V[:, at : at + beam.n_masses]
             found += response_warnings(beam, float(np.max(np.abs(V))))
         at += beam.n_masses
-        elastic_rocker = k > 0 or not mech.coupler_elastic
-        out += [f"the elastic rocker: {m}" if elastic_rocker else m for m in found]
+        if k > 0 or not mech.coupler_elastic:  # the rocker as a beam: its L3 is L4
+            found = [f"the elastic rocker: {m.replace('L3', 'L4')}" for m in found]
+        out += found
     return out
 
 
@@ -231,8 +243,6 @@ def case_dataset(
             "station": ("station", np.arange(1, n + 1, dtype=np.int32)),
             "x": ("station", stations(n, mech.L3)),
         }
-    else:  # a rigid coupler (a four-bar's): its inertia, no deflection
-        data["coupler_inertia"] = ((), mech.I3)
     data.update({name: (hist, forces[:, k]) for k, name in enumerate(JOINT_FORCES)})
     data["crank_torque"] = (hist, torque)
     rocker_coords = {}
@@ -249,12 +259,13 @@ def case_dataset(
         density=((), mech.rho),
         section_width=((), mech.b),
         section_height=((), mech.h),
-        first_natural_frequency=((), mech.omega1),
         steps_per_cycle=((), np.int32(run.steps_per_cycle)),
         time_step=((), run.dt),
         status=((), np.int8(OK if failure is None else failure.status)),
         failure_crank_angle=((), np.nan if failure is None else failure.crank_angle_deg),
     )
+    if mech.coupler_elastic:  # a rigid coupler (a four-bar's) has no deflection, no mode
+        data["first_natural_frequency"] = ((), mech.omega1)
     linkage_data, linkage_attrs, (title, summary) = linkage_part(mech)
     data.update(linkage_data)
     coords = {

@@ -195,9 +195,42 @@ def positive_int(name: str, value, what: str) -> int:
         If ``value`` is a bool, not a finite whole number, or < 1.
     """
 
+    return _whole(name, value, what, 1)
+
+
+def non_negative_int(name: str, value, what: str) -> int:
+    """``value`` as an int, or a ParameterError unless it is a whole number >= 0, in the
+    forms ``positive_int`` takes (e.g. a link's masses, 0 for a rigid link).
+
+    Parameters
+    ----------
+    name : str
+        The field, for the message.
+    value : object
+        The value to check.
+    what : str
+        The field's meaning with its unit, for the message.
+
+    Returns
+    -------
+    int
+        ``value`` as an int [1].
+
+    Raises
+    ------
+    ParameterError
+        If ``value`` is a bool, not a finite whole number, or < 0.
+    """
+    return _whole(name, value, what, 0)
+
+
+def _whole(name: str, value, what: str, low: int) -> int:
+    """``value`` as an int >= ``low``, else the ParameterError of ``positive_int``."""
+
     def _refused(shown):
         return ParameterError(
-            f"{name} = {shown!r} is not allowed: {what} must be a whole number >= 1 ({WHOLE_FORM})"
+            f"{name} = {shown!r} is not allowed: {what} must be a whole number >= {low} "
+            f"({WHOLE_FORM})"
         )
 
     if isinstance(value, bool):
@@ -214,6 +247,6 @@ def positive_int(name: str, value, what: str) -> int:
         if not number.is_integer():
             raise _refused(number if isinstance(value, str) else value)
         count = int(number)
-    if count < 1:
+    if count < low:
         raise _refused(count)
     return count

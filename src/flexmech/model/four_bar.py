@@ -14,7 +14,7 @@ from typing import ClassVar
 import numpy as np
 
 from ..errors import ParameterError
-from .checks import positive, positive_int
+from .checks import non_negative_int, positive
 from .mechanism import FIELD_DESCRIPTIONS, Mechanism
 
 #: The meaning and unit of each field the four-bar adds to ``Mechanism``'s.
@@ -196,10 +196,10 @@ class FourBar(Mechanism):
         for name in ratios:
             value = positive(name, getattr(self, name), FOUR_BAR_FIELDS[name])
             object.__setattr__(self, name, value)
-        n4 = self.rocker_n_masses
-        if n4 not in (0, "0"):  # 0, a rigid rocker, also as the command line gives it
-            n4 = positive_int("rocker_n_masses", n4, FOUR_BAR_FIELDS["rocker_n_masses"])
-        object.__setattr__(self, "rocker_n_masses", int(n4))
+        n4 = non_negative_int(
+            "rocker_n_masses", self.rocker_n_masses, FOUR_BAR_FIELDS["rocker_n_masses"]
+        )
+        object.__setattr__(self, "rocker_n_masses", n4)
         for name in ROCKER_SECTION:
             value = getattr(self, name)
             if value is not None:
@@ -218,8 +218,9 @@ class FourBar(Mechanism):
 
     def _checked_n_masses(self, value, what: str) -> int:
         """As ``Mechanism``'s, and 0, a rigid coupler, where the rocker is elastic."""
-        if value not in (0, "0"):
-            return super()._checked_n_masses(value, what)
+        n = non_negative_int("n_masses", value, what)
+        if n:
+            return n
         if not self.rocker_elastic:
             raise ParameterError(
                 "n_masses = 0 (a rigid coupler) is not allowed with a rigid rocker: a "

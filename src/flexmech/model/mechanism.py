@@ -324,6 +324,12 @@ class Mechanism:
         return self.n_masses
 
     @property
+    def link_omega1(self) -> float:
+        """First natural frequency at rest of the first elastic link [rad/s]: the coupler's
+        ``omega1``; a four-bar's rigid coupler's: its elastic rocker's."""
+        return self.link_beams()[0].omega1
+
+    @property
     def coupler_elastic(self) -> bool:
         """Whether the coupler is an elastic beam (``n_masses`` >= 1; always, but for a
         four-bar's rigid coupler)."""
@@ -349,7 +355,8 @@ class Mechanism:
         """A copy with Rayleigh damping of ratio ``zeta`` in the pinned beam's modes 1, 2.
 
         alpha = 2 zeta w1 w2/(w1 + w2), beta = 2 zeta/(w1 + w2), w2 = 4 w1 (Chopra,
-        Dynamics of Structures, sec. 11.4), with w1 = ``omega1``; the fields
+        Dynamics of Structures, sec. 11.4), with w1 = ``link_omega1`` (the coupler's
+        ``omega1``; a rigid coupler's elastic rocker's); the fields
         ``rayleigh_alpha`` and ``rayleigh_beta`` given before are replaced.
 
         Parameters
@@ -368,7 +375,7 @@ class Mechanism:
             If ``zeta`` is negative or not a finite number.
         """
         zeta = non_negative("damping_ratio", zeta, "modal damping ratio [1]")
-        w1, w2 = self.omega1, 4.0 * self.omega1
+        w1, w2 = self.link_omega1, 4.0 * self.link_omega1
         return self.replace(
             rayleigh_alpha=2 * zeta * w1 * w2 / (w1 + w2), rayleigh_beta=2 * zeta / (w1 + w2)
         )

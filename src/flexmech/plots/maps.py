@@ -121,7 +121,9 @@ def plot_design_map(summary: xr.Dataset, name: str):
         sharex=True,
         sharey=True,
     )
-    omega1 = float(g["first_natural_frequency"].mean())
+    # The first elastic link's omega1: the coupler's, a rigid coupler's elastic rocker's.
+    first = "first_natural_frequency"
+    omega1 = float(g[first if first in g else f"rocker_{first}"].mean())
     marks = linkage == "slider-crank" and y_name == "length_ratio"
     for col, mu in enumerate(mus):
         sub = g if mu is None else g.sel(mass_ratio=mu)

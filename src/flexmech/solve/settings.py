@@ -299,6 +299,14 @@ def rk4_step_limit_bound(mech: Mechanism) -> float:
     return RK4_STABILITY_BOUND / highest_frequency_bound(mech)
 
 
+def _masses(mech: Mechanism) -> str:
+    """The elastic links' masses, for a message: "n_masses = 9", or each link's."""
+    links = mech.link_beams()
+    if links == (mech,):
+        return f"n_masses = {mech.n_masses}"
+    return "the elastic links' masses " + " and ".join(str(b.n_masses) for b in links)
+
+
 @functools.lru_cache(maxsize=256)
 def rk4_step_limit(mech: Mechanism) -> float:
     """Largest stable RK4 step of the lumped coupler at rest, with its Rayleigh damping
@@ -439,7 +447,7 @@ def resolve_steps(mech: Mechanism, settings: Settings) -> int:
             damped = mech.rayleigh_alpha != 0.0 or mech.rayleigh_beta != 0.0
             raise ParameterError(
                 f"RK4 step {T / steps:.4g} s ({steps} steps per revolution) is above its stability "
-                f"limit {limit:.4g} s for n_masses = {mech.n_masses}"
+                f"limit {limit:.4g} s for {_masses(mech)}"
                 f"{' with its Rayleigh damping' if damped else ''}: use at least {need} steps "
                 "per revolution, or integrator = 'generalized-alpha'"
             )

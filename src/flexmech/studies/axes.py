@@ -218,7 +218,13 @@ def chart_base(spec: dict, mechanism: dict) -> Mechanism:
             "axial_load is not allowed for the four-bar: it is the slider's inertia force over "
             "the Euler load; give mass_ratio (the rocker's)"
         )
-    return linkage_class(linkage)(**mechanism, **fixed, n_masses=spec["n_masses"])
+    base = linkage_class(linkage)(**mechanism, **fixed, n_masses=spec["n_masses"])
+    if getattr(base, "rocker_elastic", False) and "rocker_inertia_ratio" in spec:
+        raise ParameterError(
+            "rocker_inertia_ratio is not allowed with an elastic rocker "
+            f"(rocker_n_masses = {base.rocker_n_masses}): its inertia is its section's"
+        )
+    return base
 
 
 def chart_points(spec: dict, mechanism: dict) -> tuple[tuple, list]:
@@ -272,7 +278,7 @@ def chart_points(spec: dict, mechanism: dict) -> tuple[tuple, list]:
     for i, r in enumerate(ratio):
         for j, lam in enumerate(lams):
             for k, q in enumerate(second):
-                mech = base.replace(omega2=float(r) * base.omega1, length_ratio=float(lam))
+                mech = base.replace(omega2=float(r) * base.link_omega1, length_ratio=float(lam))
                 if second_name == "axial_load":
                     # M4 = q P_euler / (L2 omega2^2)
                     m4 = q * math.pi**2 * mech.EI / mech.L3**2 / (mech.L2 * mech.omega2**2)

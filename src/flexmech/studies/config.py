@@ -123,8 +123,10 @@ def _check_sweep(config: dict, name: str) -> None:
         )
     if sweep.steps_per_cycle is not None:
         # The RK4 step limit is 2 sqrt 2 over the highest lumped frequency, which grows with
-        # n, E and h and falls with rho and L3 (b cancels): the worst case is one mechanism.
+        # n, E and h and falls with rho and L3 (b cancels), an elastic rocker's with 1/L4^2:
+        # the worst case is one mechanism.
         extreme = {"n_masses": max, "E": max, "h": max, "rho": min, "L3": min, "omega2": min}
+        extreme["rocker_ratio"] = min
         worst = sweep.mechanism_of(
             {k: pick(sweep.axes[k]) for k, pick in extreme.items() if k in sweep.axes}
         )

@@ -13,11 +13,11 @@ import numpy as np
 import xarray as xr
 
 from ..errors import SolverError
-from ..io.case import linkage_part
+from ..io.case import link_warnings, linkage_part
 from ..io.provenance import global_attributes
 from ..io.variables import label
 from ..model.mechanism import Mechanism
-from ..model.validity import input_warnings, issue
+from ..model.validity import issue
 from ..solve.floquet import STABILITY_TOL, largest_modulus, monodromy, multipliers
 from .axes import chart_base, chart_points
 
@@ -57,7 +57,7 @@ def stability_dataset(mech: Mechanism, steps_per_cycle: int | None = None) -> xr
             "floquet_multiplier_imag": ("multiplier", mu.imag),
             "floquet_multiplier_modulus": ("multiplier", np.abs(mu)),
             "largest_floquet_modulus": ((), largest),
-            "speed_ratio": ((), mech.omega2 / mech.omega1),
+            "speed_ratio": ((), mech.omega2 / mech.link_omega1),
             **linkage_data,
         },
         coords={
@@ -69,12 +69,13 @@ def stability_dataset(mech: Mechanism, steps_per_cycle: int | None = None) -> xr
         },
     )
     label(ds)
+    links = "coupler" if mech.coupler_elastic else "rocker"  # a rigid coupler's: the rocker
     ds.attrs.update(
         global_attributes(
-            "flexmech stability: Floquet multipliers of the linearised coupler",
+            f"flexmech stability: Floquet multipliers of the linearised {links}",
             "The Floquet multipliers over one crank revolution of the equations of the "
-            "elastic coupler linearised about v = 0, for one mechanism and crank speed: the "
-            "undamped coupler is dynamically stable when the largest modulus is at most 1.",
+            f"elastic {links} linearised about v = 0, for one mechanism and crank speed: the "
+            f"undamped {links} is dynamically stable when the largest modulus is at most 1.",
         )
     )
     ds.attrs.update(linkage_attrs)
@@ -89,7 +90,7 @@ def stability_dataset(mech: Mechanism, steps_per_cycle: int | None = None) -> xr
         "Tadjbakhsh & Younis "
         "(1986); Turhan (1993); Yang & Park (1998)",
     )
-    doubts = input_warnings(mech)
+    doubts = link_warnings(mech)
     if doubts:
         ds.attrs["warnings"] = "; ".join(doubts)
     return ds
@@ -170,27 +171,31 @@ def chart(name: str, spec: dict, mechanism: dict) -> xr.Dataset:
             "undamped coupler is parametrically unstable.",
         )
     )
-    # Where the coupler's own inertia force M3 L2 omega2^2 reaches the Euler load, for the
-    # largest L2/L3: beyond it the axial compression alone can buckle the coupler.
-    euler_omega = math.sqrt(
-        math.pi**2 * base.EI / base.L3**2 / (base.M3 * float(lams.max()) * base.L3)
-    )
     ds.attrs.update(
         stability_tolerance=STABILITY_TOL,
-        first_natural_frequency=base.omega1,
+        first_natural_frequency=base.link_omega1,
         chart_name=name,
-        euler_speed_ratio=euler_omega / base.omega1,
     )
+    if base.coupler_elastic:
+        # Where the coupler's own inertia force M3 L2 omega2^2 reaches the Euler load, for
+        # the largest L2/L3: beyond it the axial compression alone can buckle the coupler.
+        euler_omega = math.sqrt(
+            math.pi**2 * base.EI / base.L3**2 / (base.M3 * float(lams.max()) * base.L3)
+        )
+        ds.attrs["euler_speed_ratio"] = euler_omega / base.omega1
     if base.LINKAGE == "four-bar":  # the slider-crank's charts keep their attributes
         ds.attrs.update(
             linkage="four-bar",
             branch=base.branch,
             ground_ratio=base.ground_ratio,
             rocker_ratio=base.rocker_ratio,
-            rocker_inertia_ratio=base.rocker_inertia_ratio,
         )
-        if base.rocker_elastic:
+        if base.rocker_elastic:  # its inertia is its beam's
             ds.attrs["rocker_n_masses"] = base.rocker_n_masses
+        else:
+            ds.attrs["rocker_inertia_ratio"] = base.rocker_inertia_ratio
+        if not base.coupler_elastic:
+            ds.attrs["coupler_inertia_ratio"] = base.coupler_inertia_ratio
     if failures:
         ds.attrs["failures"] = (
             f"{len(failures)} of {out.size} points: the monodromy failed (NaN), first: "

@@ -146,12 +146,17 @@ class Sweep:
                 "mapping of Mechanism fields to values"
             )
         fixed = kind().replace(**self.mechanism)  # unknown fields: one line, not a TypeError
-        unused = [k for k in ("mass_ratio", "rocker_inertia_ratio") if k in self.axes]
+        unused = [
+            (what, k)
+            for what, given in (("axis", self.axes), ("mechanism field", self.mechanism))
+            for k in ("mass_ratio", "rocker_inertia_ratio")
+            if k in given
+        ]
         if getattr(fixed, "rocker_elastic", False) and unused:
             raise ParameterError(
-                f"sweep {self.name!r}: axis {unused[0]!r} is not allowed with an elastic rocker "
-                f"(rocker_n_masses = {fixed.rocker_n_masses}): its mass and inertia are its "
-                "section's (rho4 b4 h4 L4)"
+                f"sweep {self.name!r}: {unused[0][0]} {unused[0][1]!r} is not allowed with an "
+                f"elastic rocker (rocker_n_masses = {fixed.rocker_n_masses}): its mass and "
+                "inertia are its section's (rho4 b4 h4 L4)"
             )
         # Every axis through ``axis`` (idempotent on its own output): checked, each value once.
         self.axes = {k: axis(k, v) for k, v in self.axes.items()}
@@ -228,7 +233,7 @@ class Sweep:
 
 #: Numbers a case holds in a sweep's summary: its variables and coordinates, and the
 #: copy the collect makes of the parts.
-SUMMARY_NUMBERS = 2 * (12 + len(SWEEP_PARAMETERS) + 1)
+SUMMARY_NUMBERS = 2 * (18 + len(SWEEP_PARAMETERS) + 1)
 #: Numbers a case holds while its chunk runs: constants, summary, columns and variables.
 CHUNK_NUMBERS = 64
 
@@ -358,7 +363,8 @@ def run_summary(sweep: Sweep, lo: int, hi: int) -> xr.Dataset:
     }
     rigid = n[:, 0] == 0  # a rigid coupler (a four-bar's): no deflection, no stress
     deflection = ("peak_midpoint_deflection", "rms_midpoint_deflection", "peak_bending_stress")
-    for name in (*deflection, "peak_bending_stress_x"):
+    modal = ("peak_bending_stress_x", "speed_ratio", "first_natural_frequency")
+    for name in (*deflection, *modal):
         if rigid.all():
             del data[name]
         else:
@@ -550,9 +556,10 @@ def sweep_attributes(sweep: Sweep, content: str = "summary measures") -> dict:
     # The slider-crank's wording is that of the datasets before the four-bar (their
     # digests, tests/test_workflow.py); a four-bar sweep names its linkage.
     what = "slider-crank" if sweep.linkage == "slider-crank" else "four-bar's"
+    base = sweep.mechanism_of({})
     links = "coupler"
-    if getattr(sweep.mechanism_of({}), "rocker_elastic", False):
-        links = "coupler and rocker"
+    if getattr(base, "rocker_elastic", False):
+        links = "coupler and rocker" if base.coupler_elastic else "rocker"
     attrs = {
         **global_attributes(
             f"flexmech sweep {sweep.name!r}: {content} of the elastic {what} {links}",
