@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import textwrap
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -158,11 +159,12 @@ def plot_design_map(summary: xr.Dataset, name: str):
     if marks:
         axes[0, 0].legend(fontsize=8, loc="upper left")
     n = int(summary["n_masses"].values.ravel()[0]) if "n_masses" in summary.coords else 0
-    fig.suptitle(
+    title = (
         f"Design map of sweep '{name}' ({linkage}): peak deflection and stress (n = {n}, "
         f"omega1 = {omega1:.4g} rad/s); dashed: where the crank stops turning fully or the "
-        "linkage's class changes",
-        fontsize=10,
+        "linkage's class changes"
     )
+    # Wrapped to the figure's width: a map of one column is narrower than its title.
+    fig.suptitle("\n".join(textwrap.wrap(title, 48 * len(mus))), fontsize=10)
     fig.tight_layout()
     return fig
