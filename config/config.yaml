@@ -68,8 +68,9 @@ sweeps:
     map: true
   four_bar_elastic:
     # The same four-bar with its rocker elastic (the coupler's section, 9 masses): 31 x 27
-    # = 837 cases, about 4 s. Beyond L4/L3 = 1.3 and 80 rad/s the slender rocker nears its
-    # own first frequency (omega1 falls as 1/L4^2) and deflects past the model's range.
+    # = 837 cases, about 3 s (run_summary of 1107 such cases, 20-80 rad/s: 3.7 s on 2
+    # cores). Beyond L4/L3 = 1.3 and 80 rad/s the slender rocker nears its own first
+    # frequency (omega1 falls as 1/L4^2) and deflects past the model's range.
     linkage: four-bar
     rocker_n_masses: 9
     parameters:
@@ -106,7 +107,8 @@ stability_charts:
     n_masses: 5
   four_bar_elastic:
     # The same with its rocker elastic (the coupler's section, 5 masses; its mass is its
-    # own, so one chart column): 132 monodromies of 10 coordinates, about 15 s.
+    # own, so one chart column): 132 monodromies of 10 coordinates, 13 s on 2 cores
+    # (studies.stability.chart).
     linkage: four-bar
     speed_ratio: {linspace: [0.05, 2.2, 44]}
     length_ratio: [0.2, 0.3, 0.4]
