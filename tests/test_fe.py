@@ -63,33 +63,41 @@ def test_thesis_model_limit_is_three_percent_from_the_fe_beam_on_the_example():
     assert abs(np.abs(limit).max() / np.abs(v_fe).max() - 1) < 0.005
 
 
-@pytest.mark.parametrize("branch, measured", [("open", 0.0262), ("crossed", 0.0207)])
-def test_the_four_bar_with_an_elastic_coupler_against_the_fe_beam(branch, measured):
+@pytest.mark.parametrize(
+    "branch, measured, foreshortening", [("open", 0.0262, 0.00192), ("crossed", 0.0207, 0.00187)]
+)
+def test_the_four_bar_with_an_elastic_coupler_against_the_fe_beam(branch, measured, foreshortening):
     # The FE four-bar: the same ANCF coupler, pinned to the crank at A and at B to a rigid
     # rocker, a body turning about O4 (held) with the inertia I4 about O4; the start is the
     # rigid linkage's, from the dense reference's own solution. 16 elements are within
     # 1.6e-4 of the peak of 32 elements at twice the steps. The thesis model's limit
     # (Richardson on n = 31, 63) lies from it as it does on the slider-crank (RMS 2.94 %,
     # peaks within 0.2 %): RMS 2.62 % (open) and 2.07 % (crossed), peaks within 0.3 %, the
-    # same drift in phase that the chord's shortening gives the slider-crank (the four-bar has
-    # no foreshortening kernel yet to close it). Bounds: RMS below the slider-crank grid's
-    # largest (3.61 %) and peaks within 0.5 %. A rocker reaction of the wrong sign gives
-    # 4.96 % and 1.1 % on the open branch.
+    # drift in phase that the chord's shortening gives. The foreshortening model's limit
+    # closes it: RMS 0.192 % and 0.187 %, largest 0.44 %, peaks within 0.05 % (measured),
+    # within the 0.2 % asked of the slider-crank's grid. Bounds: the thesis model's RMS
+    # below the slider-crank grid's largest (3.61 %), peaks within 0.5 %; the measured RMS
+    # of both to 0.3 % and 0.03 %. A rocker reaction of the wrong sign gives 4.96 % and
+    # 1.1 % on the open branch (thesis model).
     mech = FourBar(branch=branch)
     _, v_fe = fe.fe_midpoint(mech, n_elements=16)
-    v31, v63 = (
-        flexmech.simulate(linkage="four-bar", branch=branch, n_masses=n)[
-            "midpoint_deflection"
-        ].values
-        for n in (31, 63)
-    )
     ratio = (63 - 0.5) / (31 - 0.5)
-    limit = v63 + (v63 - v31) / (ratio**2 - 1)
     last = slice(360, None)
-    rms = np.sqrt(np.mean((limit[last] - v_fe[last]) ** 2)) / np.abs(v_fe[last]).max()
-    assert rms < 0.0361
-    assert rms == pytest.approx(measured, abs=0.003)
-    assert abs(np.abs(limit).max() / np.abs(v_fe).max() - 1) < 0.005
+    for model, rms_measured, margin in (
+        ("nonlinear", measured, 0.003),
+        ("foreshortening", foreshortening, 0.0003),
+    ):
+        v31, v63 = (
+            flexmech.simulate(linkage="four-bar", branch=branch, n_masses=n, model=model)[
+                "midpoint_deflection"
+            ].values
+            for n in (31, 63)
+        )
+        limit = v63 + (v63 - v31) / (ratio**2 - 1)
+        rms = np.sqrt(np.mean((limit[last] - v_fe[last]) ** 2)) / np.abs(v_fe[last]).max()
+        assert rms == pytest.approx(rms_measured, abs=margin)
+        assert abs(np.abs(limit).max() / np.abs(v_fe).max() - 1) < 0.005
+    assert rms < 0.002  # the foreshortening model's, the last
 
 
 def test_the_four_bar_with_both_links_elastic_against_the_fe_beams():

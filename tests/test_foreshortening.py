@@ -12,18 +12,20 @@ from hypothesis import strategies as st
 import flexmech
 from flexmech import Mechanism, Settings
 from flexmech.core import eom
+from flexmech.model import FourBar
 from flexmech.model.lumped import highest_frequency, stations
 from flexmech.solve import batch, drivers, shooting
-from flexmech.solve.linkages import SLIDER_CRANK
+from flexmech.solve.linkages import SLIDER_CRANK, linkage_of
 from flexmech.solve.settings import model_code
 from flexmech.verification import foreshortening as fs
 
 
 def kernel(mech, theta2, v, vd, model="foreshortening"):
     """Accelerations [m/s^2], joint forces [N] and bending moments [N m] of the kernel."""
-    n, code = mech.n_masses, SLIDER_CRANK.code
+    n, linkage = mech.n_masses, linkage_of(mech)
+    code = linkage.code
     table = np.empty((1, 1, eom.table_width(code)))
-    eom.rigid_table(code, theta2, 0.0, SLIDER_CRANK.geometry(mech.as_dict()), table[0])
+    eom.rigid_table(code, theta2, 0.0, linkage.geometry(mech.as_dict()), table[0])
     vdd, moments = np.zeros((n, 1)), np.zeros((n, 1))
     work, acc, forces = eom.scratch(code, n, 1)
     p = drivers.case_constants(mech)
@@ -123,11 +125,18 @@ def test_the_foreshortening_terms_are_there(n):
 
 @pytest.mark.parametrize("n", [1, 2, 5, 9, 31])
 @pytest.mark.parametrize("damped", [False, True])
-def test_at_rest_it_is_the_thesis_kernel_bit_for_bit(n, damped):
+@pytest.mark.parametrize("linkage", ["slider-crank", "four-bar open", "four-bar crossed"])
+def test_at_rest_it_is_the_thesis_kernel_bit_for_bit(n, damped, linkage):
     # With v = dv = 0 the chord is L3, u = du = 0, d2delta/dt2 = sum h (s ds2 + ds^2) = 0:
     # the kernel writes its crank-angle terms as the rigid ones plus corrections that
-    # vanish exactly, so every number is the thesis kernel's.
-    mech = Mechanism(n_masses=n, length_ratio=0.4, mass_ratio=0.7, omega2=120.0)
+    # vanish exactly (each linkage's loop: the slider's line, the rocker's circle), so
+    # every number is the thesis kernel's.
+    if linkage == "slider-crank":
+        mech = Mechanism(n_masses=n, length_ratio=0.4, mass_ratio=0.7, omega2=120.0)
+    else:
+        mech = FourBar(
+            n_masses=n, length_ratio=0.4, mass_ratio=0.7, omega2=120.0, branch=linkage[9:]
+        )
     if damped:
         mech = mech.with_damping_ratio(0.05)
     zero = np.zeros(n)

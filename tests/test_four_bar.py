@@ -302,10 +302,13 @@ def test_simulate_and_the_command_line_run_the_four_bar(tmp_path, capsys):
     got = read_dataset(out)
     assert np.array_equal(got["midpoint_deflection"].values, ds["midpoint_deflection"].values)
     capsys.readouterr()
-    # The foreshortening kernel closes the slider-crank's loop: refused for the four-bar.
-    assert main([*args, "--model", "foreshortening", "-o", str(tmp_path / "x.nc")]) == 2
+    # The foreshortening kernel shortens the chord of an elastic coupler between rigid links:
+    # an elastic rocker is refused, in one line.
+    elastic = [*args, "--rocker-masses", "3", "--model", "foreshortening"]
+    assert main([*elastic, "-o", str(tmp_path / "x.nc")]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "not allowed for the four-bar" in err
+    assert err.count("\n") == 1 and "not allowed with an elastic rocker" in err
+    assert not (tmp_path / "x.nc").exists()
     with pytest.raises(ParameterError, match="linkage = 'six-bar' is not allowed"):
         flexmech.simulate(linkage="six-bar")
     with pytest.raises(ParameterError, match="ground_ratio is the four-bar's: give linkage"):
@@ -363,7 +366,12 @@ def test_a_four_bar_sweep_is_refused_where_a_combination_cannot_turn():
     validate_config(config)
     assert config["sweeps"]["fb"]["branch"] == "open"  # the schema's default
     config["sweeps"]["fb"]["integration"]["model"] = "foreshortening"
-    with pytest.raises(ParameterError, match="config key sweeps.fb: model = 'foreshortening'"):
+    validate_config(config)  # a rigid rocker: the foreshortening model's loop
+    config["sweeps"]["fb"]["rocker_n_masses"] = 3
+    with pytest.raises(
+        ParameterError,
+        match="config key sweeps.fb: model = 'foreshortening' is not allowed with an elastic",
+    ):
         validate_config(config)
 
 

@@ -38,9 +38,9 @@ def coupler_kernels(linkage):
     """Whether the linkage runs the slider-crank's coupler kernels (``slider_crank``).
 
     The four-bar with a rigid rocker does, on crank-angle tables of its own
-    (``four_bar.kinematics``: the rocker's reaction in the places of the slider's terms);
-    the foreshortening model's kernel is the slider-crank's alone, which ``solve``
-    enforces. Inlined: at the integrators' call sites it costs nothing.
+    (``four_bar.kinematics``: the rocker's reaction in the places of the slider's terms;
+    the foreshortening model's chord on its loop, ``four_bar.chord_terms``). Inlined: at
+    the integrators' call sites it costs nothing.
 
     Parameters
     ----------
@@ -62,7 +62,7 @@ def scratch(linkage, n, B):
     Parameters
     ----------
     linkage : int
-        Linkage code (``flexmech.core.layout``). Unused while there is one linkage.
+        Linkage code (``flexmech.core.layout``).
     n, B : int
         Masses per case, cases in the block.
 
@@ -98,14 +98,14 @@ def table_width(linkage):
     Parameters
     ----------
     linkage : int
-        Linkage code (``flexmech.core.layout``). Unused while there is one linkage.
+        Linkage code (``flexmech.core.layout``).
 
     Returns
     -------
     int
         The number of crank-angle terms per row (slider-crank: ``coupler.N_RIGID`` = 7).
     """
-    if linkage == FOUR_BAR_ELASTIC:
+    if linkage == FOUR_BAR or linkage == FOUR_BAR_ELASTIC:
         return four_bar.N_ELASTIC_RIGID
     return coupler.N_RIGID
 
@@ -129,9 +129,7 @@ def rigid_table(linkage, theta0, dtheta, geometry, table):
     """
     if linkage == SLIDER_CRANK:
         coupler.rigid_table(theta0, dtheta, geometry[0], geometry[1], table)
-    elif linkage == FOUR_BAR:
-        four_bar.rigid_table(theta0, dtheta, geometry, table)
-    elif linkage == FOUR_BAR_ELASTIC:
+    elif linkage == FOUR_BAR or linkage == FOUR_BAR_ELASTIC:
         four_bar.elastic_rigid_table(theta0, dtheta, geometry, table)
     elif linkage == MATHIEU:
         mathieu.rigid_table(theta0, dtheta, geometry[0], geometry[1], table)
@@ -175,7 +173,7 @@ def response(linkage, rigid_tables, table_of_case, row, v, vd, p, model, vdd, wo
     if coupler_kernels(linkage):
         if model == MODEL_FORESHORTENING:
             foreshortening.response(
-                rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces
+                linkage, rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces
             )
         else:
             coupler.coupler_response(

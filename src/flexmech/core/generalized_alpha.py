@@ -118,7 +118,7 @@ def generalized_alpha(
     eom.rigid_table(linkage, 0.0, 0.0, geometry, rigid[0])
     if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
         if model == MODEL_FORESHORTENING:
-            foreshortening.response(rigid, tab, 0, v, vd, p, acc, work, accs, forces)
+            foreshortening.response(linkage, rigid, tab, 0, v, vd, p, acc, work, accs, forces)
         else:
             coupler.coupler_response(rigid, tab, 0, v, vd, p, model, acc, work, accs, forces)
     elif linkage == FOUR_BAR_ELASTIC:  # linkage dispatch
@@ -154,7 +154,9 @@ def generalized_alpha(
                 vdt[i, 0] = vdhat[i] + gp * x[i]
             if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
                 if model == MODEL_FORESHORTENING:
-                    foreshortening.response(rigid, tab, 0, vt, vdt, p, f, work, accs, forces)
+                    foreshortening.response(
+                        linkage, rigid, tab, 0, vt, vdt, p, f, work, accs, forces
+                    )
                 else:
                     coupler.coupler_response(
                         rigid, tab, 0, vt, vdt, p, model, f, work, accs, forces

@@ -191,7 +191,7 @@ def _march(
         if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
             if model == MODEL_FORESHORTENING:
                 foreshortening.response(
-                    rigid_tables, table_of_case, row, v, vd, p, k1, work, acc, forces
+                    linkage, rigid_tables, table_of_case, row, v, vd, p, k1, work, acc, forces
                 )
             else:
                 coupler.coupler_response(
@@ -213,7 +213,7 @@ def _march(
         if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
             if model == MODEL_FORESHORTENING:
                 foreshortening.response(
-                    rigid_tables, table_of_case, row + 1, vt, vdt, p, k2, work, acc, forces
+                    linkage, rigid_tables, table_of_case, row + 1, vt, vdt, p, k2, work, acc, forces
                 )
             else:
                 coupler.coupler_response(
@@ -231,7 +231,7 @@ def _march(
         if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
             if model == MODEL_FORESHORTENING:
                 foreshortening.response(
-                    rigid_tables, table_of_case, row + 1, vt, vdt, p, k3, work, acc, forces
+                    linkage, rigid_tables, table_of_case, row + 1, vt, vdt, p, k3, work, acc, forces
                 )
             else:
                 coupler.coupler_response(
@@ -248,7 +248,17 @@ def _march(
         if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
             if model == MODEL_FORESHORTENING:
                 foreshortening.response(
-                    rigid_tables, table_of_case, (row + 2) % rows, vt, vdt, p, k4, work, acc, forces
+                    linkage,
+                    rigid_tables,
+                    table_of_case,
+                    (row + 2) % rows,
+                    vt,
+                    vdt,
+                    p,
+                    k4,
+                    work,
+                    acc,
+                    forces,
                 )
             else:
                 coupler.coupler_response(
@@ -301,6 +311,7 @@ def _march(
         if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
             if model == MODEL_FORESHORTENING:
                 foreshortening.response(
+                    linkage,
                     rigid_tables,
                     table_of_case,
                     (2 * n_steps) % rows,

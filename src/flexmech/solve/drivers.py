@@ -458,10 +458,12 @@ def revolution(
     Raises
     ------
     ParameterError
-        If its work or memory is above the limits of ``budget``.
+        If the mechanism has no kernel of the model (``linkages.check_model``), or the
+        work or memory is above the limits of ``budget``.
     SolverError
         If any of the B runs stopped (its status: non-finite, or |v| beyond the bound).
     """
+    check_model(mech, model)
     n, B = v0.shape
     what = f"a lockstep RK4 revolution of {B} runs of {n} masses at {steps} steps"
     budget.require_work(what, float(steps) * n * B)
@@ -520,7 +522,13 @@ def response(
     forces : ndarray, shape (4,)
         F23_x, F23_y, F43_x, F43_y on the coupler in its frame (the chord's, for the
         foreshortening model) [N].
+
+    Raises
+    ------
+    ParameterError
+        If the mechanism has no kernel of the model (``linkages.check_model``).
     """
+    check_model(mech, model)
     code = linkage_of(mech).code
     table = np.empty((1, 1, eom.table_width(code)))
     eom.rigid_table(code, theta2, 0.0, linkage_of(mech).geometry(mech.as_dict()), table[0])

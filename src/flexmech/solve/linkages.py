@@ -225,12 +225,6 @@ FOUR_BAR_ELASTIC = ElasticRockerLinkage(
     "four-bar", layout.FOUR_BAR_ELASTIC, FOUR_BAR.geometry_fields
 )
 
-#: The models of the elastic coupler each linkage has kernels for (``settings.MODELS``).
-LINKAGE_MODELS = {
-    "slider-crank": ("nonlinear", "linear", "foreshortening"),
-    "four-bar": ("nonlinear", "linear"),
-}
-
 
 def linkage_of(mech) -> Linkage:
     """The row of ``LINKAGES`` of a mechanism (its class's ``LINKAGE``).
@@ -252,27 +246,37 @@ def linkage_of(mech) -> Linkage:
 
 
 def check_model(mech, model: str) -> None:
-    """Refuse a model of the coupler that the mechanism's linkage has no kernel for.
+    """Refuse a model of the coupler that the mechanism has no kernel for.
+
+    Every linkage has the three models of ``settings.MODELS``; the foreshortening model
+    shortens the chord of an elastic coupler in a loop whose other links are rigid
+    (``docs/model.md``, Section 10), so it needs ``n_masses`` >= 1 and a rigid rocker.
 
     Parameters
     ----------
-    mech : Mechanism or type
-        The case, or its class (only its ``LINKAGE`` is read).
+    mech : Mechanism
+        The case (for a sweep, its fixed mechanism).
     model : str
         The model's name (``settings.MODELS``).
 
     Raises
     ------
     ParameterError
-        In one line, naming the linkage and the models it has.
+        In one line, naming the link and the models allowed.
     """
-    allowed = LINKAGE_MODELS[mech.LINKAGE]
-    if model not in allowed:
-        raise ParameterError(
-            f"model = {model!r} is not allowed for the {mech.LINKAGE}: choose "
-            f"{', '.join(repr(m) for m in allowed)} (the foreshortening kernel closes the "
-            "slider-crank's loop)"
-        )
+    if model != "foreshortening":
+        return
+    if not mech.coupler_elastic:
+        why = "a rigid coupler (n_masses = 0)"
+    elif getattr(mech, "rocker_elastic", False):
+        why = f"an elastic rocker (rocker_n_masses = {mech.rocker_n_masses})"
+    else:
+        return
+    raise ParameterError(
+        f"model = 'foreshortening' is not allowed with {why}: choose 'nonlinear' or 'linear' "
+        "(the foreshortening kernel shortens an elastic coupler's chord in a loop of rigid "
+        "links)"
+    )
 
 
 def kernel_constants(columns: Mapping, count: int) -> np.ndarray:

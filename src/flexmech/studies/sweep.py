@@ -164,7 +164,7 @@ class Sweep:
         checked = Settings(
             cycles=self.cycles, model=self.model, steps_per_cycle=self.steps_per_cycle
         )
-        check_model(kind, checked.model)
+        check_model(fixed, checked.model)
         self.cycles, self.steps_per_cycle = checked.cycles, checked.steps_per_cycle
         self.cases_per_job = positive_int("cases_per_job", self.cases_per_job, "cases per job")
         check_budget(self)  # before the per-value checks below: a sweep too large stops here

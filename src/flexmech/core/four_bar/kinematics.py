@@ -24,11 +24,12 @@ from numba import njit
 G_LAMBDA, G_GROUND, G_ROCKER, G_BRANCH, G_INERTIA = range(5)
 N_GEOMETRY = 5
 
-#: Columns of the elastic rocker's crank-angle table (``elastic_rigid_table``) after the
-#: seven of ``rigid_terms``: omega4 [omega2], alpha4 [omega2^2], sin and cos of
-#: theta3 - theta4 [1].
-R_OM4, R_AL4, R_S34, R_C34 = 7, 8, 9, 10
-N_ELASTIC_RIGID = 11
+#: Columns of the four-bar's crank-angle table (``elastic_rigid_table``) after the seven
+#: of ``rigid_terms``: omega4 [omega2], alpha4 [omega2^2], sin and cos of theta3 - theta4
+#: [1], then two of the geometry, the same in every row: L4/L3 and k = I4/(M4 L4^2) [1]
+#: (the foreshortening model's ``chord_terms`` reads them).
+R_OM4, R_AL4, R_S34, R_C34, R_G4, R_K = 7, 8, 9, 10, 11, 12
+N_ELASTIC_RIGID = 13
 
 
 @njit(cache=True)
@@ -175,11 +176,12 @@ def rigid_table(theta0, dtheta, geometry, table):
 
 @njit(cache=True)
 def elastic_rigid_table(theta0, dtheta, geometry, table):
-    """Tabulate the crank-angle terms of the four-bar with an elastic rocker.
+    """Tabulate the crank-angle terms of the four-bar (rocker rigid or elastic).
 
     The seven of ``rigid_terms`` (the coupler's frame; the rigid rocker's two last terms,
     which the elastic rocker's kernel replaces), then the rocker's frame: omega4, alpha4
-    and sin, cos of theta3 - theta4 (columns ``R_*``), in units of omega2 = 1 rad/s.
+    and sin, cos of theta3 - theta4, in units of omega2 = 1 rad/s, and L4/L3 and k
+    (columns ``R_*``).
 
     Parameters
     ----------
@@ -201,3 +203,113 @@ def elastic_rigid_table(theta0, dtheta, geometry, table):
         table[k, R_AL4] = al4
         table[k, R_S34] = math.sin(th3 - th4)
         table[k, R_C34] = math.cos(th3 - th4)
+        table[k, R_G4] = g4
+        table[k, R_K] = geometry[G_INERTIA]
+
+
+@njit(cache=True, inline="always")
+def chord_terms(t, delta, ddelta, L3, omega2, M4):
+    """The coupler's crank-angle terms on its chord c = L3 - delta, rigid rocker.
+
+    The foreshortening model's loop closure, L2 e^{i theta2} + c e^{i theta3} = L1 +
+    L4 e^{i theta4} (``docs/model.md``, Section 11), written as the table's terms on the
+    chord L3 plus corrections that vanish with delta and its rate: at rest every term is
+    the table's to the bit, as the slider-crank's (``slider_crank.foreshortening``).
+    d2c/dt2 = -d2delta/dt2, still unknown, enters alpha3 and the rocker's reaction
+    linearly: ``kappa`` and ``k_F`` are their derivatives in it.
+
+    - The triangle A B O4 keeps A O4 (d^2 = L3^2 + L4^2 - 2 L3 L4 cos theta34_r), so
+      cos theta34 = (c^2 + L4^2 - d^2)/(2 c L4) = cos theta34_r + q (cos theta34_r -
+      (1 + c/L3) L3/(2 L4)), q = delta/c; the sine keeps its sign (no toggle).
+    - The coupler turns by phi = theta3 - theta3_r: O4 - A = c e^{i theta3} - L4 e^{i
+      theta4} is fixed, so e^{i phi} = z_r / z with z = c - L4 e^{-i theta34} (its
+      modulus d); the crank pin's acceleration is turned into the new chord frame.
+    - The loop's first derivative projected on e^{-i theta4} and e^{-i theta3}:
+      c omega3 sin theta34 = -L2 omega2 sin(theta2 - theta4) + (dc/dt) cos theta34 and
+      L4 omega4 sin theta34 = -L2 omega2 sin(theta2 - theta3) + dc/dt.
+    - The second: c alpha3 sin theta34 = -L2 omega2^2 cos(theta2 - theta4) + (d2c/dt2)
+      cos theta34 - 2 (dc/dt) omega3 sin theta34 - c omega3^2 cos theta34 + L4 omega4^2,
+      and L4 alpha4 sin theta34 = -L2 omega2^2 cos(theta2 - theta3) + d2c/dt2 -
+      c omega3^2 + L4 omega4^2 cos theta34.
+    - The rocker's balance about O4 as in ``rigid_terms``: F43_x = F_n / sin theta34 -
+      cot theta34 F43_y, F_n = -I4 alpha4 / L4, so k_F = d(F_n / sin theta34)/d(d2delta)
+      = k M4 / sin^2 theta34.
+
+    In the table's units (L3 omega2^2 for aA, ...) -L2 sin(theta2 - theta4) = aA_y cos
+    theta34 + aA_x sin theta34 and -L2 cos(theta2 - theta4) = aA_x cos theta34 - aA_y sin
+    theta34, aA in the chord frame.
+
+    Parameters
+    ----------
+    t : ndarray, shape (N_ELASTIC_RIGID,)
+        The table's row at this crank angle (``elastic_rigid_table``) [scaled units].
+    delta, ddelta : float
+        The chord's shortening [m] and its rate [m/s].
+    L3, omega2, M4 : float
+        Coupler length [m], crank speed [rad/s], the rocker's mass [kg].
+
+    Returns
+    -------
+    tuple of 9 floats
+        aA_x, aA_y [m/s^2] in the chord frame, omega3^2 [1/s^2], alpha3 at d2delta/dt2 = 0
+        [rad/s^2], omega3 [rad/s], F43_x - F43_y tan_term at d2delta/dt2 = 0 [N], the
+        factor of F43_y, -cot theta34 [1], kappa = d alpha3/d d2delta [rad/m], k_F [kg].
+    """
+    aAx_r, aAy_r, w33_r, al3_r, om3_r, fsec_r = t[0], t[1], t[2], t[3], t[4], t[5]
+    om4_r, s_r, c_r, g4, k = t[R_OM4], t[R_S34], t[R_C34], t[R_G4], t[R_K]
+    w2 = omega2 * omega2
+    chord = L3 - delta
+    q = delta / chord
+    rho = L3 / chord
+    sigma = chord / L3
+    d1 = -ddelta / (chord * omega2)  # (dc/dt)/(c omega2)
+    # theta34 on the chord c, without cancellation: exactly the table's at delta = 0.
+    dc34 = q * (c_r - (1.0 + sigma) / (2.0 * g4))
+    c34 = c_r + dc34
+    ds34 = -dc34 * (c34 + c_r) / (math.copysign(math.sqrt(1.0 - c34 * c34), s_r) + s_r)
+    s34 = s_r + ds34
+    inv_s = 1.0 / s34
+    r_s = s_r / s34
+    # The coupler's turn phi: sin phi = Im(z_r conj(z)) / d^2, z = z_r + dz (units of L3).
+    zx = 1.0 - g4 * c_r
+    zy = g4 * s_r
+    sphi = -(zy * (delta / L3 + g4 * dc34) + zx * (g4 * ds34)) / (zx * zx + zy * zy)
+    omc = sphi * sphi / (1.0 + math.sqrt(1.0 - sphi * sphi))  # 1 - cos phi
+    daAx = aAy_r * sphi - aAx_r * omc
+    daAy = -(aAx_r * sphi + aAy_r * omc)
+    aAx = aAx_r + daAx
+    aAy = aAy_r + daAy
+    # omega3 sigma sin34 = om3_r sin34_r + e1 + d1 sigma cos34, e1 the change of
+    # aA_y cos34 + aA_x sin34 (= om3_r sin34_r on the rigid chord).
+    e1 = (daAy * c34 + aAy_r * dc34) + (daAx * s34 + aAx_r * ds34)
+    om3 = (om3_r * r_s + e1 * inv_s) * rho + d1 * (c34 * inv_s)
+    w33 = om3 * om3
+    dom4 = (-om4_r * ds34 + (daAy + d1 * sigma) / g4) * inv_s
+    om4 = om4_r + dom4
+    w44 = om4 * om4
+    # alpha3 sigma sin34 - al3_r sin34_r, every term a change that vanishes at rest.
+    dk3 = (daAx * c34 + aAx_r * dc34) - (daAy * s34 + aAy_r * ds34)
+    e3 = (
+        dk3
+        - (sigma * w33 * c34 - w33_r * c_r)
+        + g4 * (dom4 * (2.0 * om4_r + dom4))
+        - 2.0 * d1 * sigma * om3 * s34
+    )
+    al3 = al3_r * (rho * r_s) + e3 * (rho * inv_s)
+    # alpha4 g4 sin34 - al4_r g4 sin34_r at d2c/dt2 = 0.
+    e4 = daAx - (sigma * w33 - w33_r) + g4 * (w44 * c34 - (om4_r * om4_r) * c_r)
+    # F_n / sin34 = -k g4 alpha4 / sin34 = fsec_r r_s^2 - k e4 / sin34^2 [M4 L3 omega2^2].
+    fsec = fsec_r * (r_s * r_s) - k * e4 * (inv_s * inv_s)
+    tan34 = -c34 / s34
+    a = L3 * w2
+    return (
+        aAx * a,
+        aAy * a,
+        w33 * w2,
+        al3 * w2,
+        om3 * omega2,
+        fsec * M4 * a,
+        tan34,
+        tan34 / chord,
+        k * M4 * (inv_s * inv_s),
+    )

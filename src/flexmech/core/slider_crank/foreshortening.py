@@ -28,7 +28,8 @@ import numpy as np
 from numba import njit
 
 from ..beam import t_row
-from ..layout import P_EI, P_L, P_L3, P_M, P_M4, P_OMEGA2
+from ..four_bar import kinematics as four_bar
+from ..layout import FOUR_BAR, P_EI, P_L, P_L3, P_M, P_M4, P_OMEGA2
 from .coupler import A_INV2L, A_INV_L3, A_INV_M, rayleigh_damping
 
 #: Rows of the per-station scratch ``work`` (N_WORK, n, B). Row 1 holds z = T v, as in
@@ -65,6 +66,22 @@ N_ACC = L_M + 2
 #: over the cases that read rows only vectorise, ``p``'s columns are strided.
 T_L, T_EI = R_AX, R_AY
 T_OMEGA2, T_L3, T_M4 = R_MARCH, R_MARCH + 1, L_M
+
+
+@njit(cache=True, error_model="numpy")
+def _four_bar_chord_terms(rigid_tables, table_of_case, row, p, acc):
+    """``_chord_terms`` of the four-bar with a rigid rocker (``four_bar.chord_terms``)."""
+    for c in range(p.shape[0]):
+        terms = four_bar.chord_terms(
+            rigid_tables[table_of_case[c], row],
+            acc[R_U, c],
+            acc[R_DU, c],
+            p[c, P_L3],
+            p[c, P_OMEGA2],
+            p[c, P_M4],
+        )
+        for k in range(9):
+            acc[R_AX + k, c] = terms[k]
 
 
 @njit(cache=True, error_model="numpy")
@@ -413,7 +430,7 @@ def _pass1(v, vd, p, work, acc, state):
 # nan, which the integrators report as NONFINITE), so that the loops over the cases
 # vectorise; numba's default checks every divisor for zero, a branch that keeps them scalar.
 @njit(cache=True, error_model="numpy")
-def response(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
+def response(linkage, rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
     """Accelerations d2v/dt2 of the foreshortening model, and its joint forces, for a block.
 
     The moment balance as a chain from A: with S_i, A_i the transverse and axial
@@ -428,8 +445,12 @@ def response(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
 
     Parameters
     ----------
+    linkage : int
+        ``SLIDER_CRANK``, or ``FOUR_BAR`` (its rigid rocker in the slider's place): the
+        loop that the chord closes (``_chord_terms``, ``four_bar.chord_terms``).
     rigid_tables : ndarray, shape (tables, rows, N_RIGID)
-        Tables of ``coupler.rigid_terms`` [scaled units, see there].
+        Tables of ``coupler.rigid_terms``, or of ``four_bar.elastic_rigid_table`` [scaled
+        units, see there].
     table_of_case : ndarray of int64, shape (B,)
         The table of each case.
     row : int
@@ -448,7 +469,7 @@ def response(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
         afterwards by ``coupler.bending_moments``.
     forces : ndarray, shape (B, 4)
         Output: the joint forces on the coupler in the chord frame [N], x along A->B:
-        F23_x, F23_y (by the crank at A), F43_x, F43_y (by the slider at B).
+        F23_x, F23_y (by the crank at A), F43_x, F43_y (by the slider or rocker at B).
 
     Notes
     -----
@@ -465,7 +486,10 @@ def response(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
     # The march's state, and pass 1's running sums before it.
     state = np.empty((12, B))
     _pass1(v, vd, p, work, acc, state)
-    _chord_terms(rigid_tables, table_of_case, row, p, acc)
+    if linkage == FOUR_BAR:
+        _four_bar_chord_terms(rigid_tables, table_of_case, row, p, acc)
+    else:
+        _chord_terms(rigid_tables, table_of_case, row, p, acc)
 
     # Pass 2, the march from A. It is sequential in the masses, so the cases are the inner
     # loop (it vectorises over the block; a case at a time, its chain of dependent steps

@@ -1,0 +1,299 @@
+"""The foreshortening model on the four-bar with a rigid rocker (``four_bar.chord_terms``,
+called by ``core/slider_crank/foreshortening.py``): its loop terms against the loop closed
+anew on the shorter chord, the kernel against its dense reference, both integrators, a
+block, a sweep, shooting, and the refusals at each entry point."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import flexmech
+from flexmech import ParameterError, Settings
+from flexmech.core import eom
+from flexmech.core.four_bar import kinematics as fb
+from flexmech.model import FourBar
+from flexmech.model.four_bar import BRANCHES
+from flexmech.model.lumped import highest_frequency
+from flexmech.solve import drivers, shooting
+from flexmech.solve.linkages import FOUR_BAR
+from flexmech.solve.settings import model_code
+from flexmech.verification import foreshortening as fs
+
+from .test_foreshortening import kernel, rate_term, vibrating_state
+from .test_four_bar import branches, lengths
+
+
+def four_bar(n, lengths, branch, **fields):
+    L1, L2, L4 = lengths
+    return FourBar(
+        n_masses=n, length_ratio=L2, ground_ratio=L1, rocker_ratio=L4, branch=branch, **fields
+    )
+
+
+def closed_anew(mech, theta2, delta, ddelta, dddelta):
+    """The loop L2 e2 + c e3 = L1 + L4 e4 on the chord c = L3 - delta, solved from
+    scratch: theta3, theta4 by ``angles`` on (L1, L2, c, L4), then the first and second
+    time derivatives of the loop (c' = -ddelta, c'' = -dddelta) as 2x2 linear solves;
+    returns aA in the chord frame, omega3, alpha3, omega4, alpha4 and theta3 - theta4."""
+    L1, L2, L3, L4 = mech.lengths
+    w = mech.omega2
+    c, cd, cdd = L3 - delta, -ddelta, -dddelta
+    th3, th4 = fb.angles(theta2, L1, L2, c, L4, BRANCHES[mech.branch])
+
+    def e(a):
+        return np.array([math.cos(a), math.sin(a)])
+
+    def perp(a):
+        return np.array([-math.sin(a), math.cos(a)])
+
+    J = np.column_stack([c * perp(th3), -L4 * perp(th4)])
+    om3, om4 = np.linalg.solve(J, -L2 * w * perp(theta2) - cd * e(th3))
+    rhs = (
+        L2 * w**2 * e(theta2)
+        - cdd * e(th3)
+        - 2 * cd * om3 * perp(th3)
+        + c * om3**2 * e(th3)
+        - L4 * om4**2 * e(th4)
+    )
+    al3, al4 = np.linalg.solve(J, rhs)
+    aA = -L2 * w**2 * e(theta2)
+    return aA @ e(th3), aA @ perp(th3), om3, al3, om4, al4, th3 - th4
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    theta2=st.floats(0.0, 2 * math.pi),
+    lengths=lengths(),
+    branch=branches,
+    inertia=st.floats(0.05, 1.0),
+    omega2=st.floats(1.0, 200.0),
+    shortening=st.floats(0.0, 1e-3),
+    rate=st.floats(-1.0, 1.0),
+)
+def test_the_chord_terms_are_the_loop_closed_anew_on_the_shorter_chord(
+    theta2, lengths, branch, inertia, omega2, shortening, rate
+):
+    """``four_bar.chord_terms`` writes the loop on the chord c as the tabulated rigid terms
+    plus their changes; solved from scratch on c instead (``closed_anew``), every term
+    agrees to rounding of its own scale. delta up to 1e-3 L3 (ten times the example's
+    largest), its rate up to omega2 L3 (3e-3 L3 at omega1, the example's, is far
+    less). kappa and k_F are the terms' changes for a unit d2delta/dt2 (exact: they are
+    affine in it)."""
+    mech = four_bar(3, lengths, branch, rocker_inertia_ratio=inertia, omega2=omega2)
+    L3, w, M4, I4, L4 = mech.L3, omega2, mech.M4, mech.I4, mech.lengths[3]
+    table = np.empty((1, fb.N_ELASTIC_RIGID))
+    fb.elastic_rigid_table(theta2, 0.0, FOUR_BAR.geometry(mech.as_dict()), table)
+    delta, ddelta = shortening * L3, rate * L3 * w
+    got = fb.chord_terms(table[0], delta, ddelta, L3, w, M4)
+    aAx, aAy, om3, al3, om4, al4, th34 = closed_anew(mech, theta2, delta, ddelta, 0.0)
+    # A large trial d2delta/dt2, so that the rounding of the terms at 0 stays out of the
+    # derivatives (they are affine in it).
+    big = 1e6 * (mech.L2 + L3 + L4) * w**2
+    trial = closed_anew(mech, theta2, delta, ddelta, big)
+    s34, c34 = math.sin(th34), math.cos(th34)
+    fn_sec = -I4 * al4 / L4 / s34  # the rocker's balance about O4, over sin theta34
+    # Scales: the crank pin's acceleration, the coupler's and rocker's rates, the rocker's
+    # reaction (its alpha4 against the rigid-body acceleration scale).
+    a_scale = (mech.L2 + L3 + L4) * w**2 / min(abs(s34), 1.0)
+    expected = {
+        "aA_x": (aAx, a_scale),
+        "aA_y": (aAy, a_scale),
+        "omega3^2": (om3**2, a_scale / L3),
+        "alpha3": (al3, a_scale / L3),
+        "omega3": (om3, w / abs(s34)),
+        "F_n/sin34": (fn_sec, I4 * a_scale / (L4 * L4 * s34 * s34)),
+        "-cot34": (-c34 / s34, 1.0 / (s34 * s34)),
+        "kappa": ((trial[3] - al3) / big, 1.0 / (L3 * s34 * s34)),
+        "k_F": (-I4 * (trial[5] - al4) / big / L4 / s34, I4 / (L4 * L4 * s34 * s34)),
+    }
+    for (name, (want, scale)), value in zip(expected.items(), got):
+        assert abs(value - want) <= 1e-12 * scale, name
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    n=st.integers(1, 32),
+    theta2=st.floats(0.0, 2 * math.pi),
+    lengths=lengths(),
+    branch=branches,
+    inertia=st.floats(0.05, 1.0),
+    mu=st.floats(0.01, 2.0),
+    omega2=st.floats(1.0, 200.0),
+    kind=st.sampled_from(["both", "both", "rates only", "deflections only"]),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_the_kernel_equals_the_dense_reference(
+    n, theta2, lengths, branch, inertia, mu, omega2, kind, seed
+):
+    """The O(n) march on the four-bar's chord terms against the dense reference, which
+    closes the loop its own way (B on the circles about A and O4 with the chord c, the
+    rates by 2x2 solves, the rocker's balance as a condition on F43) and solves the affine
+    residual densely: equal to rounding, 1e-12 of the largest term of the balance as on
+    the slider-crank (tests/test_foreshortening.py), the rigid scale with the rocker's
+    tip, for the accelerations and the joint forces."""
+    mech = four_bar(n, lengths, branch, rocker_inertia_ratio=inertia, mass_ratio=mu, omega2=omega2)
+    v, vd = vibrating_state(mech, np.random.default_rng(seed), kind)
+    a_ref = fs.accelerations(mech, theta2, v, vd, foreshortening=True)
+    _, f_ref = fs.residual(mech, theta2, v, vd, a_ref[:, None], True, forces=True)
+    a, f, _ = kernel(mech, theta2, v, vd)
+    rigid = (mech.L2 + mech.L3 + mech.lengths[3]) * omega2**2
+    acc_scale = highest_frequency(mech) ** 2 * np.max(np.abs(v)) + rigid + rate_term(mech, vd)
+    assert np.max(np.abs(a - a_ref)) <= 1e-12 * acc_scale
+    f_ref = np.array([q[0] for q in f_ref])
+    assert np.max(np.abs(f - f_ref)) <= 1e-12 * (mech.M3 + mech.M4) * acc_scale
+
+
+@pytest.mark.parametrize("branch", sorted(BRANCHES))
+@pytest.mark.parametrize("n", [1, 2, 9, 31])
+def test_a_four_bar_block_gives_each_case_what_it_gets_alone(branch, n):
+    # A block of VECTOR_BLOCK + 3 four-bars of different geometries (so different tables)
+    # marches lane by lane; each case gets the bits it gets alone, a block of one.
+    from flexmech.core.slider_crank.foreshortening import VECTOR_BLOCK
+
+    rng = np.random.default_rng(n)
+    B = VECTOR_BLOCK + 3
+    cases = [
+        four_bar(
+            n,
+            (rng.uniform(1.0, 1.3), rng.uniform(0.2, 0.35), rng.uniform(0.9, 1.2)),
+            branch,
+            omega2=rng.uniform(20, 150),
+            mass_ratio=rng.uniform(0.1, 1.0),
+        )
+        for _ in range(B)
+    ]
+    states = [vibrating_state(m, rng, "both") for m in cases]
+    code, theta2 = FOUR_BAR.code, 1.3
+    tables = np.empty((B, 1, eom.table_width(code)))
+    for k, m in enumerate(cases):
+        eom.rigid_table(code, theta2, 0.0, FOUR_BAR.geometry(m.as_dict()), tables[k])
+    p = np.concatenate([drivers.case_constants(m) for m in cases])
+    v = np.ascontiguousarray(np.array([s[0] for s in states]).T)
+    vd = np.ascontiguousarray(np.array([s[1] for s in states]).T)
+    vdd = np.zeros((n, B))
+    work, acc, forces = eom.scratch(code, n, B)
+    tab = np.arange(B, dtype=np.int64)
+    model = model_code("foreshortening")
+    eom.response(code, tables, tab, 0, v, vd, p, model, vdd, work, acc, forces)
+    for k, m in enumerate(cases):
+        alone, alone_forces, _ = kernel(m, theta2, *states[k])
+        assert np.array_equal(vdd[:, k], alone)
+        assert np.array_equal(forces[k], alone_forces)
+
+
+def final_state(integrator, steps, model="foreshortening"):
+    ds = flexmech.simulate(
+        linkage="four-bar",
+        n_masses=5,
+        cycles=0.5,
+        integrator=integrator,
+        steps_per_cycle=steps,
+        samples_per_cycle=4,
+        model=model,
+    )
+    assert ds.attrs["model"] == model
+    return ds["deflection"].values[-1]
+
+
+def test_rk4_and_generalized_alpha_agree_to_their_step_error():
+    # As on the slider-crank (tests/test_foreshortening.py): Richardson estimates of both
+    # integrators' errors (orders 4 and 2) bound their gap, which is far below the gap to
+    # the thesis model.
+    rk4 = [final_state("rk4", s) for s in (1440, 2880)]
+    ga = [final_state("generalized-alpha", s) for s in (2880, 5760)]
+    rk4_error = np.max(np.abs(rk4[0] - rk4[1])) / 15
+    ga_error = np.max(np.abs(ga[0] - ga[1])) / 3
+    gap = np.max(np.abs(rk4[1] - ga[1]))
+    assert gap <= 2 * (rk4_error + ga_error)
+    thesis = final_state("rk4", 2880, model="nonlinear")
+    assert np.max(np.abs(thesis - rk4[1])) > 10 * gap
+
+
+def test_a_four_bar_sweep_runs_the_foreshortening_model():
+    # The sweep's lockstep summary kernel against simulate of each case at the same step
+    # (every step stored): the same peak |midpoint deflection|, to the bit; and not the
+    # thesis model's.
+    from flexmech.studies.sweep import Sweep, run_summary
+
+    axes = {"omega2": [40.0, 60.0], "rocker_ratio": [0.9, 1.1], "n_masses": [7]}
+    steps = 1440
+    peaks = {}
+    for model in ("foreshortening", "nonlinear"):
+        sweep = Sweep(
+            "t", linkage="four-bar", axes=axes, cycles=1.0, steps_per_cycle=steps, model=model
+        )
+        peaks[model] = run_summary(sweep, 0, 4)["peak_midpoint_deflection"].values
+    for i, w in enumerate(axes["omega2"]):
+        for j, r in enumerate(axes["rocker_ratio"]):
+            run = flexmech.simulate(
+                linkage="four-bar",
+                omega2=w,
+                rocker_ratio=r,
+                n_masses=7,
+                cycles=1.0,
+                steps_per_cycle=steps,
+                samples_per_cycle=steps,
+                model="foreshortening",
+            )
+            peak = np.abs(run["midpoint_deflection"].values).max()
+            assert peaks["foreshortening"].reshape(2, 2, -1)[i, j, 0] == peak
+    assert np.all(np.abs(peaks["foreshortening"] / peaks["nonlinear"] - 1) > 1e-4)
+
+
+def test_shooting_finds_the_four_bars_foreshortening_steady_state():
+    m = FourBar(n_masses=9).with_damping_ratio(0.02)
+    settings_ = Settings(model="foreshortening")
+    v0, vd0, residuals = shooting.shoot(m, settings_)
+    assert residuals[-1] <= 1e-10
+    run = drivers.run_case(m, Settings(cycles=1.0, model="foreshortening"), v0, vd0)
+    scale = np.abs(run.V).max()
+    assert np.abs(run.V[-1] - v0).max() <= 1e-9 * scale
+    thesis_v0, _, _ = shooting.shoot(m)
+    assert np.abs(thesis_v0 - v0).max() > 1e-4 * scale
+
+
+def test_the_foreshortening_terms_are_there_on_the_four_bar():
+    # Not the thesis kernel in disguise: on a vibrating state the two differ by far more
+    # than rounding (1e4 times the dense reference test's tolerance).
+    mech = FourBar(n_masses=9)
+    v, vd = vibrating_state(mech, np.random.default_rng(9), "both")
+    a, _, _ = kernel(mech, 1.0, v, vd)
+    thesis, _, _ = kernel(mech, 1.0, v, vd, "nonlinear")
+    rigid = (mech.L2 + mech.L3 + mech.lengths[3]) * mech.omega2**2
+    acc_scale = highest_frequency(mech) ** 2 * np.max(np.abs(v)) + rigid + rate_term(mech, vd)
+    assert np.max(np.abs(a - thesis)) > 1e4 * 1e-12 * acc_scale
+
+
+@pytest.mark.parametrize(
+    "fields, why",
+    [
+        ({"rocker_n_masses": 3}, "not allowed with an elastic rocker"),
+        ({"n_masses": 0, "rocker_n_masses": 3}, "not allowed with a rigid coupler"),
+    ],
+)
+def test_the_foreshortening_model_is_refused_without_a_rigid_rocker_and_elastic_coupler(
+    fields, why
+):
+    # The API, a sweep (as the config builds it) and the drivers below them: one line each.
+    from flexmech.studies.sweep import Sweep
+
+    with pytest.raises(ParameterError, match=why) as simulate:
+        flexmech.simulate(linkage="four-bar", model="foreshortening", cycles=0.1, **fields)
+    assert "\n" not in str(simulate.value)
+    with pytest.raises(ParameterError, match=why):
+        Sweep(
+            "t",
+            linkage="four-bar",
+            axes={"omega2": [40.0]},
+            mechanism=fields,
+            model="foreshortening",
+        )
+    mech = FourBar(**fields)
+    zero = np.zeros(mech.n_coordinates)
+    with pytest.raises(ParameterError, match=why):
+        drivers.response(mech, 0.0, zero, zero, model="foreshortening")
+    with pytest.raises(ParameterError, match=why):
+        shooting.shoot(mech.with_damping_ratio(0.02), Settings(model="foreshortening"))
