@@ -384,6 +384,25 @@ def _foreshortening():
     )
 
 
+@bench("four_bar_foreshortening")
+def _four_bar_foreshortening():
+    table(
+        "RK4 cost per step, summary only, the four-bar with a rigid rocker: thesis model "
+        "(nonlinear) against the foreshortening model (its chord on the four-bar's loop; same "
+        "run, measured in turn): one case, and per case in a lockstep block of 64",
+        [
+            "n",
+            "thesis ns/step",
+            "foreshortening ns/step",
+            "ratio",
+            "block: thesis ns/step/case",
+            "foreshortening",
+            "ratio",
+        ],
+        paired_cost((FourBar, MODEL_NONLINEAR), (FourBar, MODEL_FORESHORTENING)),
+    )
+
+
 @bench("four_bar")
 def _four_bar():
     table(

@@ -86,7 +86,8 @@ properties:
         description: >-
           equations of motion: nonlinear (all terms of eq. 2.79), linear (the products
           with the deflection dropped) or foreshortening (the bent coupler keeps its
-          length, its chord shortens: docs/model.md section 10)
+          length, its chord shortens: docs/model.md section 10; a four-bar's rocker must be
+          rigid)
       rho_inf:
         type: number
         minimum: 0

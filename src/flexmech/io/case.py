@@ -362,7 +362,7 @@ def simulate(
     linkage : str
         ``"slider-crank"`` (``flexmech.Mechanism``; default) or ``"four-bar"``
         (``flexmech.model.FourBar``: ``mass_ratio`` is then the rigid rocker's mass over
-        M3); ``model="foreshortening"`` is the slider-crank's only.
+        M3); ``model="foreshortening"`` takes an elastic coupler and a rigid rocker.
     **mechanism
         offset_ratio e/L3 [1] (slider-crank), ground_ratio L1/L3 [1], rocker_ratio L4/L3
         [1], branch, rocker_inertia_ratio [1] (four-bar), L3 [m], E [Pa], rho [kg/m^3],
