@@ -368,39 +368,25 @@ def _one_case():
 
 @bench("foreshortening")
 def _foreshortening():
-    table(
-        "RK4 cost per step, summary only, thesis model (nonlinear) against the foreshortening "
-        "model (same run, measured in turn): one case, and per case in a lockstep block of 64",
-        [
-            "n",
-            "thesis ns/step",
-            "foreshortening ns/step",
-            "ratio",
-            "block: thesis ns/step/case",
-            "foreshortening",
-            "ratio",
-        ],
-        paired_cost((Mechanism, MODEL_NONLINEAR), (Mechanism, MODEL_FORESHORTENING)),
-    )
-
-
-@bench("four_bar_foreshortening")
-def _four_bar_foreshortening():
-    table(
-        "RK4 cost per step, summary only, the four-bar with a rigid rocker: thesis model "
-        "(nonlinear) against the foreshortening model (its chord on the four-bar's loop; same "
-        "run, measured in turn): one case, and per case in a lockstep block of 64",
-        [
-            "n",
-            "thesis ns/step",
-            "foreshortening ns/step",
-            "ratio",
-            "block: thesis ns/step/case",
-            "foreshortening",
-            "ratio",
-        ],
-        paired_cost((FourBar, MODEL_NONLINEAR), (FourBar, MODEL_FORESHORTENING)),
-    )
+    for kind, what in (
+        (Mechanism, "the slider-crank"),
+        (FourBar, "the four-bar with a rigid rocker (its chord on the four-bar's loop)"),
+    ):
+        table(
+            f"RK4 cost per step, summary only, {what}: thesis model (nonlinear) against the "
+            "foreshortening model (same run, measured in turn): one case, and per case in a "
+            "lockstep block of 64",
+            [
+                "n",
+                "thesis ns/step",
+                "foreshortening ns/step",
+                "ratio",
+                "block: thesis ns/step/case",
+                "foreshortening",
+                "ratio",
+            ],
+            paired_cost((kind, MODEL_NONLINEAR), (kind, MODEL_FORESHORTENING)),
+        )
 
 
 @bench("four_bar")

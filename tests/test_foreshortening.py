@@ -163,8 +163,13 @@ def test_its_bending_moments_and_damping_are_those_of_the_thesis_kernel():
     assert np.max(np.abs(a_damped - a - damping)) <= 1e-12 * np.max(np.abs(a))
 
 
-def final_state(integrator, steps, model="foreshortening"):
+#: The two linkages of the foreshortening model: the slider's line, the rigid rocker's circle.
+LINKAGES = ["slider-crank", "four-bar"]
+
+
+def final_state(integrator, steps, model="foreshortening", linkage="slider-crank"):
     ds = flexmech.simulate(
+        linkage=linkage,
         n_masses=5,
         cycles=0.5,
         integrator=integrator,
@@ -176,18 +181,19 @@ def final_state(integrator, steps, model="foreshortening"):
     return ds["deflection"].values[-1]
 
 
-def test_rk4_and_generalized_alpha_agree_to_their_step_error():
+@pytest.mark.parametrize("linkage", LINKAGES)
+def test_rk4_and_generalized_alpha_agree_to_their_step_error(linkage):
     # Generalized-alpha iterates on the thesis model's matrix at rest (the foreshortening
     # terms are second order in v): it converges (no SolverError) and meets RK4 within
     # the two step errors, by Richardson (orders 4 and 2).
-    rk4 = [final_state("rk4", s) for s in (1440, 2880)]
-    ga = [final_state("generalized-alpha", s) for s in (2880, 5760)]
+    rk4 = [final_state("rk4", s, linkage=linkage) for s in (1440, 2880)]
+    ga = [final_state("generalized-alpha", s, linkage=linkage) for s in (2880, 5760)]
     rk4_error = np.max(np.abs(rk4[0] - rk4[1])) / 15
     ga_error = np.max(np.abs(ga[0] - ga[1])) / 3
     gap = np.max(np.abs(rk4[1] - ga[1]))
     assert gap <= 2 * (rk4_error + ga_error)
     # ... and the model it ran is the foreshortening one, not the thesis model.
-    thesis = final_state("rk4", 2880, model="nonlinear")
+    thesis = final_state("rk4", 2880, model="nonlinear", linkage=linkage)
     assert np.max(np.abs(thesis - rk4[1])) > 10 * gap
 
 
@@ -216,20 +222,24 @@ def test_the_model_is_a_setting():
         Settings(model="inextensible")
 
 
-def test_a_sweep_runs_the_foreshortening_model():
-    # A sweep (its lockstep summary kernel) against simulate of the same cases, same step:
-    # the peak |midpoint deflection| over the stored samples can only be below the peak
-    # over every step, and the sweep's own peak differs from the thesis model's.
+@pytest.mark.parametrize("linkage", LINKAGES)
+def test_a_sweep_runs_the_foreshortening_model(linkage):
+    # A sweep (its lockstep summary kernel) against simulate of the same cases, same step
+    # (every step stored): the same peak |midpoint deflection|, to the bit; and the sweep's
+    # own peak differs from the thesis model's.
     from flexmech.studies.sweep import Sweep, run_summary
 
     axes = {"omega2": [40.0, 60.0], "n_masses": [7]}
     steps = 1440
     peaks = {}
     for model in ("foreshortening", "nonlinear"):
-        sweep = Sweep("t", axes=axes, cycles=1.0, steps_per_cycle=steps, model=model)
+        sweep = Sweep(
+            "t", linkage=linkage, axes=axes, cycles=1.0, steps_per_cycle=steps, model=model
+        )
         peaks[model] = run_summary(sweep, 0, 2)["peak_midpoint_deflection"].values
     for k, w in enumerate(axes["omega2"]):
         run = flexmech.simulate(
+            linkage=linkage,
             omega2=w,
             n_masses=7,
             cycles=1.0,
@@ -241,10 +251,11 @@ def test_a_sweep_runs_the_foreshortening_model():
     assert np.all(np.abs(peaks["foreshortening"] / peaks["nonlinear"] - 1) > 1e-4)
 
 
-def test_shooting_finds_the_foreshortening_models_steady_state():
+@pytest.mark.parametrize("kind", [Mechanism, FourBar])
+def test_shooting_finds_the_foreshortening_models_steady_state(kind):
     # Newton on the one-revolution map of the foreshortening model: y(T) = y(0), and the
     # state is not the thesis model's (the models differ by ~1 % in deflection here).
-    m = Mechanism(n_masses=9).with_damping_ratio(0.02)
+    m = kind(n_masses=9).with_damping_ratio(0.02)
     settings_ = Settings(model="foreshortening")
     v0, vd0, residuals = shooting.shoot(m, settings_)
     assert residuals[-1] <= 1e-10
@@ -256,28 +267,39 @@ def test_shooting_finds_the_foreshortening_models_steady_state():
 
 
 @pytest.mark.parametrize("n", [1, 2, 9, 31])
-def test_a_block_gives_each_case_what_it_gets_alone(n):
+@pytest.mark.parametrize("linkage", ["slider-crank", "four-bar open", "four-bar crossed"])
+def test_a_block_gives_each_case_what_it_gets_alone(n, linkage):
     # Blocks of VECTOR_BLOCK cases or more march lane by lane (vectorised), smaller ones a
-    # case at a time: both give every case the same bits, as the same arithmetic must.
+    # case at a time: both give every case the same bits, as the same arithmetic must; each
+    # case of its own geometry, so of its own table.
     from flexmech.core.slider_crank.foreshortening import VECTOR_BLOCK
 
     rng = np.random.default_rng(n)
     B = VECTOR_BLOCK + 3
-    cases = [
-        Mechanism(
-            n_masses=n,
-            omega2=rng.uniform(20, 150),
-            length_ratio=rng.uniform(0.2, 0.6),
-            mass_ratio=rng.uniform(0.1, 1.0),
+
+    def case():
+        common = {
+            "n_masses": n,
+            "omega2": rng.uniform(20, 150),
+            "mass_ratio": rng.uniform(0.1, 1.0),
+        }
+        if linkage == "slider-crank":
+            return Mechanism(length_ratio=rng.uniform(0.2, 0.6), **common)
+        return FourBar(
+            length_ratio=rng.uniform(0.2, 0.35),
+            ground_ratio=rng.uniform(1.0, 1.3),
+            rocker_ratio=rng.uniform(0.9, 1.2),
+            branch=linkage[9:],
+            **common,
         )
-        for _ in range(B)
-    ]
+
+    cases = [case() for _ in range(B)]
     states = [vibrating_state(m, rng, "both") for m in cases]
-    code = SLIDER_CRANK.code
+    code = linkage_of(cases[0]).code
     theta2 = 1.3
     tables = np.empty((B, 1, eom.table_width(code)))
     for k, m in enumerate(cases):
-        eom.rigid_table(code, theta2, 0.0, SLIDER_CRANK.geometry(m.as_dict()), tables[k])
+        eom.rigid_table(code, theta2, 0.0, linkage_of(m).geometry(m.as_dict()), tables[k])
     p = np.concatenate([drivers.case_constants(m) for m in cases])
     v = np.ascontiguousarray(np.array([s[0] for s in states]).T)
     vd = np.ascontiguousarray(np.array([s[1] for s in states]).T)

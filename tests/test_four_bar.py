@@ -35,6 +35,7 @@ def lengths(draw):
     L4 = draw(st.floats(0.3, 2.0))
     s = draw(st.floats(0.05, min(1.0, L4) - 0.15))
     lo, hi = s + abs(1.0 - L4) + 0.15, 1.0 + L4 - 0.15 - s
+    hi = max(hi, lo)  # at the bound on s they are equal, but for rounding
     if hi <= 0.95 and draw(st.booleans()):
         return s, draw(st.floats(lo, hi)), L4  # double-crank: L1 = s
     return draw(st.floats(lo, hi)), s, L4  # crank-rocker: L2 = s

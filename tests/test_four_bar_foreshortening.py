@@ -1,7 +1,8 @@
 """The foreshortening model on the four-bar with a rigid rocker (``four_bar.chord_terms``,
 called by ``core/slider_crank/foreshortening.py``): its loop terms against the loop closed
-anew on the shorter chord, the kernel against its dense reference, both integrators, a
-block, a sweep, shooting, and the refusals at each entry point."""
+anew on the shorter chord, the kernel against its dense reference, and the refusals at
+each entry point; a block, both integrators, a sweep and shooting run it in
+``tests/test_foreshortening.py``."""
 
 import math
 
@@ -12,14 +13,12 @@ from hypothesis import strategies as st
 
 import flexmech
 from flexmech import ParameterError, Settings
-from flexmech.core import eom
 from flexmech.core.four_bar import kinematics as fb
 from flexmech.model import FourBar
 from flexmech.model.four_bar import BRANCHES
 from flexmech.model.lumped import highest_frequency
 from flexmech.solve import drivers, shooting
 from flexmech.solve.linkages import FOUR_BAR
-from flexmech.solve.settings import model_code
 from flexmech.verification import foreshortening as fs
 
 from .test_foreshortening import kernel, rate_term, vibrating_state
@@ -144,115 +143,6 @@ def test_the_kernel_equals_the_dense_reference(
     assert np.max(np.abs(a - a_ref)) <= 1e-12 * acc_scale
     f_ref = np.array([q[0] for q in f_ref])
     assert np.max(np.abs(f - f_ref)) <= 1e-12 * (mech.M3 + mech.M4) * acc_scale
-
-
-@pytest.mark.parametrize("branch", sorted(BRANCHES))
-@pytest.mark.parametrize("n", [1, 2, 9, 31])
-def test_a_four_bar_block_gives_each_case_what_it_gets_alone(branch, n):
-    # A block of VECTOR_BLOCK + 3 four-bars of different geometries (so different tables)
-    # marches lane by lane; each case gets the bits it gets alone, a block of one.
-    from flexmech.core.slider_crank.foreshortening import VECTOR_BLOCK
-
-    rng = np.random.default_rng(n)
-    B = VECTOR_BLOCK + 3
-    cases = [
-        four_bar(
-            n,
-            (rng.uniform(1.0, 1.3), rng.uniform(0.2, 0.35), rng.uniform(0.9, 1.2)),
-            branch,
-            omega2=rng.uniform(20, 150),
-            mass_ratio=rng.uniform(0.1, 1.0),
-        )
-        for _ in range(B)
-    ]
-    states = [vibrating_state(m, rng, "both") for m in cases]
-    code, theta2 = FOUR_BAR.code, 1.3
-    tables = np.empty((B, 1, eom.table_width(code)))
-    for k, m in enumerate(cases):
-        eom.rigid_table(code, theta2, 0.0, FOUR_BAR.geometry(m.as_dict()), tables[k])
-    p = np.concatenate([drivers.case_constants(m) for m in cases])
-    v = np.ascontiguousarray(np.array([s[0] for s in states]).T)
-    vd = np.ascontiguousarray(np.array([s[1] for s in states]).T)
-    vdd = np.zeros((n, B))
-    work, acc, forces = eom.scratch(code, n, B)
-    tab = np.arange(B, dtype=np.int64)
-    model = model_code("foreshortening")
-    eom.response(code, tables, tab, 0, v, vd, p, model, vdd, work, acc, forces)
-    for k, m in enumerate(cases):
-        alone, alone_forces, _ = kernel(m, theta2, *states[k])
-        assert np.array_equal(vdd[:, k], alone)
-        assert np.array_equal(forces[k], alone_forces)
-
-
-def final_state(integrator, steps, model="foreshortening"):
-    ds = flexmech.simulate(
-        linkage="four-bar",
-        n_masses=5,
-        cycles=0.5,
-        integrator=integrator,
-        steps_per_cycle=steps,
-        samples_per_cycle=4,
-        model=model,
-    )
-    assert ds.attrs["model"] == model
-    return ds["deflection"].values[-1]
-
-
-def test_rk4_and_generalized_alpha_agree_to_their_step_error():
-    # As on the slider-crank (tests/test_foreshortening.py): Richardson estimates of both
-    # integrators' errors (orders 4 and 2) bound their gap, which is far below the gap to
-    # the thesis model.
-    rk4 = [final_state("rk4", s) for s in (1440, 2880)]
-    ga = [final_state("generalized-alpha", s) for s in (2880, 5760)]
-    rk4_error = np.max(np.abs(rk4[0] - rk4[1])) / 15
-    ga_error = np.max(np.abs(ga[0] - ga[1])) / 3
-    gap = np.max(np.abs(rk4[1] - ga[1]))
-    assert gap <= 2 * (rk4_error + ga_error)
-    thesis = final_state("rk4", 2880, model="nonlinear")
-    assert np.max(np.abs(thesis - rk4[1])) > 10 * gap
-
-
-def test_a_four_bar_sweep_runs_the_foreshortening_model():
-    # The sweep's lockstep summary kernel against simulate of each case at the same step
-    # (every step stored): the same peak |midpoint deflection|, to the bit; and not the
-    # thesis model's.
-    from flexmech.studies.sweep import Sweep, run_summary
-
-    axes = {"omega2": [40.0, 60.0], "rocker_ratio": [0.9, 1.1], "n_masses": [7]}
-    steps = 1440
-    peaks = {}
-    for model in ("foreshortening", "nonlinear"):
-        sweep = Sweep(
-            "t", linkage="four-bar", axes=axes, cycles=1.0, steps_per_cycle=steps, model=model
-        )
-        peaks[model] = run_summary(sweep, 0, 4)["peak_midpoint_deflection"].values
-    for i, w in enumerate(axes["omega2"]):
-        for j, r in enumerate(axes["rocker_ratio"]):
-            run = flexmech.simulate(
-                linkage="four-bar",
-                omega2=w,
-                rocker_ratio=r,
-                n_masses=7,
-                cycles=1.0,
-                steps_per_cycle=steps,
-                samples_per_cycle=steps,
-                model="foreshortening",
-            )
-            peak = np.abs(run["midpoint_deflection"].values).max()
-            assert peaks["foreshortening"].reshape(2, 2, -1)[i, j, 0] == peak
-    assert np.all(np.abs(peaks["foreshortening"] / peaks["nonlinear"] - 1) > 1e-4)
-
-
-def test_shooting_finds_the_four_bars_foreshortening_steady_state():
-    m = FourBar(n_masses=9).with_damping_ratio(0.02)
-    settings_ = Settings(model="foreshortening")
-    v0, vd0, residuals = shooting.shoot(m, settings_)
-    assert residuals[-1] <= 1e-10
-    run = drivers.run_case(m, Settings(cycles=1.0, model="foreshortening"), v0, vd0)
-    scale = np.abs(run.V).max()
-    assert np.abs(run.V[-1] - v0).max() <= 1e-9 * scale
-    thesis_v0, _, _ = shooting.shoot(m)
-    assert np.abs(thesis_v0 - v0).max() > 1e-4 * scale
 
 
 def test_the_foreshortening_terms_are_there_on_the_four_bar():
