@@ -8,6 +8,12 @@ only the response in the integrators' inner loops branches at the call site itse
 nothing else of ``core`` changes. The branch is taken on an integer that is the same for
 a whole run, so it costs nothing measurable.
 
+Literals: a call from one kernel to another passes no constant (``0``, ``1``, ``False``).
+numba types a constant argument as a literal (``Literal[int](0)``) and compiles the callee,
+and all it calls, a second time for it: that doubled the cold compile of every right-hand
+side. The call sites pass ``np.int64(0)``, ``np.bool_(False)`` or a variable instead; the one
+literal on purpose is ``rk4``'s block width of one.
+
 Every linkage follows the same array protocol, described in ``response``. A linkage
 may have several models of its elastic link, by code (slider-crank: ``MODEL_*`` of
 ``flexmech.core.layout``); where they have kernels of their own, the same call sites
@@ -298,9 +304,10 @@ def histories(linkage, theta, geometry, V, VD, p, model, forces, bending, torque
     table_of_case = np.zeros(B, dtype=np.int64)
     vdd = np.empty((n, B))
     work, acc, f = scratch(linkage, n, B)
+    row = np.int64(0)  # not a literal 0 (Literals, above)
     for k in range(theta.shape[0]):
         rigid_table(linkage, theta[k], 0.0, geometry, table[0])
-        response(linkage, table, table_of_case, 0, V[k], VD[k], p, model, vdd, work, acc, f)
+        response(linkage, table, table_of_case, row, V[k], VD[k], p, model, vdd, work, acc, f)
         forces[k] = f.T
         moments(linkage, work, p, acc, bending[k])
         for c in range(B):

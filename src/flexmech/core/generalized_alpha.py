@@ -116,15 +116,16 @@ def generalized_alpha(
     vd = vd0.copy()
     acc = np.empty((n, 1))
     eom.rigid_table(linkage, 0.0, 0.0, geometry, rigid[0])
+    row = np.int64(0)  # the table's one row; not a literal 0 (``eom``, Literals)
     if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
         if model == MODEL_FORESHORTENING:
-            foreshortening.response(linkage, rigid, tab, 0, v, vd, p, acc, work, accs, forces)
+            foreshortening.response(linkage, rigid, tab, row, v, vd, p, acc, work, accs, forces)
         else:
-            coupler.coupler_response(rigid, tab, 0, v, vd, p, model, acc, work, accs, forces)
+            coupler.coupler_response(rigid, tab, row, v, vd, p, model, acc, work, accs, forces)
     elif linkage == FOUR_BAR_ELASTIC:  # linkage dispatch
-        elastic.response(rigid, tab, 0, v, vd, p, model, acc, work, accs, forces)
+        elastic.response(rigid, tab, row, v, vd, p, model, acc, work, accs, forces)
     elif linkage == MATHIEU:
-        mathieu.response(rigid, tab, 0, v, p, acc)
+        mathieu.response(rigid, tab, row, v, p, acc)
     a = acc.copy()
     vhat = np.empty(n)
     vdhat = np.empty(n)
@@ -155,16 +156,16 @@ def generalized_alpha(
             if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
                 if model == MODEL_FORESHORTENING:
                     foreshortening.response(
-                        linkage, rigid, tab, 0, vt, vdt, p, f, work, accs, forces
+                        linkage, rigid, tab, row, vt, vdt, p, f, work, accs, forces
                     )
                 else:
                     coupler.coupler_response(
-                        rigid, tab, 0, vt, vdt, p, model, f, work, accs, forces
+                        rigid, tab, row, vt, vdt, p, model, f, work, accs, forces
                     )
             elif linkage == FOUR_BAR_ELASTIC:  # linkage dispatch
-                elastic.response(rigid, tab, 0, vt, vdt, p, model, f, work, accs, forces)
+                elastic.response(rigid, tab, row, vt, vdt, p, model, f, work, accs, forces)
             elif linkage == MATHIEU:
-                mathieu.response(rigid, tab, 0, vt, p, f)
+                mathieu.response(rigid, tab, row, vt, p, f)
             scale = p[0, P_L2] * om2 * om2
             for i in range(n):
                 res[i] = x[i] - f[i, 0]
@@ -186,7 +187,7 @@ def generalized_alpha(
             v[i, 0] = vhat[i] + bp * x[i]
             vd[i, 0] = vdhat[i] + gp * x[i]
             acc[i, 0] = x[i]
-        state = check_state(v, vd, 0, p[0, P_BOUND])
+        state = check_state(v, vd, np.int64(0), p[0, P_BOUND])
         if state != OK:
             return state, step + 1
         if (step + 1) % stride == 0:

@@ -354,7 +354,8 @@ def _march(
         eom.moments(linkage, work, p, acc, moments)
         for c in range(B):
             if status[c] == OK:
-                eom.summarise(linkage, v, forces, p, c, False, summary, moments)
+                # np.bool_(False), not a literal False (``eom``, Literals).
+                eom.summarise(linkage, v, forces, p, c, np.bool_(False), summary, moments)
             eom.finish_summary(linkage, summary, c, max(1, min(period_steps, n_steps)))
 
 
@@ -422,7 +423,7 @@ def rk4_blocks(
             zero,
             steps,
             round(cycles * steps),
-            1,
+            np.int64(1),  # the stride; not a literal 1 (``eom``, Literals)
             none,
             none,
             status[lo:hi],
