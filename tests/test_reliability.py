@@ -316,6 +316,30 @@ def test_killed_workflow_reruns_to_the_clean_result_from_a_cold_numba_cache(tmp_
     # The cache was warmed once before the fan-out: no chunk job compiled anything.
     for log in (tmp_path / "results" / "logs").glob("simulate_chunk_*.log"):
         assert "data saved" not in log.read_text()
+    # The warm-up compiled every integrator and right-hand side once: a constant passed from
+    # one kernel to another (a literal 0 for a table row) would have compiled the callee a
+    # second time, for its Literal[int] type, and saved a second overload (.2.nbc).
+    assert compiled_once(tmp_path / "numba") == []
+
+
+#: The integrators and the right-hand sides, by their cache files' names.
+KERNELS = (
+    "rk4.rk4",
+    "rk4.rk4_blocks",
+    "generalized_alpha.generalized_alpha",
+    "eom.response",
+    "eom.histories",
+    "coupler.coupler_response",
+    "foreshortening.response",
+    "elastic.response",
+    "elastic._rigid_coupler",
+)
+
+
+def compiled_once(cache: Path) -> list[str]:
+    """The kernels of ``KERNELS`` that the cache folder holds other than one overload of."""
+    saved = [f.name.split("-")[0] for f in cache.rglob("*.nbc")]
+    return [name for name in KERNELS if saved.count(name) != 1]
 
 
 def test_two_processes_compile_from_a_cold_cache_at_once(tmp_path):
