@@ -166,3 +166,57 @@ def test_shooting_and_floquet_take_the_rocker_alone():
     run = run_case(damped, Settings(cycles=1.0), v0, vd0)
     settled, _ = shooting.settled(damped)
     assert np.abs(midpoint(run.V) - settled).max() <= 1e-7 * np.abs(settled).max()
+
+
+def test_a_sweep_takes_the_rigid_coupler_beside_elastic_ones():
+    # An n_masses axis with 0: the rigid coupler's cases and the elastic coupler's in one
+    # sweep (their blocks apart: they share no n). Each case's peak rocker midpoint equals
+    # that of its own one-case run at the same step (every step stored), to the bit; the
+    # rigid coupler has no deflection to sweep (NaN).
+    from flexmech.studies.config import validate_config
+    from flexmech.studies.sweep import Sweep, run_summary
+
+    from .test_workflow import reduced_config
+
+    steps = 1440
+    sweep = Sweep(
+        "t",
+        linkage="four-bar",
+        axes={"omega2": [30.0, 45.0], "n_masses": [0, 3]},
+        mechanism={"rocker_n_masses": 3},
+        cycles=0.5,
+        steps_per_cycle=steps,
+    )
+    ds = run_summary(sweep, 0, 4)
+    for k in range(4):
+        w, n = float(ds["omega2"][k]), int(ds["n_masses"][k])
+        one = flexmech.simulate(
+            linkage="four-bar",
+            omega2=w,
+            n_masses=n,
+            rocker_n_masses=3,
+            cycles=0.5,
+            steps_per_cycle=steps,
+            samples_per_cycle=steps,
+        )
+        peak = np.abs(one["rocker_midpoint_deflection"].values).max()
+        assert float(ds["peak_rocker_midpoint_deflection"][k]) == peak
+        assert np.isnan(float(ds["peak_midpoint_deflection"][k])) == (n == 0)
+    # The config: the same axis is taken with an elastic rocker, refused in one line
+    # without one (the four-bar's rule) and on the slider-crank (whose coupler is its only
+    # elastic link).
+    config = reduced_config()
+    config["sweeps"] = {
+        "rc": {
+            "linkage": "four-bar",
+            "rocker_n_masses": 3,
+            "parameters": {"n_masses": [0, 3], "omega2": [40.0]},
+        }
+    }
+    validate_config(config)
+    config["sweeps"]["rc"]["rocker_n_masses"] = 0
+    with pytest.raises(ParameterError, match=r"n_masses = 0 \(a rigid coupler\) is not allowed"):
+        validate_config(config)
+    config["sweeps"] = {"sc": {"parameters": {"n_masses": [0, 3]}}}
+    with pytest.raises(ParameterError, match="n_masses = 0 is not allowed: .* whole number >= 1"):
+        validate_config(config)

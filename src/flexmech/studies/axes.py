@@ -13,7 +13,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..model import linkage_class
-from ..model.checks import positive, positive_int, real
+from ..model.checks import non_negative_int, positive, positive_int, real
 from ..model.mechanism import FIELD_DESCRIPTIONS, Mechanism
 
 #: Most values of one axis (a linspace or logspace count, or a list).
@@ -91,7 +91,7 @@ def axis(name: str, spec) -> np.ndarray:
     ----------
     name : str
         The axis (a mechanism field, ``speed_ratio``, ``axial_load``, ...), for messages;
-        ``"n_masses"`` makes the values whole numbers >= 1.
+        ``"n_masses"`` makes the values whole numbers >= 0.
     spec : list of float, float, or dict
         The values, one value, or ``{"linspace": [a, b, count]}`` /
         ``{"logspace": [a, b, count]}`` (a geometric range, a, b > 0), in the axis's unit;
@@ -109,7 +109,7 @@ def axis(name: str, spec) -> np.ndarray:
         For an unknown range kind, a range that is not [start, stop, count], a count that
         is not a whole number from 1 to ``MAX_VALUES``, a logspace bound <= 0, an empty
         list, a value that is not a finite number, a value given twice (after the
-        rounding), or an ``n_masses`` value that is not a whole number >= 1.
+        rounding), or an ``n_masses`` value that is not a whole number >= 0.
     """
     if isinstance(spec, Mapping):
         values = _range(name, spec)
@@ -119,7 +119,9 @@ def axis(name: str, spec) -> np.ndarray:
         values = _listed(name, spec)
     values = np.array([float(f"{v:.12g}") for v in values])
     if name == "n_masses":
-        values = np.array([positive_int("n_masses", v, _what("n_masses")) for v in values])
+        # 0 is a four-bar's rigid coupler beside an elastic rocker; where the linkage has no
+        # other elastic link, its mechanism refuses it (each value is checked there).
+        values = np.array([non_negative_int("n_masses", v, _what("n_masses")) for v in values])
     unique, counts = np.unique(values, return_counts=True)
     if np.any(counts > 1):
         twice = unique[counts > 1][0]
