@@ -56,13 +56,13 @@ R_D, R_TOTAL = 7, 8
 _link_solve = njit(cache=True)(coupler.coupler_solve.py_func)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def split(p):
     """n3, the coupler's masses: the first n3 rows of the state are the coupler's."""
     return int(p[p.shape[0] // 2, P_SPLIT])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _rocker_frame(rigid_tables, table_of_case, row, p, acc):
     """Rows 0-6 of the rocker's ``acc``: O4 fixed, the frame's omega4^2, alpha4, omega4,
     and the condition at B F34_x = acc[5] (the axial force phi, set by the caller)."""
@@ -119,7 +119,7 @@ def response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, 
         _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _views(p, work, acc, B):
     """Each link's constants, scratch and (the rocker's) forces, as views of the block's:
     the rocker's forces in scratch rows of acc seen as (B, 4), so that every argument of
@@ -137,7 +137,7 @@ def _views(p, work, acc, B):
     )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _unit_axial(pr, work_r, acc_r, n4):
     """The rocker's d = d(F34 . n4)/d phi and sum_j (T w)_j of each case, into its acc rows
     ``R_D``, ``R_TOTAL`` (``_nonlinear``): phi adds -phi w_j to its moments, so -phi
@@ -156,7 +156,7 @@ def _unit_axial(pr, work_r, acc_r, n4):
         acc_r[R_D, c] = -acc_r[R_D, c] / pr[c, P_L3]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
     """All the terms: the rocker at phi = 0 and its derivative in phi, then the coupler
     with the rocker's condition at B, then phi and the rocker's state at it."""
@@ -199,7 +199,7 @@ def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, force
     _rocker_forces(fr, forces)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _linear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
     """The linearised variant: every force that multiplies a deflection at its rigid-body
     value. The axial forces at B multiply the deflections (F43_x v_i, F34_x w_j), so each
@@ -240,7 +240,7 @@ def _linear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
     _rocker_forces(fr, forces)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _rigid_coupler(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces):
     """A rigid coupler (n3 = 0: mass M3 in its rows' ``P_M``, inertia about A I_A in their
     ``P_EI``, its centre at mid-chord) and the elastic rocker: the rocker at phi = 0 and
@@ -313,7 +313,7 @@ def _rigid_coupler_forces(pc, acc_c, c, Fx, Fy, forces):
     forces[c, 3] = Fy
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _rocker_forces(fr, forces):
     """The rocker's forces, kept in scratch during the solve, into their columns 4-7."""
     for c in range(forces.shape[0]):
