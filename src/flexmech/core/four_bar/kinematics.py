@@ -209,6 +209,31 @@ def elastic_rigid_table(theta0, dtheta, geometry, table):
 
 @njit(cache=True, inline="always")
 def chord_terms(t, delta, ddelta, L3, omega2, M4):
+    """``chord_terms_of`` on a table row ``t`` (``elastic_rigid_table``)."""
+    return chord_terms_of(
+        t[0],
+        t[1],
+        t[2],
+        t[3],
+        t[4],
+        t[5],
+        t[R_OM4],
+        t[R_S34],
+        t[R_C34],
+        t[R_G4],
+        t[R_K],
+        delta,
+        ddelta,
+        L3,
+        omega2,
+        M4,
+    )
+
+
+@njit(cache=True, inline="always")
+def chord_terms_of(
+    aAx_r, aAy_r, w33_r, al3_r, om3_r, fsec_r, om4_r, s_r, c_r, g4, k, delta, ddelta, L3, omega2, M4
+):
     """The coupler's crank-angle terms on its chord c = L3 - delta, rigid rocker.
 
     The foreshortening model's loop closure, L2 e^{i theta2} + c e^{i theta3} = L1 +
@@ -241,8 +266,11 @@ def chord_terms(t, delta, ddelta, L3, omega2, M4):
 
     Parameters
     ----------
-    t : ndarray, shape (N_ELASTIC_RIGID,)
-        The table's row at this crank angle (``elastic_rigid_table``) [scaled units].
+    aAx_r, aAy_r, w33_r, al3_r, om3_r, fsec_r : float
+        The first six terms of the table's row at this crank angle (``rigid_terms``)
+        [scaled units].
+    om4_r, s_r, c_r, g4, k : float
+        Its columns ``R_OM4``, ``R_S34``, ``R_C34``, ``R_G4``, ``R_K``.
     delta, ddelta : float
         The chord's shortening [m] and its rate [m/s].
     L3, omega2, M4 : float
@@ -255,8 +283,6 @@ def chord_terms(t, delta, ddelta, L3, omega2, M4):
         [rad/s^2], omega3 [rad/s], F43_x - F43_y tan_term at d2delta/dt2 = 0 [N], the
         factor of F43_y, -cot theta34 [1], kappa = d alpha3/d d2delta [rad/m], k_F [kg].
     """
-    aAx_r, aAy_r, w33_r, al3_r, om3_r, fsec_r = t[0], t[1], t[2], t[3], t[4], t[5]
-    om4_r, s_r, c_r, g4, k = t[R_OM4], t[R_S34], t[R_C34], t[R_G4], t[R_K]
     w2 = omega2 * omega2
     chord = L3 - delta
     q = delta / chord

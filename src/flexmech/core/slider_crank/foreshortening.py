@@ -60,25 +60,54 @@ R_MARCH = 18
 L_A, L_S, L_U, L_W = 0, 1, 2, 3
 #: Rows of ``acc`` with m [kg] and 2 omega3 [rad/s], so that the march reads rows only.
 L_M = R_MARCH + 2
-N_ACC = L_M + 2
+#: Two rows more, that only the four-bar's chord terms use (``T4_*``).
+N_ACC = L_M + 4
 #: Rows of ``acc`` that hold, before the rows they share are written, l [m] and EI
 #: [N m^2] (pass 1), and omega2 [rad/s], L3 [m] and M4 [kg] (``_chord_terms``): loops
 #: over the cases that read rows only vectorise, ``p``'s columns are strided.
 T_L, T_EI = R_AX, R_AY
 T_OMEGA2, T_L3, T_M4 = R_MARCH, R_MARCH + 1, L_M
+#: The four-bar's (``_four_bar_chord_terms``): its table's columns R_OM4, R_S34 in rows 7
+#: and 8, R_C34, R_G4, R_K and omega2, L3, M4 from ``R_MARCH`` on.
+T4_C34, T4_G4, T4_K, T4_OMEGA2, T4_L3, T4_M4 = range(R_MARCH, R_MARCH + 6)
 
 
 @njit(cache=True, error_model="numpy")
 def _four_bar_chord_terms(rigid_tables, table_of_case, row, p, acc):
-    """``_chord_terms`` of the four-bar with a rigid rocker (``four_bar.chord_terms``)."""
+    """``_chord_terms`` of the four-bar with a rigid rocker (``four_bar.chord_terms_of``).
+
+    As ``_chord_terms``, the table's terms and the constants are gathered into rows first,
+    so that the loop that computes reads and writes rows only, and vectorises."""
     for c in range(p.shape[0]):
-        terms = four_bar.chord_terms(
-            rigid_tables[table_of_case[c], row],
+        t = table_of_case[c]
+        for k in range(7):
+            acc[k, c] = rigid_tables[t, row, k]
+        acc[7, c] = rigid_tables[t, row, four_bar.R_OM4]
+        acc[8, c] = rigid_tables[t, row, four_bar.R_S34]
+        acc[T4_C34, c] = rigid_tables[t, row, four_bar.R_C34]
+        acc[T4_G4, c] = rigid_tables[t, row, four_bar.R_G4]
+        acc[T4_K, c] = rigid_tables[t, row, four_bar.R_K]
+        acc[T4_OMEGA2, c] = p[c, P_OMEGA2]
+        acc[T4_L3, c] = p[c, P_L3]
+        acc[T4_M4, c] = p[c, P_M4]
+    for c in range(p.shape[0]):
+        terms = four_bar.chord_terms_of(
+            acc[0, c],
+            acc[1, c],
+            acc[2, c],
+            acc[3, c],
+            acc[4, c],
+            acc[5, c],
+            acc[7, c],
+            acc[8, c],
+            acc[T4_C34, c],
+            acc[T4_G4, c],
+            acc[T4_K, c],
             acc[R_U, c],
             acc[R_DU, c],
-            p[c, P_L3],
-            p[c, P_OMEGA2],
-            p[c, P_M4],
+            acc[T4_L3, c],
+            acc[T4_OMEGA2, c],
+            acc[T4_M4, c],
         )
         for k in range(9):
             acc[R_AX + k, c] = terms[k]
