@@ -332,7 +332,6 @@ KERNELS = (
     "coupler.coupler_response",
     "foreshortening.response",
     "elastic.response",
-    "elastic._rigid_coupler",
 )
 
 
