@@ -8,11 +8,13 @@ only the response in the integrators' inner loops branches at the call site itse
 nothing else of ``core`` changes. The branch is taken on an integer that is the same for
 a whole run, so it costs nothing measurable.
 
-Literals: a call from one kernel to another passes no constant (``0``, ``1``, ``False``).
-numba types a constant argument as a literal (``Literal[int](0)``) and compiles the callee,
-and all it calls, a second time for it: that doubled the cold compile of every right-hand
-side. The call sites pass ``np.int64(0)``, ``np.bool_(False)`` or a variable instead; the one
-literal on purpose is ``rk4``'s block width of one.
+Literals: a call to a right-hand side or an integrator from another kernel passes no
+constant (``0``, ``1``, ``False``). numba types a constant argument as a literal
+(``Literal[int](0)``) and compiles the callee, and all it calls, a second time for it: that
+doubled the cold compile of every right-hand side. The call sites pass ``np.int64(0)``,
+``np.bool_(False)`` or a variable instead; the literal on purpose is ``rk4``'s block width
+of one (small helpers, as ``beam.apply_T``, take literal offsets at no cost worth noting).
+``tests/test_reliability.py`` counts the compiled overloads of the large kernels.
 
 Every linkage follows the same array protocol, described in ``response``. A linkage
 may have several models of its elastic link, by code (slider-crank: ``MODEL_*`` of
