@@ -169,7 +169,7 @@ properties:
             ground_ratio: {$ref: "#/$defs/axis", description: "four-bar ground ratios L1/L3 [1]"}
             rocker_ratio: {$ref: "#/$defs/axis", description: "four-bar rocker ratios L4/L3 [1]"}
             rocker_inertia_ratio: {$ref: "#/$defs/axis", description: "four-bar rocker inertias I4/(M4 L4^2) [1]"}
-            n_masses: {$ref: "#/$defs/axis", description: "numbers of lumped masses n [1]"}
+            n_masses: {$ref: "#/$defs/axis", description: "numbers of the coupler's lumped masses n [1]; 0, a rigid coupler, beside an elastic rocker (four-bar)"}
             L3: {$ref: "#/$defs/axis", description: "coupler lengths [m]"}
             E: {$ref: "#/$defs/axis", description: "Young's moduli [Pa]"}
             rho: {$ref: "#/$defs/axis", description: "densities [kg/m^3]"}
