@@ -209,7 +209,22 @@ def elastic_rigid_table(theta0, dtheta, geometry, table):
 
 @njit(cache=True, inline="always")
 def chord_terms(t, delta, ddelta, L3, omega2, M4):
-    """``chord_terms_of`` on a table row ``t`` (``elastic_rigid_table``)."""
+    """``chord_terms_of`` on a table row ``t`` (``elastic_rigid_table``).
+
+    Parameters
+    ----------
+    t : ndarray, shape (N_ELASTIC_RIGID,)
+        The table's row at this crank angle [scaled units].
+    delta, ddelta : float
+        The chord's shortening [m] and its rate [m/s].
+    L3, omega2, M4 : float
+        Coupler length [m], crank speed [rad/s], the rocker's mass [kg].
+
+    Returns
+    -------
+    tuple of 9 floats
+        As ``chord_terms_of``.
+    """
     return chord_terms_of(
         t[0],
         t[1],
