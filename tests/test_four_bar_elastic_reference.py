@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 from scipy.linalg import eigh
@@ -307,13 +307,17 @@ def test_the_joint_forces_balance_every_part_of_the_linkage(
 
 @settings(max_examples=10, deadline=None)
 @given(theta2=st.floats(0.0, 2 * math.pi), seed=st.integers(0, 2**32 - 1))
+@example(theta2=0.75, seed=0)
 def test_the_linearised_variant_drops_only_second_order_terms(theta2, seed):
     """The nonlinear and the linearised accelerations differ by products of deflections
     (with deflections, their rates, their accelerations). Scaling the motion by s, the
     deflections and their rates by s and the rigid loads with them (omega2 by sqrt(s)),
-    from s = 0.01 to 0.001, divides the accelerations by 10 and the difference by 100:
-    measured orders 1.994-2.001 over 60 random states (from s = 1 to 0.1 the state is
-    not yet asymptotic: 1.91-2.03).
+    from s = 1e-4 to 1e-5, divides the accelerations by 10 and the difference by 100:
+    measured orders 1.9999-2.0004 over 40 random states, 2.0041 on the slowest one found.
+    The next term is of order s^2.5 (omega2 ~ sqrt(s) in the Coriolis terms), so the
+    measured order approaches 2 like sqrt(s): on that state (theta2 = 0.75, seed 0) it is
+    2.039 from s = 0.01 and 2.013 from s = 0.001, which is why the scales are this small
+    (the difference is still 1e5 times its rounding).
 
     At a fixed crank speed it would be of order one only (measured 0.94-1.04): the
     deflection accelerations have a part forced by the rigid loads, of order one, and the
@@ -326,7 +330,7 @@ def test_the_linearised_variant_drops_only_second_order_terms(theta2, seed):
     state = [1e-3 * rng.standard_normal(n3), 0.5 * rng.standard_normal(n3)]
     state += [1e-3 * rng.standard_normal(n4), 0.5 * rng.standard_normal(n4)]
     diffs, sizes = [], []
-    for s in (0.01, 0.001):
+    for s in (1e-4, 1e-5):
         scaled, w2 = [s * a for a in state], mech.omega2 * math.sqrt(s)
         full = np.concatenate(fbe.accelerations(mech, rocker, theta2, *scaled, omega2=w2))
         lin = fbe.accelerations(mech, rocker, theta2, *scaled, linear=True, omega2=w2)
