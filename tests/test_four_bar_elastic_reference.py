@@ -313,7 +313,8 @@ def test_the_linearised_variant_drops_only_second_order_terms(theta2, seed):
     (with deflections, their rates, their accelerations). Scaling the motion by s, the
     deflections and their rates by s and the rigid loads with them (omega2 by sqrt(s)),
     from s = 1e-4 to 1e-5, divides the accelerations by 10 and the difference by 100:
-    measured orders 1.9999-2.0004 over 40 random states, 2.0041 on the slowest one found.
+    measured orders 1.9999-2.0004 over 40 states (this test's body on theta2 and seed drawn
+    by numpy's default_rng(2)), 2.0041 on the slowest one found (the example below).
     The next term is of order s^2.5 (omega2 ~ sqrt(s) in the Coriolis terms), so the
     measured order approaches 2 like sqrt(s): on that state (theta2 = 0.75, seed 0) it is
     2.039 from s = 0.01 and 2.013 from s = 0.001, which is why the scales are this small

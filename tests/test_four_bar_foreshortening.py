@@ -15,7 +15,6 @@ import flexmech
 from flexmech import ParameterError, Settings
 from flexmech.core.four_bar import kinematics as fb
 from flexmech.model import FourBar
-from flexmech.model.four_bar import BRANCHES
 from flexmech.model.lumped import highest_frequency
 from flexmech.solve import drivers, shooting
 from flexmech.solve.linkages import FOUR_BAR
@@ -33,33 +32,28 @@ def four_bar(n, lengths, branch, **fields):
 
 
 def closed_anew(mech, theta2, delta, ddelta, dddelta):
-    """The loop L2 e2 + c e3 = L1 + L4 e4 on the chord c = L3 - delta, solved from
-    scratch: theta3, theta4 by ``angles`` on (L1, L2, c, L4), then the first and second
-    time derivatives of the loop (c' = -ddelta, c'' = -dddelta) as 2x2 linear solves;
-    returns aA in the chord frame, omega3, alpha3, omega4, alpha4 and theta3 - theta4."""
-    L1, L2, L3, L4 = mech.lengths
-    w = mech.omega2
-    c, cd, cdd = L3 - delta, -ddelta, -dddelta
-    th3, th4 = fb.angles(theta2, L1, L2, c, L4, BRANCHES[mech.branch])
-
-    def e(a):
-        return np.array([math.cos(a), math.sin(a)])
-
-    def perp(a):
-        return np.array([-math.sin(a), math.cos(a)])
-
-    J = np.column_stack([c * perp(th3), -L4 * perp(th4)])
-    om3, om4 = np.linalg.solve(J, -L2 * w * perp(theta2) - cd * e(th3))
-    rhs = (
-        L2 * w**2 * e(theta2)
-        - cdd * e(th3)
-        - 2 * cd * om3 * perp(th3)
-        + c * om3**2 * e(th3)
-        - L4 * om4**2 * e(th4)
+    """The loop L2 e2 + c e3 = L1 + L4 e4 on the chord c = L3 - delta, solved from scratch
+    by the dense reference (B on the circles about A and O4, 2x2 solves of the loop's
+    derivatives, c' = -ddelta, c'' = -dddelta); returns aA in the chord frame, omega3,
+    alpha3, omega4, alpha4 and the sine and cosine of theta3 - theta4."""
+    L2, w = mech.L2, mech.omega2
+    c3, s3, c4, s4, om3, om4, al3, al4 = (
+        q[0]
+        for q in fs._four_bar_loop(
+            mech, theta2, *(np.array([x]) for x in (mech.L3 - delta, -ddelta, -dddelta))
+        )
     )
-    al3, al4 = np.linalg.solve(J, rhs)
-    aA = -L2 * w**2 * e(theta2)
-    return aA @ e(th3), aA @ perp(th3), om3, al3, om4, al4, th3 - th4
+    aA = -L2 * w**2 * np.array([math.cos(theta2), math.sin(theta2)])
+    return (
+        aA @ np.array([c3, s3]),
+        aA @ np.array([-s3, c3]),
+        om3,
+        al3,
+        om4,
+        al4,
+        s3 * c4 - c3 * s4,
+        c3 * c4 + s3 * s4,
+    )
 
 
 @settings(max_examples=60, deadline=None)
@@ -86,13 +80,14 @@ def test_the_chord_terms_are_the_loop_closed_anew_on_the_shorter_chord(
     table = np.empty((1, fb.N_ELASTIC_RIGID))
     fb.elastic_rigid_table(theta2, 0.0, FOUR_BAR.geometry(mech.as_dict()), table)
     delta, ddelta = shortening * L3, rate * L3 * w
-    got = fb.chord_terms(table[0], delta, ddelta, L3, w, M4)
-    aAx, aAy, om3, al3, om4, al4, th34 = closed_anew(mech, theta2, delta, ddelta, 0.0)
+    t = table[0]
+    row = (*t[:6], t[fb.R_OM4], t[fb.R_S34], t[fb.R_C34], t[fb.R_G4], t[fb.R_K])
+    got = fb.chord_terms(*row, delta, ddelta, L3, w, M4)
+    aAx, aAy, om3, al3, om4, al4, s34, c34 = closed_anew(mech, theta2, delta, ddelta, 0.0)
     # A large trial d2delta/dt2, so that the rounding of the terms at 0 stays out of the
     # derivatives (they are affine in it).
     big = 1e6 * (mech.L2 + L3 + L4) * w**2
     trial = closed_anew(mech, theta2, delta, ddelta, big)
-    s34, c34 = math.sin(th34), math.cos(th34)
     fn_sec = -I4 * al4 / L4 / s34  # the rocker's balance about O4, over sin theta34
     # Scales: the crank pin's acceleration, the coupler's and rocker's rates, the rocker's
     # reaction (its alpha4 against the rigid-body acceleration scale).

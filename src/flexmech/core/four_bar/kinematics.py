@@ -27,7 +27,7 @@ N_GEOMETRY = 5
 #: Columns of the four-bar's crank-angle table (``elastic_rigid_table``) after the seven
 #: of ``rigid_terms``: omega4 [omega2], alpha4 [omega2^2], sin and cos of theta3 - theta4
 #: [1], then two of the geometry, the same in every row: L4/L3 and k = I4/(M4 L4^2) [1]
-#: (the foreshortening model's ``chord_terms`` reads them).
+#: (the foreshortening model's chord terms read them, ``chord_terms``).
 R_OM4, R_AL4, R_S34, R_C34, R_G4, R_K = 7, 8, 9, 10, 11, 12
 N_ELASTIC_RIGID = 13
 
@@ -208,45 +208,7 @@ def elastic_rigid_table(theta0, dtheta, geometry, table):
 
 
 @njit(cache=True, inline="always")
-def chord_terms(t, delta, ddelta, L3, omega2, M4):
-    """``chord_terms_of`` on a table row ``t`` (``elastic_rigid_table``).
-
-    Parameters
-    ----------
-    t : ndarray, shape (N_ELASTIC_RIGID,)
-        The table's row at this crank angle [scaled units].
-    delta, ddelta : float
-        The chord's shortening [m] and its rate [m/s].
-    L3, omega2, M4 : float
-        Coupler length [m], crank speed [rad/s], the rocker's mass [kg].
-
-    Returns
-    -------
-    tuple of 9 floats
-        As ``chord_terms_of``.
-    """
-    return chord_terms_of(
-        t[0],
-        t[1],
-        t[2],
-        t[3],
-        t[4],
-        t[5],
-        t[R_OM4],
-        t[R_S34],
-        t[R_C34],
-        t[R_G4],
-        t[R_K],
-        delta,
-        ddelta,
-        L3,
-        omega2,
-        M4,
-    )
-
-
-@njit(cache=True, inline="always")
-def chord_terms_of(
+def chord_terms(
     aAx_r, aAy_r, w33_r, al3_r, om3_r, fsec_r, om4_r, s_r, c_r, g4, k, delta, ddelta, L3, omega2, M4
 ):
     """The coupler's crank-angle terms on its chord c = L3 - delta, rigid rocker.

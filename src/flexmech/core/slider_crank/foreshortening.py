@@ -74,7 +74,7 @@ T4_C34, T4_G4, T4_K, T4_OMEGA2, T4_L3, T4_M4 = range(R_MARCH, R_MARCH + 6)
 
 @njit(cache=True, error_model="numpy")
 def _four_bar_chord_terms(rigid_tables, table_of_case, row, p, acc):
-    """``_chord_terms`` of the four-bar with a rigid rocker (``four_bar.chord_terms_of``).
+    """``_chord_terms`` of the four-bar with a rigid rocker (``four_bar.chord_terms``).
 
     As ``_chord_terms``, the table's terms and the constants are gathered into rows first,
     so that the loop that computes reads and writes rows only, and vectorises."""
@@ -91,7 +91,7 @@ def _four_bar_chord_terms(rigid_tables, table_of_case, row, p, acc):
         acc[T4_L3, c] = p[c, P_L3]
         acc[T4_M4, c] = p[c, P_M4]
     for c in range(p.shape[0]):
-        terms = four_bar.chord_terms_of(
+        terms = four_bar.chord_terms(
             acc[0, c],
             acc[1, c],
             acc[2, c],
