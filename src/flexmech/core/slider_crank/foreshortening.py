@@ -72,13 +72,13 @@ T_OMEGA2, T_L3, T_M4 = R_MARCH, R_MARCH + 1, L_M
 T4_C34, T4_G4, T4_K, T4_OMEGA2, T4_L3, T4_M4 = range(R_MARCH, R_MARCH + 6)
 
 
-@njit(cache=True, error_model="numpy")
-def _four_bar_chord_terms(rigid_tables, table_of_case, row, p, acc):
+@njit(cache=True, error_model="numpy", inline="always")
+def _four_bar_chord_terms(rigid_tables, table_of_case, row, p, acc, B):
     """``_chord_terms`` of the four-bar with a rigid rocker (``four_bar.chord_terms``).
 
     As ``_chord_terms``, the table's terms and the constants are gathered into rows first,
     so that the loop that computes reads and writes rows only, and vectorises."""
-    for c in range(p.shape[0]):
+    for c in range(B):
         t = table_of_case[c]
         for k in range(7):
             acc[k, c] = rigid_tables[t, row, k]
@@ -90,7 +90,7 @@ def _four_bar_chord_terms(rigid_tables, table_of_case, row, p, acc):
         acc[T4_OMEGA2, c] = p[c, P_OMEGA2]
         acc[T4_L3, c] = p[c, P_L3]
         acc[T4_M4, c] = p[c, P_M4]
-    for c in range(p.shape[0]):
+    for c in range(B):
         terms = four_bar.chord_terms(
             acc[0, c],
             acc[1, c],
@@ -113,8 +113,8 @@ def _four_bar_chord_terms(rigid_tables, table_of_case, row, p, acc):
             acc[R_AX + k, c] = terms[k]
 
 
-@njit(cache=True, error_model="numpy")
-def _chord_terms(rigid_tables, table_of_case, row, p, acc):
+@njit(cache=True, error_model="numpy", inline="always")
+def _chord_terms(rigid_tables, table_of_case, row, p, acc, B):
     """The crank-angle terms of each case on the chord c = L3 - delta, into acc rows 0-8.
 
     From the rigid terms of the table (``coupler.rigid_terms``, on the chord L3) and the
@@ -140,14 +140,14 @@ def _chord_terms(rigid_tables, table_of_case, row, p, acc):
     """
     # The table's terms (into rows 0-6, which the results replace) and the constants
     # gathered first, so that the loop that computes reads rows only and vectorises.
-    for c in range(p.shape[0]):
+    for c in range(B):
         t = table_of_case[c]
         for k in range(7):
             acc[k, c] = rigid_tables[t, row, k]
         acc[T_OMEGA2, c] = p[c, P_OMEGA2]
         acc[T_L3, c] = p[c, P_L3]
         acc[T_M4, c] = p[c, P_M4]
-    for c in range(p.shape[0]):
+    for c in range(B):
         aAx_r = acc[0, c]
         aAy_r = acc[1, c]
         w33_r = acc[2, c]
@@ -277,10 +277,10 @@ def _loads(i, c, v, vd, work, acc):
     return Q, R, (m * kappa) * vi, kappa * X
 
 
-@njit(cache=True)
-def _march_start(acc, state):
+@njit(cache=True, inline="always")
+def _march_start(acc, state, B):
     """The march's state at A: S_0 = M_1/DX_0 + nu_0 A_0, A_0 = 1 in its own lane."""
-    for c in range(state.shape[1]):
+    for c in range(B):
         for k in range(12):
             state[k, c] = 0.0
         state[L_S, c] = acc[R_MU0, c]
@@ -288,14 +288,14 @@ def _march_start(acc, state):
         state[L_S + 4, c] = acc[R_NU0, c]
 
 
-@njit(cache=True)
-def _march_cases(v, vd, work, acc, state, vdd, lanes):
+@njit(cache=True, inline="always")
+def _march_cases(v, vd, work, acc, state, vdd, lanes, B):
     """The march a case at a time, its three lanes together in registers.
 
     Parameters as ``_march_lanes``.
     """
-    n, B = v.shape
-    _march_start(acc, state)
+    n = v.shape[0]
+    _march_start(acc, state, B)
     for c in range(B):
         m = acc[L_M, c]
         inv_m = acc[A_INV_M, c]
@@ -320,8 +320,8 @@ def _march_cases(v, vd, work, acc, state, vdd, lanes):
         state[8, c], state[9, c], state[10, c], state[11, c] = A_d, S_d, U_d, W_d
 
 
-@njit(cache=True)
-def _march_lanes(v, vd, work, acc, state, vdd, lanes):
+@njit(cache=True, inline="always")
+def _march_lanes(v, vd, work, acc, state, vdd, lanes, B):
     """The march lane by lane, the cases innermost (it vectorises over a block).
 
     Parameters
@@ -336,9 +336,11 @@ def _march_lanes(v, vd, work, acc, state, vdd, lanes):
         Output: d2v_i/dt2 of the value lane [m/s^2].
     lanes : ndarray, shape (2, n, B)
         Output: d2v_i/dt2 per unit A_0 [m/s^2/N] and per unit d2delta/dt2 [1].
+    B : int
+        Cases in the block (a constant where ``response`` calls with one case).
     """
-    n, B = v.shape
-    _march_start(acc, state)
+    n = v.shape[0]
+    _march_start(acc, state, B)
     # One loop nest a lane, without branches inside (they vectorise); the lanes per unit
     # A_0 (rows 4-7) and per unit d2delta/dt2 (rows 8-11) as in ``_march_cases``.
     for i in range(n):
@@ -355,8 +357,8 @@ def _march_lanes(v, vd, work, acc, state, vdd, lanes):
             lanes[1, i, c] = _lane_in_rows(state, 8, i, c, work, acc, 0.0, 0.0, Q_d, R_d)
 
 
-@njit(cache=True, error_model="numpy")
-def _pass1(v, vd, p, work, acc, state):
+@njit(cache=True, error_model="numpy", inline="always")
+def _pass1(v, vd, p, work, acc, state, B):
     """Pass 1 of ``response``: the deformed geometry and the moments, from A.
 
     Per mass i: z_i = (T v)_i (row ``W_Z``, as the thesis kernel), the slope s_i and
@@ -381,7 +383,7 @@ def _pass1(v, vd, p, work, acc, state):
     state : ndarray, shape (>= 2, B)
         Scratch: the running u and du/dt in rows 0 and 1.
     """
-    n, B = v.shape
+    n = v.shape[0]
     end_weight = 2.0 if n == 1 else 4.0 / 3.0
     for c in range(B):
         acc[A_INV2L, c] = 0.5 / p[c, P_L]
@@ -510,15 +512,27 @@ def response(linkage, rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc
     and only a deflection that zigzags with slopes of +-0.5 from mass to mass (1 mm of
     white noise at n = 40) reaches 1e-11.
     """
+    if v.shape[1] == 1:
+        _response(linkage, rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces, 1)
+    else:
+        _response(
+            linkage, rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces, v.shape[1]
+        )
+
+
+# Inlined: ``response`` calls it twice, once with a constant block width of one, so that a
+# single case's loops over the cases fold away (as ``rk4``'s ``_march``).
+@njit(cache=True, error_model="numpy", inline="always")
+def _response(linkage, rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces, B):
+    """The body of ``response`` for a block of B cases (B = v.shape[1])."""
     n = v.shape[0]
-    B = v.shape[1]
     # The march's state, and pass 1's running sums before it.
     state = np.empty((12, B))
-    _pass1(v, vd, p, work, acc, state)
+    _pass1(v, vd, p, work, acc, state, B)
     if linkage == FOUR_BAR:
-        _four_bar_chord_terms(rigid_tables, table_of_case, row, p, acc)
+        _four_bar_chord_terms(rigid_tables, table_of_case, row, p, acc, B)
     else:
-        _chord_terms(rigid_tables, table_of_case, row, p, acc)
+        _chord_terms(rigid_tables, table_of_case, row, p, acc, B)
 
     # Pass 2, the march from A. It is sequential in the masses, so the cases are the inner
     # loop (it vectorises over the block; a case at a time, its chain of dependent steps
@@ -536,9 +550,9 @@ def response(linkage, rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc
         acc[L_M, c] = p[c, P_M]
         acc[L_M + 1, c] = 2.0 * acc[R_OM3, c]
     if B < VECTOR_BLOCK:
-        _march_cases(v, vd, work, acc, state, vdd, lanes)
+        _march_cases(v, vd, work, acc, state, vdd, lanes, B)
     else:
-        _march_lanes(v, vd, work, acc, state, vdd, lanes)
+        _march_lanes(v, vd, work, acc, state, vdd, lanes, B)
     for c in range(B):
         A, S, U, W = state[L_A, c], state[L_S, c], state[L_U, c], state[L_W, c]
         A_a, S_a, U_a, W_a = state[4, c], state[5, c], state[6, c], state[7, c]
