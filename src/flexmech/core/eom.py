@@ -2,8 +2,9 @@
 
 The integrators (``rk4``, ``generalized_alpha``) call these functions with the linkage's
 code (``flexmech.core.layout``), and each function branches to the linkage's own module;
-only the response in the integrators' inner loops branches at the call site itself
-(marked "linkage dispatch", see ``response``). A new linkage adds its module (as
+the right-hand side is ``evaluate``, inlined at the call sites of ``generalized_alpha``;
+``rk4``'s inner loop, where it counts, writes the same branches out at each call site
+(marked "linkage dispatch"; ``evaluate`` says why). A new linkage adds its module (as
 ``slider_crank``), one branch to each function here and one at each marked call site;
 nothing else of ``core`` changes. The branch is taken on an integer that is the same for
 a whole run, so it costs nothing measurable.
@@ -16,7 +17,7 @@ doubled the cold compile of every right-hand side. The call sites pass ``np.int6
 of one (small helpers, as ``beam.apply_T``, take literal offsets at no cost worth noting).
 ``tests/test_reliability.py`` counts the compiled overloads of the large kernels.
 
-Every linkage follows the same array protocol, described in ``response``. A linkage
+Every linkage follows the same array protocol, described in ``evaluate``. A linkage
 may have several models of its elastic link, by code (slider-crank: ``MODEL_*`` of
 ``flexmech.core.layout``); where they have kernels of their own, the same call sites
 branch on the model too.
@@ -35,6 +36,8 @@ from .layout import (
     FOUR_BAR_ELASTIC,
     MATHIEU,
     MODEL_FORESHORTENING,
+    P_ALPHA,
+    P_BETA,
     P_OMEGA2,
     SLIDER_CRANK,
 )
@@ -147,11 +150,10 @@ def rigid_table(linkage, theta0, dtheta, geometry, table):
 def response(linkage, rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces):
     """Accelerations of the elastic coordinates, and the joint forces, for a block.
 
-    The integrators branch on the linkage at their own call sites instead of calling
-    this function (marked "linkage dispatch" there): a call through it costs about
-    120 ns an evaluation more, a branch at the call site nothing (``make bench``, one
-    case at n = 5: 2.9 against 2.3 us per RK4 step). A new linkage adds its branch there
-    as here.
+    ``evaluate`` with the damping of ``is_damped``: the one call for callers outside the
+    integrators' inner loops (their calls through ``evaluate`` cost nothing, a call to
+    this function about 120 ns an evaluation more: ``make bench``, one case at n = 5,
+    2.9 against 2.3 us per RK4 step).
 
     Parameters
     ----------
@@ -178,6 +180,43 @@ def response(linkage, rigid_tables, table_of_case, row, v, vd, p, model, vdd, wo
         and keep what ``moments`` reads; ``forces`` (B, components) is an output: the
         joint forces on the elastic link in its own frame [N].
     """
+    evaluate(
+        linkage, model, is_damped(linkage, p), rigid_tables, table_of_case, row, v, vd, p,
+        vdd, work, acc, forces,
+    )  # fmt: skip
+
+
+# Inlined: a call through a function costs about 120 ns an evaluation (``response``). The
+# inlined copy still costs RK4 about 60 ns an evaluation at n = 5 (an RK4 step 919 against
+# 678 ns, one case), so ``rk4`` writes its branches out instead (its "linkage dispatch").
+@njit(cache=True, inline="always")
+def evaluate(
+    linkage, model, damped, rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces
+):
+    """The right-hand side at an integrator's call site: the linkage's kernel, then damping.
+
+    Every linkage follows this array protocol: a block of B cases in lockstep, arrays
+    (n, B) with the cases innermost, the constants in rows of ``p``, the crank-angle
+    terms in tables. A new linkage adds its branch here and in the functions below.
+
+    Parameters
+    ----------
+    linkage, model : int
+        Linkage and model codes, as ``response``.
+    damped : bool
+        Whether any case of the block has Rayleigh damping (``is_damped``, once a run).
+    rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces : ndarray or int
+        As ``response``.
+
+    Notes
+    -----
+    The linkages' kernels solve the undamped equations, and ``damping`` subtracts the
+    Rayleigh term after: it is a transverse force on each mass that the balances see only
+    through D_y + (force) = -m w, so it leaves the joint forces alone (``docs/model.md``,
+    section 7). Outside the kernels, its code costs an undamped run nothing: inside
+    them, never called, it made a one-case RK4 step 10-20 % slower (one case, n = 5 to
+    127, RK4 with the damping in the kernel against after it, the same run).
+    """
     if coupler_kernels(linkage):
         if model == MODEL_FORESHORTENING:
             foreshortening.response(
@@ -191,6 +230,58 @@ def response(linkage, rigid_tables, table_of_case, row, v, vd, p, model, vdd, wo
         elastic.response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces)
     elif linkage == MATHIEU:
         mathieu.response(rigid_tables, table_of_case, row, v, p, vdd)
+    if damped:
+        damping(linkage, vd, p, work, acc, vdd)
+
+
+@njit(cache=True)
+def is_damped(linkage, p):
+    """Whether any case (any link) of a block has Rayleigh damping.
+
+    Parameters
+    ----------
+    linkage : int
+        Linkage code (``flexmech.core.layout``).
+    p : ndarray, shape (rows, N_CONSTANTS)
+        Constants of the block (with an elastic rocker, both links' rows).
+
+    Returns
+    -------
+    bool
+        True where a row has ``P_ALPHA`` or ``P_BETA`` nonzero; False for ``MATHIEU``
+        (undamped, its constants' other columns unused).
+    """
+    if linkage == MATHIEU:
+        return False
+    for r in range(p.shape[0]):
+        if p[r, P_ALPHA] != 0.0 or p[r, P_BETA] != 0.0:
+            return True
+    return False
+
+
+@njit(cache=True)
+def damping(linkage, vd, p, work, acc, vdd):
+    """Subtract the Rayleigh damping of each elastic link from a block's accelerations.
+
+    Parameters
+    ----------
+    linkage : int
+        Linkage code (``flexmech.core.layout``).
+    vd : ndarray, shape (n, B)
+        Rates of the elastic coordinates [m/s].
+    p : ndarray, shape (rows, N_CONSTANTS)
+        Constants of the block (``P_ALPHA`` [1/s], ``P_BETA`` [s] of each link's rows).
+    work, acc : ndarray
+        The scratch of the ``evaluate`` call that gave ``vdd``: each link's 1/(2l) and
+        1/m rows are read, its ``work`` rows 0, 2 and 4 overwritten
+        (``coupler.rayleigh_damping``).
+    vdd : ndarray, shape (n, B)
+        Accelerations [m/s^2], damped in place.
+    """
+    if coupler_kernels(linkage):
+        coupler.rayleigh_damping(vd, p, work, acc, vdd)
+    elif linkage == FOUR_BAR_ELASTIC:
+        elastic.damping(vd, p, work, acc, vdd)
 
 
 @njit(cache=True)

@@ -12,13 +12,9 @@ import math
 import numpy as np
 from numba import njit
 
-from . import eom, mathieu
+from . import eom
 from .banded import band_solve
-from .four_bar import elastic
 from .layout import (
-    FOUR_BAR_ELASTIC,
-    MATHIEU,
-    MODEL_FORESHORTENING,
     NEWTON_FAILED,
     NONFINITE,
     OK,
@@ -26,7 +22,6 @@ from .layout import (
     P_L2,
     P_OMEGA2,
 )
-from .slider_crank import coupler, foreshortening
 from .status import check_state
 
 
@@ -117,15 +112,8 @@ def generalized_alpha(
     acc = np.empty((n, 1))
     eom.rigid_table(linkage, 0.0, 0.0, geometry, rigid[0])
     row = np.int64(0)  # the table's one row; not a literal 0 (``eom``, Literals)
-    if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
-        if model == MODEL_FORESHORTENING:
-            foreshortening.response(linkage, rigid, tab, row, v, vd, p, acc, work, accs, forces)
-        else:
-            coupler.coupler_response(rigid, tab, row, v, vd, p, model, acc, work, accs, forces)
-    elif linkage == FOUR_BAR_ELASTIC:  # linkage dispatch
-        elastic.response(rigid, tab, row, v, vd, p, model, acc, work, accs, forces)
-    elif linkage == MATHIEU:
-        mathieu.response(rigid, tab, row, v, p, acc)
+    damped = eom.is_damped(linkage, p)
+    eom.evaluate(linkage, model, damped, rigid, tab, row, v, vd, p, acc, work, accs, forces)
     a = acc.copy()
     vhat = np.empty(n)
     vdhat = np.empty(n)
@@ -153,19 +141,7 @@ def generalized_alpha(
             for i in range(n):
                 vt[i, 0] = vhat[i] + bp * x[i]
                 vdt[i, 0] = vdhat[i] + gp * x[i]
-            if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
-                if model == MODEL_FORESHORTENING:
-                    foreshortening.response(
-                        linkage, rigid, tab, row, vt, vdt, p, f, work, accs, forces
-                    )
-                else:
-                    coupler.coupler_response(
-                        rigid, tab, row, vt, vdt, p, model, f, work, accs, forces
-                    )
-            elif linkage == FOUR_BAR_ELASTIC:  # linkage dispatch
-                elastic.response(rigid, tab, row, vt, vdt, p, model, f, work, accs, forces)
-            elif linkage == MATHIEU:
-                mathieu.response(rigid, tab, row, vt, p, f)
+            eom.evaluate(linkage, model, damped, rigid, tab, row, vt, vdt, p, f, work, accs, forces)
             scale = p[0, P_L2] * om2 * om2
             for i in range(n):
                 res[i] = x[i] - f[i, 0]

@@ -182,13 +182,14 @@ def _march(
     k3 = np.empty((n, B))
     k4 = np.empty((n, B))
     store = V.shape[0] > 0
+    damped = eom.is_damped(linkage, p)
     if store:
         V[0] = v
         VD[0] = vd
     last_from = n_steps - period_steps
     for step in range(n_steps):
         row = (2 * step) % rows
-        if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
+        if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.evaluate
             if model == MODEL_FORESHORTENING:
                 foreshortening.response(
                     linkage, rigid_tables, table_of_case, row, v, vd, p, k1, work, acc, forces
@@ -201,6 +202,8 @@ def _march(
             elastic.response(
                 rigid_tables, table_of_case, row, v, vd, p, model, k1, work, acc, forces
             )
+        if damped:
+            eom.damping(linkage, vd, p, work, acc, k1)
         if not store:  # histories carry everything; the summary is for summary-only runs
             eom.moments(linkage, work, p, acc, moments)
             for c in range(B):
@@ -210,7 +213,7 @@ def _march(
             for c in range(B):
                 vt[i, c] = v[i, c] + h[1, c] * vd[i, c]
                 vdt[i, c] = vd[i, c] + h[1, c] * k1[i, c]
-        if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
+        if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.evaluate
             if model == MODEL_FORESHORTENING:
                 foreshortening.response(
                     linkage, rigid_tables, table_of_case, row + 1, vt, vdt, p, k2, work, acc, forces
@@ -223,12 +226,14 @@ def _march(
             elastic.response(
                 rigid_tables, table_of_case, row + 1, vt, vdt, p, model, k2, work, acc, forces
             )
+        if damped:
+            eom.damping(linkage, vdt, p, work, acc, k2)
         for i in range(n):
             for c in range(B):
                 h2 = h[1, c]
                 vt[i, c] = v[i, c] + h2 * (vd[i, c] + h2 * k1[i, c])
                 vdt[i, c] = vd[i, c] + h2 * k2[i, c]
-        if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
+        if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.evaluate
             if model == MODEL_FORESHORTENING:
                 foreshortening.response(
                     linkage, rigid_tables, table_of_case, row + 1, vt, vdt, p, k3, work, acc, forces
@@ -241,11 +246,13 @@ def _march(
             elastic.response(
                 rigid_tables, table_of_case, row + 1, vt, vdt, p, model, k3, work, acc, forces
             )
+        if damped:
+            eom.damping(linkage, vdt, p, work, acc, k3)
         for i in range(n):
             for c in range(B):
                 vt[i, c] = v[i, c] + h[0, c] * (vd[i, c] + h[1, c] * k2[i, c])
                 vdt[i, c] = vd[i, c] + h[0, c] * k3[i, c]
-        if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
+        if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.evaluate
             if model == MODEL_FORESHORTENING:
                 foreshortening.response(
                     linkage,
@@ -288,6 +295,8 @@ def _march(
                 acc,
                 forces,
             )
+        if damped:
+            eom.damping(linkage, vdt, p, work, acc, k4)
         for i in range(n):
             for c in range(B):
                 # Position stage velocities are vd + c h k_prev, so the position update
@@ -308,7 +317,7 @@ def _march(
             V[(step + 1) // stride] = v
             VD[(step + 1) // stride] = vd
     if not store:
-        if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.response
+        if eom.coupler_kernels(linkage):  # linkage dispatch: see eom.evaluate
             if model == MODEL_FORESHORTENING:
                 foreshortening.response(
                     linkage,
@@ -351,6 +360,8 @@ def _march(
                 acc,
                 forces,
             )
+        if damped:
+            eom.damping(linkage, vd, p, work, acc, k1)
         eom.moments(linkage, work, p, acc, moments)
         for c in range(B):
             if status[c] == OK:

@@ -322,6 +322,30 @@ def _rocker_forces(fr, forces):
 
 
 @njit(cache=True)
+def damping(vd, p, work, acc, vdd):
+    """Subtract each link's Rayleigh damping (``coupler.rayleigh_damping``), with its own
+    constants, after ``response``; a rigid coupler has none.
+
+    Parameters
+    ----------
+    vd : ndarray, shape (n3 + n4, B)
+        Rates of both links' deflections [m/s].
+    p : ndarray, shape (2B, N_CONSTANTS)
+        Constants: the coupler's rows, then the rocker's.
+    work, acc : ndarray
+        The scratch of the ``response`` call that gave ``vdd`` (each link's 1/(2l) and
+        1/m rows read, its work rows 0, 2 and 4 overwritten).
+    vdd : ndarray, shape (n3 + n4, B)
+        Accelerations of both links [m/s^2], damped in place.
+    """
+    n3 = split(p)
+    pc, pr, work_c, work_r, acc_c, acc_r, _ = _views(p, work, acc, vd.shape[1])
+    if n3 > 0:
+        coupler.rayleigh_damping(vd[:n3], pc, work_c, acc_c, vdd[:n3])
+    coupler.rayleigh_damping(vd[n3:], pr, work_r, acc_r, vdd[n3:])
+
+
+@njit(cache=True)
 def bending_moments(work, p, acc, out):
     """Bending moments of both links, sagging positive, from ``response``'s scratch: each
     link's ``coupler.bending_moments``.

@@ -170,9 +170,7 @@ def case_rigid(rigid_tables, table_of_case, row, p, acc):
         acc[6, c] = rigid_tables[t, row, 6]
 
 
-# Inlined: called as a function, once a right-hand side, it cost the thesis model 14 % of
-# an RK4 step at n = 9 (make bench, 2126 against 1866 ns).
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def rayleigh_damping(vd, p, work, acc, vdd):
     """Subtract Rayleigh damping from the accelerations of a block: ddv -= (alpha + beta S) dv.
 
@@ -180,9 +178,9 @@ def rayleigh_damping(vd, p, work, acc, vdd):
     ddv + S v = ..., S = (EI/m) T W^-1 T, so that mode k has the damping ratio
     alpha/(2 omega_k) + beta omega_k/2 (``docs/model.md``, section 7). Applied in O(n)
     with two passes of T; nothing is done when no case of the block is damped. Shared by
-    every model of the coupler (``coupler_response``, ``foreshortening``): the damping
-    is a transverse force on each mass that the balances see only through D_y + (force)
-    = -m w, so it comes after the undamped solve and leaves the joint forces alone.
+    every model of every link (``eom.damping``): the damping is a transverse force on
+    each mass that the balances see only through D_y + (force) = -m w, so it comes after
+    the undamped solve and leaves the joint forces alone.
 
     Parameters
     ----------
@@ -261,8 +259,9 @@ def coupler_response(rigid_tables, table_of_case, row, v, vd, p, nonlinear, vdd,
 
     Notes
     -----
-    Rayleigh damping (``P_ALPHA``, ``P_BETA`` of ``p``) is applied to ``vdd`` when any
-    case of the block has it; the joint forces are those of the undamped accelerations w.
+    The accelerations are undamped: ``eom.evaluate`` subtracts Rayleigh damping after
+    (``rayleigh_damping``), which leaves the joint forces alone. Rows 0, 2 and 4 of
+    ``work`` are free afterwards (the damping's scratch).
     """
     case_rigid(rigid_tables, table_of_case, row, p, acc)
     coupler_solve(v, vd, p, nonlinear, vdd, work, acc, forces)
@@ -388,8 +387,6 @@ def coupler_solve(v, vd, p, nonlinear, vdd, work, acc, forces):
         _solve_one(v, vd, p, nonlinear, vdd, work, acc, forces, end_weight)
     else:
         _solve_block(v, vd, p, nonlinear, vdd, work, acc, forces, end_weight)
-    # Rows 0, 2, 4 of work are free now.
-    rayleigh_damping(vd, p, work, acc, vdd)
 
 
 @njit(cache=True, inline="always")

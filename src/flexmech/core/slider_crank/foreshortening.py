@@ -30,7 +30,7 @@ from numba import njit
 from ..beam import t_row
 from ..four_bar import kinematics as four_bar
 from ..layout import FOUR_BAR, P_EI, P_L, P_L3, P_M, P_M4, P_OMEGA2
-from .coupler import A_INV2L, A_INV_L3, A_INV_M, rayleigh_damping
+from .coupler import A_INV2L, A_INV_L3, A_INV_M
 
 #: Rows of the per-station scratch ``work`` (N_WORK, n, B). Row 1 holds z = T v, as in
 #: ``coupler_response``, for ``coupler.bending_moments``; row 0 is not used, and rows 2
@@ -504,8 +504,8 @@ def response(linkage, rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc
 
     Notes
     -----
-    Rayleigh damping is applied as in ``coupler_response`` (``coupler.rayleigh_damping``),
-    after the undamped solve; the joint forces are those of the undamped accelerations.
+    The accelerations are undamped, as ``coupler_response``'s: ``eom.evaluate`` subtracts
+    Rayleigh damping after (``coupler.rayleigh_damping``).
     With v = dv/dt = 0 every number is the thesis kernel's (a zero may differ in sign).
     The march carries rounding from A to B with a gain per mass of 1 + O(s_{i-1} s_i):
     on beam-like states it stays at rounding (1e-15 of the scale with slopes up to 0.5),
@@ -587,5 +587,3 @@ def _response(linkage, rigid_tables, table_of_case, row, v, vd, p, vdd, work, ac
         for c in range(B):
             a = vdd[i, c] + lanes[0, i, c] * acc[R_MARCH, c]
             vdd[i, c] = a + lanes[1, i, c] * acc[R_MARCH + 1, c]
-
-    rayleigh_damping(vd, p, work, acc, vdd)
