@@ -384,7 +384,11 @@ def coupler_solve(v, vd, p, nonlinear, vdd, work, acc, forces):
     # 1/W_i: 1/(2l) inside, 1/(1.5 l) at the end masses, 1/l for a single mass.
     end_weight = 2.0 if n == 1 else 4.0 / 3.0
     if B == 1:
-        _solve_one(v, vd, p, nonlinear, vdd, work, acc, forces, end_weight)
+        # The model's branches taken out of the loops (numba folds the constant).
+        if nonlinear:
+            _solve_one(v, vd, p, True, vdd, work, acc, forces, end_weight)
+        else:
+            _solve_one(v, vd, p, False, vdd, work, acc, forces, end_weight)
     else:
         _solve_block(v, vd, p, nonlinear, vdd, work, acc, forces, end_weight)
 
