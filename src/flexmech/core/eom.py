@@ -151,9 +151,9 @@ def response(linkage, rigid_tables, table_of_case, row, v, vd, p, model, vdd, wo
     """Accelerations of the elastic coordinates, and the joint forces, for a block.
 
     ``evaluate`` with the damping of ``is_damped``: the one call for callers outside the
-    integrators' inner loops (their calls through ``evaluate`` cost nothing, a call to
-    this function about 120 ns an evaluation more: ``make bench``, one case at n = 5,
-    2.9 against 2.3 us per RK4 step).
+    integrators' inner loops. Inside them, a call to this function would cost about 120 ns
+    an evaluation more (``make bench``, one case at n = 5, 2.9 against 2.3 us per RK4
+    step): ``generalized_alpha`` inlines ``evaluate``, ``rk4`` writes its branches out.
 
     Parameters
     ----------
