@@ -187,8 +187,8 @@ def response(linkage, rigid_tables, table_of_case, row, v, vd, p, model, vdd, wo
 
 
 # Inlined: a call through a function costs about 120 ns an evaluation (``response``). The
-# inlined copy still costs RK4 about 60 ns an evaluation at n = 5 (an RK4 step 919 against
-# 678 ns, one case), so ``rk4`` writes its branches out instead (its "linkage dispatch").
+# inlined copy, tried in ``rk4`` once, still cost about 60 ns an evaluation at n = 5 (an
+# RK4 step 919 against 678 ns, one case), so ``rk4`` writes its branches out instead.
 @njit(cache=True, inline="always")
 def evaluate(
     linkage, model, damped, rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces
@@ -214,8 +214,8 @@ def evaluate(
     Rayleigh term after: it is a transverse force on each mass that the balances see only
     through D_y + (force) = -m w, so it leaves the joint forces alone (``docs/model.md``,
     section 7). Outside the kernels, its code costs an undamped run nothing: inside
-    them, never called, it made a one-case RK4 step 10-20 % slower (one case, n = 5 to
-    127, RK4 with the damping in the kernel against after it, the same run).
+    them, never called, it made a one-case RK4 step 3-19 % slower (n = 127 to 5;
+    ``python benchmarks/versions.py 3768be6 e09deeb``).
     """
     if coupler_kernels(linkage):
         if model == MODEL_FORESHORTENING:
