@@ -129,13 +129,20 @@ def test_the_rockers_frequencies_converge_to_the_pinned_beams_at_order_2():
     assert 1.8 < orders[0] < orders[1] < 2.0
 
 
-def test_a_stiff_rocker_is_the_rigid_rocker_of_the_same_inertia():
+@pytest.mark.parametrize("model", ["nonlinear", "foreshortening"])
+def test_a_stiff_rocker_is_the_rigid_rocker_of_the_same_inertia(model):
     # E4 x 1e6: the rocker's deflection, quasi-static ~ 1/E4, vanishes and the linkage is
     # the rigid-rocker four-bar of the same mass and inertia about O4. Generalized-alpha
     # (rho_inf 0.5) damps the stiff rocker's start-up transient within 5 samples, as in
-    # tests/test_limits.py; from there (measured): the coupler's midpoint within 1.8e-9,
-    # the forces and the torque within 3e-8 of the rigid rocker's scale.
-    kw = dict(linkage="four-bar", cycles=1, integrator="generalized-alpha", rho_inf=0.5)
+    # tests/test_limits.py; from there (measured): the coupler's midpoint within 1.8e-9
+    # (foreshortening model: 5.0e-9), the forces and the torque within 3e-8 (6.9e-8) of the
+    # rigid rocker's scale. For the foreshortening model the two kernels are independent
+    # codes: the rigid rocker's closes the loop on one shortened chord as corrections to
+    # the table's terms (``four_bar.chord_terms``), the elastic rocker's closes it anew on
+    # two (``two_chord_terms``) and solves four unknowns at B.
+    kw = dict(
+        linkage="four-bar", cycles=1, integrator="generalized-alpha", rho_inf=0.5, model=model
+    )
     peaks = []
     for E4 in (6.9e14, 6.9e16):
         # As the stiff coupler's (tests/test_four_bar.py): the step does not resolve the
@@ -152,6 +159,15 @@ def test_a_stiff_rocker_is_the_rigid_rocker_of_the_same_inertia():
     for name in ("joint_force_A_axial", "joint_force_B_transverse", "crank_torque"):
         got, want = stiff[name].values, rigid[name].values
         assert np.abs(got - want)[5:].max() < 1e-6 * np.abs(want).max(), name
+    if model == "foreshortening":
+        # ... which is not the thesis model's: 1.6 % of the peak from it (measured).
+        thesis = flexmech.simulate(
+            **rigid_equivalent(FourBar(rocker_n_masses=3)).as_dict(),
+            **{**kw, "model": "nonlinear"},
+        )
+        gap = np.abs(thesis["midpoint_deflection"].values - ref)[5:].max()
+        assert gap > 1e-2 * np.abs(ref).max()
+        return
     # The thesis-like rocker (the coupler's section and material) does differ: its
     # elasticity moves the coupler's midpoint by 5 % of the rigid rocker's peak.
     elastic = flexmech.simulate(rocker_n_masses=3, linkage="four-bar", cycles=1)
@@ -229,7 +245,9 @@ def test_what_does_not_take_an_elastic_rocker_says_so():
     (_, _, name, second), _ = chart_points({**spec, "length_ratio": [0.3]}, {})
     assert name == "mass_ratio" and second.tolist() == pytest.approx([FourBar().rocker_ratio])
     with pytest.raises(ParameterError, match="model = 'foreshortening' is not allowed"):
-        flexmech.simulate(linkage="four-bar", rocker_n_masses=3, model="foreshortening")
+        flexmech.simulate(
+            linkage="four-bar", n_masses=0, rocker_n_masses=3, model="foreshortening"
+        )
     with pytest.raises(ParameterError, match="rocker_n_masses = -1 is not allowed"):
         FourBar(rocker_n_masses=-1)
     with pytest.raises(ParameterError, match="rocker_h = 0.0 is not allowed"):

@@ -152,19 +152,11 @@ def test_the_foreshortening_terms_are_there_on_the_four_bar():
     assert np.max(np.abs(a - thesis)) > 1e4 * 1e-12 * acc_scale
 
 
-@pytest.mark.parametrize(
-    "fields, why",
-    [
-        ({"rocker_n_masses": 3}, "not allowed with an elastic rocker"),
-        ({"n_masses": 0, "rocker_n_masses": 3}, "not allowed with a rigid coupler"),
-    ],
-)
-def test_the_foreshortening_model_is_refused_without_a_rigid_rocker_and_elastic_coupler(
-    fields, why
-):
+def test_the_foreshortening_model_is_refused_with_a_rigid_coupler():
     # The API, a sweep (as the config builds it) and the drivers below them: one line each.
     from flexmech.studies.sweep import Sweep
 
+    fields, why = {"n_masses": 0, "rocker_n_masses": 3}, "not allowed with a rigid coupler"
     with pytest.raises(ParameterError, match=why) as simulate:
         flexmech.simulate(linkage="four-bar", model="foreshortening", cycles=0.1, **fields)
     assert "\n" not in str(simulate.value)

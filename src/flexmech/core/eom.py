@@ -91,8 +91,8 @@ def scratch(linkage, n, B):
     """
     if linkage == FOUR_BAR_ELASTIC:  # each link's rows, on the first stations of n
         return (
-            np.empty((2 * coupler.N_WORK, n, B)),
-            np.empty((2 * coupler.N_ACC + coupler.N_FORCES, B)),
+            np.empty((2 * elastic.LINK_WORK, n, B)),
+            np.empty((2 * elastic.LINK_ACC + coupler.N_FORCES, B)),
             np.empty((B, elastic.N_FORCES)),
         )
     return (

@@ -249,8 +249,8 @@ def check_model(mech, model: str) -> None:
     """Refuse a model of the coupler that the mechanism has no kernel for.
 
     Every linkage has the three models of ``settings.MODELS``; the foreshortening model
-    shortens the chord of an elastic coupler in a loop whose other links are rigid
-    (``docs/model.md``, Section 10), so it needs ``n_masses`` >= 1 and a rigid rocker.
+    shortens the chord of each elastic link (``docs/model.md``, Sections 10, 11 and 15), and
+    its kernels take an elastic coupler: ``n_masses`` >= 1.
 
     Parameters
     ----------
@@ -264,19 +264,12 @@ def check_model(mech, model: str) -> None:
     ParameterError
         In one line, naming the link and the models allowed.
     """
-    if model != "foreshortening":
-        return
-    if not mech.coupler_elastic:
-        why = "a rigid coupler (n_masses = 0)"
-    elif getattr(mech, "rocker_elastic", False):
-        why = f"an elastic rocker (rocker_n_masses = {mech.rocker_n_masses})"
-    else:
-        return
-    raise ParameterError(
-        f"model = 'foreshortening' is not allowed with {why}: choose 'nonlinear' or 'linear' "
-        "(the foreshortening kernel shortens an elastic coupler's chord in a loop of rigid "
-        "links)"
-    )
+    if model == "foreshortening" and not mech.coupler_elastic:
+        raise ParameterError(
+            "model = 'foreshortening' is not allowed with a rigid coupler (n_masses = 0): "
+            "choose 'nonlinear' or 'linear' (the foreshortening kernels shorten the chord of "
+            "an elastic coupler, and of an elastic rocker beside it)"
+        )
 
 
 def kernel_constants(columns: Mapping, count: int) -> np.ndarray:

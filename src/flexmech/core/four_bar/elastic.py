@@ -18,7 +18,7 @@ phi, and the rocker's accelerations follow. O(n3 + n4) an evaluation.
 Same array protocol as ``coupler.coupler_response``, on a state of n3 + n4 rows (the
 coupler's first), constants (2B, N_CONSTANTS) (``flexmech.core.layout``), the
 scratch of ``eom.scratch`` (the coupler's rows of ``work`` and ``acc``, then the rocker's:
-``N_WORK``, ``N_ACC`` each) and forces (B, 8): the coupler's four, then the rocker's
+``LINK_WORK``, ``LINK_ACC`` each) and forces (B, 8): the coupler's four, then the rocker's
 (F14_x, F14_y by the ground at O4, F34_x, F34_y by the coupler at B) in its frame.
 """
 
@@ -26,10 +26,12 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from ..beam import finish_link, summarise_link
 from ..layout import (
+    MODEL_FORESHORTENING,
     MODEL_LINEAR,
     MODEL_NONLINEAR,
     P_EI,
@@ -43,13 +45,23 @@ from ..layout import (
     S_ROCKER_PEAK_MID,
 )
 from ..slider_crank import coupler
-from .kinematics import R_AL4, R_C34, R_OM4, R_S34
+from ..slider_crank import foreshortening as fs
+from .kinematics import R_AL4, R_C34, R_G4, R_OM4, R_S34, two_chord_terms
 
 #: Joint force components of ``forces``: the coupler's, then the rocker's.
 N_FORCES = 8
 #: Rows of the rocker's ``acc`` (after its solve) with d(F34 . n4)/d phi [1] and
 #: sum_j (T w)_j [1/m] (``_unit_axial``).
 R_D, R_TOTAL = 7, 8
+
+#: Rows of each link's scratch: enough for either model's kernel (``coupler``,
+#: ``foreshortening``), so that the damping and the moments read the same rows of both.
+LINK_WORK = max(coupler.N_WORK, fs.N_WORK)
+LINK_ACC = max(coupler.N_ACC, fs.N_ACC)
+#: Rows of each link's ``acc`` that the foreshortening model's march leaves alone, for the
+#: loop's terms of ``two_chord_terms``: d alpha/d d2delta of the link's own chord and of
+#: the other's [rad/m], and C (coupler) or S (rocker) [1].
+K_OWN, K_OTHER, K_TURN = fs.R_FSEC, fs.R_TAN, fs.R_KF
 
 # Each link's solve, compiled once as a function of its own: inlined (as the slider-crank's
 # kernel has it), its four calls here doubled the kernels' compile time from cold.
@@ -97,20 +109,24 @@ def response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, 
         Constants of each case (``flexmech.core.layout``: the coupler's rows, then the
         rocker's, n3 in their ``P_SPLIT`` column).
     model : int
-        ``MODEL_NONLINEAR`` or ``MODEL_LINEAR``, for both links.
+        ``MODEL_NONLINEAR``, ``MODEL_LINEAR`` or ``MODEL_FORESHORTENING`` (both links
+        elastic), for both links.
     vdd : ndarray, shape (n3 + n4, B)
         Output: the accelerations [m/s^2].
-    work : ndarray, shape (2 N_WORK, n3 + n4, B)
-        Scratch: rows 0 .. N_WORK - 1 the coupler's, the next N_WORK the rocker's (each on
-        its first stations); rows 1 and N_WORK + 1 hold each link's z = T v afterwards,
-        which ``bending_moments`` reads.
-    acc : ndarray, shape (2 N_ACC + 4, B)
+    work : ndarray, shape (2 LINK_WORK, n3 + n4, B)
+        Scratch: rows 0 .. LINK_WORK - 1 the coupler's, the next LINK_WORK the rocker's
+        (each on its first stations); rows 1 and LINK_WORK + 1 hold each link's z = T v
+        afterwards, which ``bending_moments`` reads.
+    acc : ndarray, shape (2 LINK_ACC + 4, B)
         Per-case scratch, the coupler's rows, the rocker's, then its forces; rows 0-1 hold
         the crank pin's acceleration in the coupler's frame afterwards [m/s^2].
     forces : ndarray, shape (B, N_FORCES)
         Output: the joint forces [N], the coupler's in its frame, then the rocker's in its.
     """
-    _rocker_frame(rigid_tables, table_of_case, row, p[: v.shape[1]], acc[coupler.N_ACC :])
+    if model == MODEL_FORESHORTENING:
+        _foreshortening(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
+        return
+    _rocker_frame(rigid_tables, table_of_case, row, p[: v.shape[1]], acc[LINK_ACC:])
     if split(p) == 0:
         _rigid_coupler(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces)
     elif model == MODEL_LINEAR:
@@ -124,15 +140,14 @@ def _views(p, work, acc, B):
     """Each link's constants, scratch and (the rocker's) forces, as views of the block's:
     the rocker's forces in scratch rows of acc seen as (B, 4), so that every argument of
     the links' solve is C-contiguous (it compiles once, and vectorises)."""
-    n_acc = coupler.N_ACC
-    fr = acc[2 * n_acc : 2 * n_acc + coupler.N_FORCES].reshape((B, coupler.N_FORCES))
+    fr = acc[2 * LINK_ACC : 2 * LINK_ACC + coupler.N_FORCES].reshape((B, coupler.N_FORCES))
     return (
         p[:B],
         p[B:],
-        work[: coupler.N_WORK],
-        work[coupler.N_WORK :],
-        acc[:n_acc],
-        acc[n_acc : 2 * n_acc],
+        work[:LINK_WORK],
+        work[LINK_WORK:],
+        acc[:LINK_ACC],
+        acc[LINK_ACC : 2 * LINK_ACC],
         fr,
     )
 
@@ -197,6 +212,153 @@ def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, force
         for c in range(B):
             vdd[n3 + j, c] -= acc_r[5, c] * work_r[1, j, c]
     _rocker_forces(fr, forces)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _foreshortening(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
+    """The foreshortening model on both links (``docs/model.md``, Section 15): each link
+    is the slider-crank's foreshortening coupler in its own chord frame (``pass1``, then
+    its march from its first pin, A or O4, in three lanes: the value, per unit axial
+    force there, per unit angular acceleration of its frame), the loop closes on both
+    shortened chords (``two_chord_terms``), and the four unknowns, the axial forces at A
+    and O4 and both d2delta/dt2, come from the two components of F43 = -F34 at B and the
+    definition of each link's d2delta/dt2 (``_pin_solve``)."""
+    n3 = split(p)
+    n4 = v.shape[0] - n3
+    B = v.shape[1]
+    pc, pr, work_c, work_r, acc_c, acc_r, fr = _views(p, work, acc, B)
+    state_c = np.empty((12, B))
+    state_r = np.empty((12, B))
+    fs.pass1(v[:n3], vd[:n3], pc, work_c, acc_c, state_c, B)
+    fs.pass1(v[n3:], vd[n3:], pr, work_r, acc_r, state_r, B)
+    _two_chords(rigid_tables, table_of_case, row, pc, acc_c, acc_r, B)
+    lanes_c = np.empty((2, n3, B))
+    lanes_r = np.empty((2, n4, B))
+    fs.march(v[:n3], vd[:n3], pc, work_c, acc_c, state_c, vdd[:n3], lanes_c, B)
+    fs.march(v[n3:], vd[n3:], pr, work_r, acc_r, state_r, vdd[n3:], lanes_r, B)
+    _pin_solve(acc_c, acc_r, state_c, state_r, B)
+    for c in range(B):
+        A0, A0r = acc_c[fs.R_MARCH, c], acc_r[fs.R_MARCH, c]
+        dal3, dal4 = acc_c[fs.R_MARCH + 1, c], acc_r[fs.R_MARCH + 1, c]
+        forces[c, 0] = A0
+        forces[c, 1] = acc_c[fs.R_MU0, c] + acc_c[fs.R_NU0, c] * A0
+        forces[c, 2] = -((state_c[0, c] + state_c[4, c] * A0) + state_c[8, c] * dal3)
+        forces[c, 3] = -((state_c[1, c] + state_c[5, c] * A0) + state_c[9, c] * dal3)
+        forces[c, 4] = A0r
+        forces[c, 5] = acc_r[fs.R_MU0, c] + acc_r[fs.R_NU0, c] * A0r
+        forces[c, 6] = -((state_r[0, c] + state_r[4, c] * A0r) + state_r[8, c] * dal4)
+        forces[c, 7] = -((state_r[1, c] + state_r[5, c] * A0r) + state_r[9, c] * dal4)
+    for i in range(n3):
+        for c in range(B):
+            a = vdd[i, c] + lanes_c[0, i, c] * acc_c[fs.R_MARCH, c]
+            vdd[i, c] = a + lanes_c[1, i, c] * acc_c[fs.R_MARCH + 1, c]
+    for j in range(n4):
+        for c in range(B):
+            a = vdd[n3 + j, c] + lanes_r[0, j, c] * acc_r[fs.R_MARCH, c]
+            vdd[n3 + j, c] = a + lanes_r[1, j, c] * acc_r[fs.R_MARCH + 1, c]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _two_chords(rigid_tables, table_of_case, row, pc, acc_c, acc_r, B):
+    """Each link's frame terms on the shortened chords (``two_chord_terms``), from the
+    table's row and each link's delta, ddelta/dt (rows ``R_U``, ``R_DU`` of pass 1): into
+    rows ``R_AX`` .. ``R_OM3`` of its ``acc`` (the rocker's origin O4 fixed), ``R_KAPPA``
+    = 1 (its march's third lane per unit alpha), and ``K_OWN``, ``K_OTHER``, ``K_TURN``."""
+    for c in range(B):
+        t = table_of_case[c]
+        k = two_chord_terms(
+            rigid_tables[t, row, 0],
+            rigid_tables[t, row, 1],
+            rigid_tables[t, row, R_S34],
+            rigid_tables[t, row, R_C34],
+            rigid_tables[t, row, R_G4],
+            acc_c[fs.R_U, c],
+            acc_c[fs.R_DU, c],
+            acc_r[fs.R_U, c],
+            acc_r[fs.R_DU, c],
+            pc[c, P_L3],
+            pc[c, P_OMEGA2],
+        )
+        acc_c[fs.R_AX, c] = k[0]
+        acc_c[fs.R_AY, c] = k[1]
+        acc_c[fs.R_W3SQ, c] = k[2]
+        acc_c[fs.R_AL3, c] = k[3]
+        acc_c[fs.R_OM3, c] = k[4]
+        acc_r[fs.R_AX, c] = 0.0
+        acc_r[fs.R_AY, c] = 0.0
+        acc_r[fs.R_W3SQ, c] = k[5]
+        acc_r[fs.R_AL3, c] = k[6]
+        acc_r[fs.R_OM3, c] = k[7]
+        acc_c[fs.R_KAPPA, c] = 1.0
+        acc_r[fs.R_KAPPA, c] = 1.0
+        acc_c[K_OWN, c] = k[8]
+        acc_c[K_OTHER, c] = k[9]
+        acc_r[K_OTHER, c] = k[10]
+        acc_r[K_OWN, c] = k[11]
+        acc_c[K_TURN, c] = k[12]
+        acc_r[K_TURN, c] = k[13]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _pin_solve(acc_c, acc_r, state_c, state_r, B):
+    """The four unknowns of ``_foreshortening``, per case, from the marches' lanes at B.
+
+    Each link's end values X = X0 + X_a A_0 + X_d dalpha (A_n, S_n and D = d2u/dt2 at B,
+    ``foreshortening.response``), dalpha3 = k33 d2delta3 + k34 d2delta4 and dalpha4 =
+    k43 d2delta3 + k44 d2delta4. The two conditions D = d2delta/dt2 give both d2delta/dt2
+    as affine in (A_0, A_0r) (a 2 x 2 matrix that is -1 at rest), and then
+    (A_n, S_n) + R(theta4 - theta3) (A_rn, S_rn) = 0, F43 = -F34 at the massless pin,
+    gives A_0 and A_0r (a second 2 x 2). Into rows ``R_MARCH`` (A_0) and ``R_MARCH + 1``
+    (dalpha) of each link's ``acc``."""
+    for c in range(B):
+        C = acc_c[K_TURN, c]
+        S = acc_r[K_TURN, c]
+        k33, k34 = acc_c[K_OWN, c], acc_c[K_OTHER, c]
+        k43, k44 = acc_r[K_OTHER, c], acc_r[K_OWN, c]
+        sn3, sn4 = acc_c[fs.R_SN, c], acc_r[fs.R_SN, c]
+        d30 = (state_c[2, c] + acc_c[fs.R_EN, c]) - sn3 * state_c[3, c]
+        d3a = state_c[6, c] - sn3 * state_c[7, c]
+        d3d = state_c[10, c] - sn3 * state_c[11, c]
+        d40 = (state_r[2, c] + acc_r[fs.R_EN, c]) - sn4 * state_r[3, c]
+        d4a = state_r[6, c] - sn4 * state_r[7, c]
+        d4d = state_r[10, c] - sn4 * state_r[11, c]
+        # [[d3d k33 - 1, d3d k34], [d4d k43, d4d k44 - 1]] (dd3, dd4) = -(d30 + d3a A_0,
+        # d40 + d4a A_0r); its inverse N.
+        m11, m12 = d3d * k33 - 1.0, d3d * k34
+        m21, m22 = d4d * k43, d4d * k44 - 1.0
+        inv = 1.0 / (m11 * m22 - m12 * m21)
+        n11, n12, n21, n22 = m22 * inv, -m12 * inv, -m21 * inv, m11 * inv
+        # d2delta_k = g_k0 + g_kA A_0 + g_kR A_0r, then dalpha_k the same way.
+        g30, g3A, g3R = -(n11 * d30 + n12 * d40), -n11 * d3a, -n12 * d4a
+        g40, g4A, g4R = -(n21 * d30 + n22 * d40), -n21 * d3a, -n22 * d4a
+        a30, a3A, a3R = k33 * g30 + k34 * g40, k33 * g3A + k34 * g4A, k33 * g3R + k34 * g4R
+        a40, a4A, a4R = k43 * g30 + k44 * g40, k43 * g3A + k44 * g4A, k43 * g3R + k44 * g4R
+        # End forces, affine in (A_0, A_0r): the coupler's (x) and the rocker's (y).
+        ax0 = state_c[0, c] + state_c[8, c] * a30
+        axA = state_c[4, c] + state_c[8, c] * a3A
+        axR = state_c[8, c] * a3R
+        sx0 = state_c[1, c] + state_c[9, c] * a30
+        sxA = state_c[5, c] + state_c[9, c] * a3A
+        sxR = state_c[9, c] * a3R
+        ay0 = state_r[0, c] + state_r[8, c] * a40
+        ayA = state_r[8, c] * a4A
+        ayR = state_r[4, c] + state_r[8, c] * a4R
+        sy0 = state_r[1, c] + state_r[9, c] * a40
+        syA = state_r[9, c] * a4A
+        syR = state_r[5, c] + state_r[9, c] * a4R
+        e10 = ax0 + C * ay0 - S * sy0
+        e1A = axA + C * ayA - S * syA
+        e1R = axR + C * ayR - S * syR
+        e20 = sx0 + S * ay0 + C * sy0
+        e2A = sxA + S * ayA + C * syA
+        e2R = sxR + S * ayR + C * syR
+        inv_det = 1.0 / (e1A * e2R - e1R * e2A)
+        A0 = -(e10 * e2R - e1R * e20) * inv_det
+        A0r = -(e1A * e20 - e10 * e2A) * inv_det
+        acc_c[fs.R_MARCH, c] = A0
+        acc_r[fs.R_MARCH, c] = A0r
+        acc_c[fs.R_MARCH + 1, c] = a30 + a3A * A0 + a3R * A0r
+        acc_r[fs.R_MARCH + 1, c] = a40 + a4A * A0 + a4R * A0r
 
 
 @njit(cache=True, inline="always")
@@ -352,7 +514,7 @@ def bending_moments(work, p, acc, out):
 
     Parameters
     ----------
-    work, acc : ndarray, shapes (2 N_WORK, n3 + n4, B) and (2 N_ACC + 4, B)
+    work, acc : ndarray, shapes (2 LINK_WORK, n3 + n4, B) and (2 LINK_ACC + 4, B)
         The scratch of the last ``response`` call.
     p : ndarray, shape (2B, N_CONSTANTS)
         Constants of each case: the coupler's rows, then the rocker's.

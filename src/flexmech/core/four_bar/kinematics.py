@@ -316,3 +316,106 @@ def chord_terms(
         tan34 / chord,
         k * M4 * (inv_s * inv_s),
     )
+
+
+@njit(cache=True, inline="always")
+def two_chord_terms(aAx_r, aAy_r, s_r, c_r, g4, delta3, ddelta3, delta4, ddelta4, L3, omega2):
+    """The loop on two shortened chords: coupler c3 = L3 - delta3, rocker c4 = L4 - delta4.
+
+    The foreshortening model with both links elastic (``docs/model.md``, Section 15): the
+    loop A + c3 e3 = O4 + c4 e4 closed anew on the chords, in the components of the rigid
+    coupler's frame at this crank angle (a fixed rotation, so that time derivatives are
+    the inertial ones), in units of L3 and omega2. There the crank pin is
+    r_A = -aA_r from O2 (aA = -omega2^2 r_A), its velocity aA_r turned by -90 degrees,
+    and O4 - A = o = (1 - g4 cos theta34_r, g4 sin theta34_r). B meets the circles of
+    radius c3 about A and c4 about O4 on the rigid B's side of the line A -> O4, which the
+    linkage keeps (no toggle). With S = sin(theta4 - theta3), C = cos(theta4 - theta3),
+    the loop's first derivative dotted with e4 and e3 gives
+
+        c3 omega3 S = r1 . e4,  c4 omega4 S = r1 . e3,  r1 = dc4/dt e4 - dc3/dt e3 - dA/dt,
+
+    and its second, with the unknown d2c/dt2 = -d2delta/dt2 set apart,
+
+        c3 alpha3 S = r2 . e4 + C d2delta3/dt2 - d2delta4/dt2,
+        c4 alpha4 S = r2 . e3 + d2delta3/dt2 - C d2delta4/dt2,
+        r2 = -d2A/dt2 - 2 dc3/dt omega3 perp(e3) + c3 omega3^2 e3
+             + 2 dc4/dt omega4 perp(e4) - c4 omega4^2 e4.
+
+    Parameters
+    ----------
+    aAx_r, aAy_r : float
+        The crank pin's acceleration in the rigid coupler's frame [L3 omega2^2] (the
+        table's first two columns, ``rigid_terms``).
+    s_r, c_r : float
+        sin and cos of the rigid theta3 - theta4 (columns ``R_S34``, ``R_C34``) [1].
+    g4 : float
+        L4/L3 (column ``R_G4``) [1].
+    delta3, ddelta3, delta4, ddelta4 : float
+        Each chord's shortening [m] and its rate [m/s].
+    L3, omega2 : float
+        Coupler length [m], crank speed [rad/s].
+
+    Returns
+    -------
+    tuple of 14 floats
+        aA_x, aA_y [m/s^2] in the coupler's chord frame, omega3^2 [1/s^2], alpha3 at
+        d2delta/dt2 = 0 [rad/s^2], omega3 [rad/s]; the same four of the rocker's frame
+        (omega4^2, alpha4, omega4; its origin O4 is fixed) as omega4^2, alpha4, omega4;
+        d alpha3/d d2delta3, d alpha3/d d2delta4, d alpha4/d d2delta3,
+        d alpha4/d d2delta4 [rad/m]; C and S [1], which turn the rocker's frame
+        components (x, y) into the coupler's (C x - S y, S x + C y).
+    """
+    s3 = 1.0 - delta3 / L3  # chords and their rates in units of L3, L3 omega2
+    s4 = g4 - delta4 / L3
+    inv_lw = 1.0 / (L3 * omega2)
+    sd3 = -ddelta3 * inv_lw
+    sd4 = -ddelta4 * inv_lw
+    ox = 1.0 - g4 * c_r
+    oy = g4 * s_r
+    d = math.sqrt(ox * ox + oy * oy)
+    ux, uy = ox / d, oy / d
+    a = (s3 * s3 - s4 * s4 + d * d) / (2.0 * d)
+    h = math.copysign(math.sqrt(s3 * s3 - a * a), -s_r)
+    bx = a * ux - h * uy
+    by = a * uy + h * ux
+    e3x, e3y = bx / s3, by / s3
+    e4x, e4y = (bx - ox) / s4, (by - oy) / s4
+    S = e3x * e4y - e3y * e4x
+    C = e3x * e4x + e3y * e4y
+    # r1 = dc4/dt e4 - dc3/dt e3 - dA/dt, dA/dt = (aAy_r, -aAx_r).
+    r1x = sd4 * e4x - sd3 * e3x - aAy_r
+    r1y = sd4 * e4y - sd3 * e3y + aAx_r
+    om3 = (r1x * e4x + r1y * e4y) / (s3 * S)
+    om4 = (r1x * e3x + r1y * e3y) / (s4 * S)
+    # r2, perp(e) = (-e_y, e_x).
+    k3 = 2.0 * sd3 * om3
+    k4 = 2.0 * sd4 * om4
+    w3 = s3 * om3 * om3
+    w4 = s4 * om4 * om4
+    r2x = -aAx_r + k3 * e3y + w3 * e3x - k4 * e4y - w4 * e4x
+    r2y = -aAy_r - k3 * e3x + w3 * e3y + k4 * e4x - w4 * e4y
+    al3 = (r2x * e4x + r2y * e4y) / (s3 * S)
+    al4 = (r2x * e3x + r2y * e3y) / (s4 * S)
+    # The crank pin's acceleration in the chord frame: aA_r turned by -(theta3 - theta3_r).
+    aAx = aAx_r * e3x + aAy_r * e3y
+    aAy = aAy_r * e3x - aAx_r * e3y
+    w2 = omega2 * omega2
+    acc_a = L3 * w2
+    inv_c3 = 1.0 / (s3 * S * L3)
+    inv_c4 = 1.0 / (s4 * S * L3)
+    return (
+        aAx * acc_a,
+        aAy * acc_a,
+        om3 * om3 * w2,
+        al3 * w2,
+        om3 * omega2,
+        om4 * om4 * w2,
+        al4 * w2,
+        om4 * omega2,
+        C * inv_c3,
+        -inv_c3,
+        inv_c4,
+        -C * inv_c4,
+        C,
+        S,
+    )

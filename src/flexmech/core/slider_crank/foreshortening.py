@@ -357,9 +357,38 @@ def _march_lanes(v, vd, work, acc, state, vdd, lanes, B):
             lanes[1, i, c] = _lane_in_rows(state, 8, i, c, work, acc, 0.0, 0.0, Q_d, R_d)
 
 
+@njit(cache=True, inline="always")
+def march(v, vd, p, work, acc, state, vdd, lanes, B):
+    """Pass 2 of ``response``, the march from the first pin (also each link's,
+    ``four_bar.elastic``): a case at a time in small blocks, lane by lane in larger ones.
+
+    Parameters
+    ----------
+    v, vd : ndarray, shape (n, B)
+        Deflections [m] and rates [m/s].
+    p : ndarray, shape (B, N_CONSTANTS)
+        Constants of each case (its mass ``P_M`` is read).
+    work, acc : ndarray
+        The scratch after pass 1 (``pass1``) and the chord terms (rows ``R_AX`` ..
+        ``R_OM3``, ``R_KAPPA``); the rows ``L_M``, ``L_M + 1`` are written.
+    state, vdd, lanes : ndarray
+        Outputs, as ``_march_lanes``.
+    B : int
+        Cases in the block.
+    """
+    for c in range(B):
+        acc[L_M, c] = p[c, P_M]
+        acc[L_M + 1, c] = 2.0 * acc[R_OM3, c]
+    if B < VECTOR_BLOCK:
+        _march_cases(v, vd, work, acc, state, vdd, lanes, B)
+    else:
+        _march_lanes(v, vd, work, acc, state, vdd, lanes, B)
+
+
 @njit(cache=True, error_model="numpy", inline="always")
-def _pass1(v, vd, p, work, acc, state, B):
-    """Pass 1 of ``response``: the deformed geometry and the moments, from A.
+def pass1(v, vd, p, work, acc, state, B):
+    """Pass 1 of ``response``: the deformed geometry and the moments, from A (also each
+    link's, ``four_bar.elastic``).
 
     Per mass i: z_i = (T v)_i (row ``W_Z``, as the thesis kernel), the slope s_i and
     h ds_i^2 of the segment left of it (``W_SL``, ``W_EL``), its chord coordinate X_i =
@@ -528,7 +557,7 @@ def _response(linkage, rigid_tables, table_of_case, row, v, vd, p, vdd, work, ac
     n = v.shape[0]
     # The march's state, and pass 1's running sums before it.
     state = np.empty((12, B))
-    _pass1(v, vd, p, work, acc, state, B)
+    pass1(v, vd, p, work, acc, state, B)
     if linkage == FOUR_BAR:
         _four_bar_chord_terms(rigid_tables, table_of_case, row, p, acc, B)
     else:
@@ -546,13 +575,7 @@ def _response(linkage, rigid_tables, table_of_case, row, v, vd, p, vdd, work, ac
     # The march's state and two of its three outputs in arrays of their own: loads and
     # stores of one array's rows in a loop over the cases keep it from vectorising.
     lanes = np.empty((2, n, B))
-    for c in range(B):
-        acc[L_M, c] = p[c, P_M]
-        acc[L_M + 1, c] = 2.0 * acc[R_OM3, c]
-    if B < VECTOR_BLOCK:
-        _march_cases(v, vd, work, acc, state, vdd, lanes, B)
-    else:
-        _march_lanes(v, vd, work, acc, state, vdd, lanes, B)
+    march(v, vd, p, work, acc, state, vdd, lanes, B)
     for c in range(B):
         A, S, U, W = state[L_A, c], state[L_S, c], state[L_U, c], state[L_W, c]
         A_a, S_a, U_a, W_a = state[4, c], state[5, c], state[6, c], state[7, c]
