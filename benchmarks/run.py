@@ -371,6 +371,10 @@ def _foreshortening():
     for kind, what in (
         (Mechanism, "the slider-crank"),
         (FourBar, "the four-bar with a rigid rocker (its chord on the four-bar's loop)"),
+        (
+            lambda n_masses: FourBar(n_masses=n_masses, rocker_n_masses=n_masses),
+            "the four-bar with both links elastic, n masses each (both chords shorten)",
+        ),
     ):
         table(
             f"RK4 cost per step, summary only, {what}: thesis model (nonlinear) against the "

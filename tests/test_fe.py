@@ -142,3 +142,26 @@ def test_the_four_bar_with_both_links_elastic_against_the_fe_beams():
         assert rms == pytest.approx(rms_measured, abs=0.001)
         assert np.abs(d).max() / np.abs(fe_history).max() == pytest.approx(largest, abs=0.002)
         assert np.abs(limit).max() / np.abs(fe_history).max() - 1 == pytest.approx(peak, abs=0.002)
+    # The foreshortening model with both chords shortening (docs/model.md, Section 15)
+    # closes both gaps: measured, the coupler's RMS 0.145 % (largest 0.27 %, peak 0.02 %
+    # low), the rocker's 0.135 % (0.30 %, 0.02 % low), first revolution 0.04 % and 0.05 %;
+    # within the 0.2 % asked of the slider-crank's grid. Margins 0.03 % on the RMS, as the
+    # rigid rocker's above, and 0.1 % on the largest and the peaks.
+    runs = [
+        flexmech.simulate(
+            linkage="four-bar", rocker_n_masses=n, n_masses=n, model="foreshortening"
+        )
+        for n in (31, 63)
+    ]
+    for name, fe_history, rms_measured, largest, peak in (
+        ("midpoint_deflection", v_fe, 0.00145, 0.00274, -0.00017),
+        ("rocker_midpoint_deflection", w_fe, 0.00135, 0.00302, -0.00024),
+    ):
+        v31, v63 = (ds[name].values for ds in runs)
+        limit = v63 + (v63 - v31) / (ratio**2 - 1)
+        d = limit - fe_history
+        rms = np.sqrt(np.mean(d[last] ** 2)) / np.abs(fe_history[last]).max()
+        assert rms == pytest.approx(rms_measured, abs=0.0003)
+        assert rms < 0.002
+        assert np.abs(d).max() / np.abs(fe_history).max() == pytest.approx(largest, abs=0.001)
+        assert np.abs(limit).max() / np.abs(fe_history).max() - 1 == pytest.approx(peak, abs=0.001)

@@ -2,6 +2,7 @@
 against its dense reference (``verification/foreshortening.py``), against the thesis kernel
 at rest, and through both integrators, a batch and the dataset."""
 
+import functools
 import math
 
 import numpy as np
@@ -163,13 +164,18 @@ def test_its_bending_moments_and_damping_are_those_of_the_thesis_kernel():
     assert np.max(np.abs(a_damped - a - damping)) <= 1e-12 * np.max(np.abs(a))
 
 
-#: The two linkages of the foreshortening model: the slider's line, the rigid rocker's circle.
-LINKAGES = ["slider-crank", "four-bar"]
+#: The linkages of the foreshortening model: the slider's line, the rigid rocker's circle,
+#: the elastic rocker (whose chord shortens too).
+LINKAGES = {
+    "slider-crank": {"linkage": "slider-crank"},
+    "four-bar": {"linkage": "four-bar"},
+    "four-bar, elastic rocker": {"linkage": "four-bar", "rocker_n_masses": 4},
+}
 
 
 def final_state(integrator, steps, model="foreshortening", linkage="slider-crank"):
     ds = flexmech.simulate(
-        linkage=linkage,
+        **LINKAGES[linkage],
         n_masses=5,
         cycles=0.5,
         integrator=integrator,
@@ -233,13 +239,20 @@ def test_a_sweep_runs_the_foreshortening_model(linkage):
     steps = 1440
     peaks = {}
     for model in ("foreshortening", "nonlinear"):
+        fields = dict(LINKAGES[linkage])
         sweep = Sweep(
-            "t", linkage=linkage, axes=axes, cycles=1.0, steps_per_cycle=steps, model=model
+            "t",
+            linkage=fields.pop("linkage"),
+            axes=axes,
+            mechanism=fields,
+            cycles=1.0,
+            steps_per_cycle=steps,
+            model=model,
         )
         peaks[model] = run_summary(sweep, 0, 2)["peak_midpoint_deflection"].values
     for k, w in enumerate(axes["omega2"]):
         run = flexmech.simulate(
-            linkage=linkage,
+            **LINKAGES[linkage],
             omega2=w,
             n_masses=7,
             cycles=1.0,
@@ -251,7 +264,14 @@ def test_a_sweep_runs_the_foreshortening_model(linkage):
     assert np.all(np.abs(peaks["foreshortening"] / peaks["nonlinear"] - 1) > 1e-4)
 
 
-@pytest.mark.parametrize("kind", [Mechanism, FourBar])
+@pytest.mark.parametrize(
+    "kind",
+    [
+        Mechanism,
+        FourBar,
+        pytest.param(functools.partial(FourBar, rocker_n_masses=4), id="four-bar, elastic rocker"),
+    ],
+)
 def test_shooting_finds_the_foreshortening_models_steady_state(kind):
     # Newton on the one-revolution map of the foreshortening model: y(T) = y(0), and the
     # state is not the thesis model's (the models differ by ~1 % in deflection here).

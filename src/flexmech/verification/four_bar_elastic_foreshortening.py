@@ -285,9 +285,7 @@ def _evaluate(mech, links, theta2, w2, v, vd, w, wd, vdd, wdd, P, foreshortening
         u4, ud4, udd4 = np.zeros((rk.x.size, 1)), np.zeros((rk.x.size, 1)), np.zeros_like(wdd)
         d3 = dd3 = d4 = dd4 = np.zeros(1)
         ddd3 = ddd4 = np.zeros(k)
-    lp = _loop(
-        mech, theta2, w2, cp.L - d3[0], -dd3[0], -ddd3, rk.L - d4[0], -dd4[0], -ddd4
-    )
+    lp = _loop(mech, theta2, w2, cp.L - d3[0], -dd3[0], -ddd3, rk.L - d4[0], -dd4[0], -ddd4)
     X, Xi = cp.x[:, None] - u3, rk.x[:, None] - u4
     om3, al3, om4, al4 = lp["omega3"], lp["alpha3"], lp["omega4"], lp["alpha4"]
     aAx, aAy = lp["aA"] @ lp["e3"], lp["aA"] @ lp["j3"]

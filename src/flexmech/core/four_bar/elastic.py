@@ -91,7 +91,9 @@ def _rocker_frame(rigid_tables, table_of_case, row, p, acc):
         acc[6, c] = 0.0
 
 
-@njit(cache=True)
+# error_model="numpy": the foreshortening model's loops over the cases divide, and numba's
+# default check of every divisor keeps them scalar (``slider_crank.foreshortening``).
+@njit(cache=True, error_model="numpy")
 def response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces):
     """Accelerations of both links and their joint forces, for a block.
 
