@@ -229,9 +229,18 @@ def scipy_comparison(n=9, target=1e-6):
         spc += 360
     err_fm = midpoint_error(midpoint(run_case(mech, Settings(steps_per_cycle=spc)).V), ref)
     t_fm = best_of(lambda: run_case(mech, Settings(steps_per_cycle=spc)))
+    # The plain one-case kernel (plain_kernel.py, the goal's baseline) at the same steps,
+    # with the crank-angle table that it reads built in the run, as run_case builds it.
+    p, stride, y0 = case_constants(mech), spc // 360, np.zeros(2 * n)
+    V, VD = np.zeros((2 * 360 + 1, n)), np.zeros((2 * 360 + 1, n))
+
+    def plain_run():
+        plain_rk4(rigid_tables(mech, spc)[0], p[0], y0[:n], y0[:n], spc, 2 * spc, stride, V, VD)
+
+    t_plain = best_of(plain_run)
+    err_plain = midpoint_error(midpoint(V), ref)
     # scipy: DOP853 with the numpy right-hand side; loosest rtol meeting the target.
     rhs = make_rhs(mech)
-    y0 = np.zeros(2 * n)
     check = rhs(0.3, np.r_[1e-3 * np.ones(n), np.zeros(n)])
     kern, _ = response(mech, mech.omega2 * 0.3, 1e-3 * np.ones(n), np.zeros(n))
     assert np.allclose(check[n:], kern, rtol=1e-9), "baseline rhs disagrees with the kernel"
@@ -279,6 +288,14 @@ def scipy_comparison(n=9, target=1e-6):
                 2 * spc * 4,
                 f"{t_fm * 1e3:.2f}",
                 f"{t_sp / t_fm:.0f}x",
+            ),
+            (
+                "plain one-case RK4 kernel (the goal's baseline)",
+                f"{spc} steps/rev",
+                f"{err_plain:.1e}",
+                2 * spc * 4,
+                f"{t_plain * 1e3:.2f}",
+                f"{t_sp / t_plain:.0f}x",
             ),
             (
                 "flexmech RK4, per case in a block of 64",

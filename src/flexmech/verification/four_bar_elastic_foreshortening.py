@@ -10,8 +10,9 @@ a bent inextensible link is shorter between its pins, by
 
 and its material point x sits u(x) = 1/2 int_0^x q'^2 nearer its first pin (A, O4). u,
 delta and their rates are those of the piecewise-linear deflection through the nodes 0,
-x_1..x_n, L of the difference formula 2.82 (q = 0 at both pins), h_k the segment lengths,
-s_k the slopes:
+x_1..x_n, L of the difference formula 2.82 (q = 0 at both pins), h_k the length and s_k
+the slope of segment k = 1..n + 1, the one from node k - 1 to node k (node 0 the first
+pin), so that segments 1..i lie between the first pin and mass i:
 
     u_i = 1/2 sum_{k<=i} h_k s_k^2,   du_i/dt = sum_{k<=i} h_k s_k ds_k/dt,
     d2u_i/dt2 = sum_{k<=i} h_k ((ds_k/dt)^2 + s_k d2s_k/dt2),
@@ -63,10 +64,12 @@ All are affine in the unknowns; the matrix is taken column by column and solved 
 ``foreshortening``).
 
 With ``foreshortening=False`` every u and delta is zero and this is the thesis model of
-``four_bar_elastic`` (its nonlinear variant; ``tests/test_four_bar_elastic_foreshortening_
-reference.py`` checks it). The crank is rigid and massless, driven at constant omega2; no
-gravity; no damping. It imports nothing of the kernels. Slow by design: O((n3 + n4)^3) an
-evaluation.
+``four_bar_elastic`` (its nonlinear variant), to rounding: the tests
+(``tests/test_four_bar_elastic_foreshortening_reference.py``) check that, the loop, the
+rates against differences of the positions, the balances, the power and the stiff-rocker
+limit (the rigid-rocker ``foreshortening`` reference). The crank is rigid and massless,
+driven at constant omega2; no gravity; no damping. It imports nothing of the kernels.
+Slow by design: O((n3 + n4)^3) an evaluation.
 """
 
 from __future__ import annotations
@@ -511,10 +514,14 @@ def chords(
         chords [m] and their derivatives.
     """
     _, _, f = _at(mech, rocker, theta2, v, vd, w, wd, vdd, wdd, foreshortening, omega2)
-    lp = f["loop"]
+    return _deformed(f["loop"], theta2, _speed(mech, omega2))
+
+
+def _deformed(lp: dict, theta2: float, w2: float) -> DeformedChords:
+    """``_loop``'s dict of one column as a ``DeformedChords``."""
     return DeformedChords(
         theta2=float(theta2),
-        omega2=_speed(mech, omega2),
+        omega2=float(w2),
         A=lp["A"],
         B=lp["B"],
         O4=lp["O4"],
@@ -742,8 +749,8 @@ def joint_forces(
     s4 = np.sum(f["Xi"] * f["Ey"] - w_ * f["Ex"]) / lp["c4"]
     P = np.linalg.solve(np.array([lp["j3"], lp["j4"]]), np.array([s3, s4]))
     _, _, f = _at(mech, rocker, theta2, v, vd, w, wd, vdd, wdd, foreshortening, omega2, P)
-    loop = chords(mech, rocker, theta2, v, vd, w, wd, vdd, wdd, foreshortening, omega2)
-    return with_crank(loop.as_chords(), {k: f[k][:, 0] for k in ("F23", "F43", "F34", "F14")})
+    loop = _deformed(f["loop"], theta2, _speed(mech, omega2)).as_chords()
+    return with_crank(loop, {k: f[k][:, 0] for k in ("F23", "F43", "F34", "F14")})
 
 
 def first_order_rhs(
