@@ -245,9 +245,7 @@ def test_what_does_not_take_an_elastic_rocker_says_so():
     (_, _, name, second), _ = chart_points({**spec, "length_ratio": [0.3]}, {})
     assert name == "mass_ratio" and second.tolist() == pytest.approx([FourBar().rocker_ratio])
     with pytest.raises(ParameterError, match="model = 'foreshortening' is not allowed"):
-        flexmech.simulate(
-            linkage="four-bar", n_masses=0, rocker_n_masses=3, model="foreshortening"
-        )
+        flexmech.simulate(linkage="four-bar", n_masses=0, rocker_n_masses=3, model="foreshortening")
     with pytest.raises(ParameterError, match="rocker_n_masses = -1 is not allowed"):
         FourBar(rocker_n_masses=-1)
     with pytest.raises(ParameterError, match="rocker_h = 0.0 is not allowed"):

@@ -113,55 +113,52 @@ def test_the_four_bar_with_both_links_elastic_against_the_fe_beams():
     # docs/model.md, 13; on n = 63, 127 the RMS below moves to 2.20 % and 2.99 %).
     mech = FourBar(rocker_n_masses=1)
     _, v_fe, w_fe = fe.fe_midpoints(mech, n_elements=16, rocker_elements=16)
-    runs = [flexmech.simulate(linkage="four-bar", rocker_n_masses=n, n_masses=n) for n in (31, 63)]
     ratio = (63 - 0.5) / (31 - 0.5)
     last = slice(360, None)
-    for name, fe_history, rms_measured, largest, peak in (
-        ("midpoint_deflection", v_fe, 0.0223, 0.0367, -0.0094),
-        ("rocker_midpoint_deflection", w_fe, 0.0298, 0.0775, -0.0051),
-    ):
-        v31, v63 = (ds[name].values for ds in runs)
-        limit = v63 + (v63 - v31) / (ratio**2 - 1)
-        d = limit - fe_history
-        rms = np.sqrt(np.mean(d[last] ** 2)) / np.abs(fe_history[last]).max()
-        # Measured (second revolution; against the converged FE run in brackets): the
-        # coupler's midpoint RMS 2.226 % (2.228 %), largest 3.67 % of the peak, peak 0.94 %
-        # low; the rocker's midpoint RMS 2.982 % (2.982 %), largest 7.75 %, peak 0.51 % low.
-        # The coupler's gap is the rigid rocker's: 2.62 % with the default rigid rocker
-        # (M4 = 0.25 M3), 2.24 % with a rigid rocker of this one's mass and inertia (0.9 M3,
-        # I4 = M4 L4^2/3): the drift in phase of its free vibration that the chord's
-        # shortening (left out of the thesis model) gives. The rocker's chord shortens too
-        # (~6e-5 m at its peak, for a half sine) and drifts in the same way (with a coupler
-        # 100 times stiffer: RMS 2.77 %, first revolution 1.38 %, peaks within 0.2 %); the
-        # coupler's shortening, which moves B and so turns the rocker, is the likely rest
-        # (first revolution 4.26 % here). Below that, the links' axial stretch, also absent
-        # from the thesis model, puts the FE rocker's frequency 9e-5 below the lumped one's
-        # (EA x 100 halves that; at omega2 = 10 rad/s, deflections 27 times smaller, it is
-        # the whole gap, 2.2 % largest over 78 periods), an estimated < 0.4 % here over 15.6
-        # periods. Margins: 0.1 % on the RMS, 0.2 % on the largest and on the peaks.
-        assert rms == pytest.approx(rms_measured, abs=0.001)
-        assert np.abs(d).max() / np.abs(fe_history).max() == pytest.approx(largest, abs=0.002)
-        assert np.abs(limit).max() / np.abs(fe_history).max() - 1 == pytest.approx(peak, abs=0.002)
+    # Measured (second revolution; against the converged FE run in brackets): the
+    # coupler's midpoint RMS 2.226 % (2.228 %), largest 3.67 % of the peak, peak 0.94 %
+    # low; the rocker's midpoint RMS 2.982 % (2.982 %), largest 7.75 %, peak 0.51 % low.
+    # The coupler's gap is the rigid rocker's: 2.62 % with the default rigid rocker
+    # (M4 = 0.25 M3), 2.24 % with a rigid rocker of this one's mass and inertia (0.9 M3,
+    # I4 = M4 L4^2/3): the drift in phase of its free vibration that the chord's
+    # shortening (left out of the thesis model) gives. The rocker's chord shortens too
+    # (~6e-5 m at its peak, for a half sine) and drifts in the same way (with a coupler
+    # 100 times stiffer: RMS 2.77 %, first revolution 1.38 %, peaks within 0.2 %); the
+    # coupler's shortening, which moves B and so turns the rocker, is the likely rest
+    # (first revolution 4.26 % here). Below that, the links' axial stretch, also absent
+    # from the thesis model, puts the FE rocker's frequency 9e-5 below the lumped one's
+    # (EA x 100 halves that; at omega2 = 10 rad/s, deflections 27 times smaller, it is
+    # the whole gap, 2.2 % largest over 78 periods), an estimated < 0.4 % here over 15.6
+    # periods. Margins: 0.1 % on the RMS, 0.2 % on the largest and on the peaks.
     # The foreshortening model with both chords shortening (docs/model.md, Section 15)
     # closes both gaps: measured, the coupler's RMS 0.145 % (largest 0.27 %, peak 0.02 %
     # low), the rocker's 0.135 % (0.30 %, 0.02 % low), first revolution 0.04 % and 0.05 %;
-    # within the 0.2 % asked of the slider-crank's grid. Margins 0.03 % on the RMS, as the
-    # rigid rocker's above, and 0.1 % on the largest and the peaks.
-    runs = [
-        flexmech.simulate(
-            linkage="four-bar", rocker_n_masses=n, n_masses=n, model="foreshortening"
-        )
-        for n in (31, 63)
-    ]
-    for name, fe_history, rms_measured, largest, peak in (
-        ("midpoint_deflection", v_fe, 0.00145, 0.00274, -0.00017),
-        ("rocker_midpoint_deflection", w_fe, 0.00135, 0.00302, -0.00024),
-    ):
-        v31, v63 = (ds[name].values for ds in runs)
-        limit = v63 + (v63 - v31) / (ratio**2 - 1)
-        d = limit - fe_history
-        rms = np.sqrt(np.mean(d[last] ** 2)) / np.abs(fe_history[last]).max()
-        assert rms == pytest.approx(rms_measured, abs=0.0003)
-        assert rms < 0.002
-        assert np.abs(d).max() / np.abs(fe_history).max() == pytest.approx(largest, abs=0.001)
-        assert np.abs(limit).max() / np.abs(fe_history).max() - 1 == pytest.approx(peak, abs=0.001)
+    # within the 0.2 % asked of the slider-crank's grid. Margins 0.03 % on its RMS (as the
+    # rigid rocker's above) and 0.1 % on the rest.
+    measured = {
+        "nonlinear": (0.001, 0.002, [(0.0223, 0.0367, -0.0094), (0.0298, 0.0775, -0.0051)]),
+        "foreshortening": (
+            0.0003,
+            0.001,
+            [(0.00145, 0.00274, -0.00017), (0.00135, 0.00302, -0.00024)],
+        ),
+    }
+    for model, (rms_margin, margin, rows) in measured.items():
+        runs = [
+            flexmech.simulate(linkage="four-bar", rocker_n_masses=n, n_masses=n, model=model)
+            for n in (31, 63)
+        ]
+        names = ("midpoint_deflection", "rocker_midpoint_deflection")
+        for name, fe_history, (rms_measured, largest, peak) in zip(
+            names, (v_fe, w_fe), rows, strict=True
+        ):
+            v31, v63 = (ds[name].values for ds in runs)
+            limit = v63 + (v63 - v31) / (ratio**2 - 1)
+            d = limit - fe_history
+            rms = np.sqrt(np.mean(d[last] ** 2)) / np.abs(fe_history[last]).max()
+            assert rms == pytest.approx(rms_measured, abs=rms_margin)
+            relative = np.abs(d).max() / np.abs(fe_history).max()
+            assert relative == pytest.approx(largest, abs=margin)
+            high = np.abs(limit).max() / np.abs(fe_history).max() - 1
+            assert high == pytest.approx(peak, abs=margin)
+    assert rms < 0.002  # the foreshortening model's, the last
