@@ -1,8 +1,9 @@
 """The foreshortening model on the four-bar with both links elastic (``docs/model.md``,
-Section 15): its kernel at rest, on blocks, and against what it must not be.
+Section 15): its kernel against the independent dense reference, at rest, on blocks, and
+against what it must not be.
 
-Its checks against independent codes are elsewhere: the rigid-rocker foreshortening kernel
-in the stiff-rocker limit (``tests/test_elastic_rocker.py``), the integrators, sweeps and
+Its other checks against independent codes: the rigid-rocker foreshortening kernel in the
+stiff-rocker limit (``tests/test_elastic_rocker.py``), the integrators, sweeps and
 shooting (``tests/test_foreshortening.py``), and the FE beams (``tests/test_fe.py``).
 """
 
@@ -10,6 +11,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from flexmech.core import eom
 from flexmech.core.slider_crank.foreshortening import VECTOR_BLOCK
@@ -17,8 +20,10 @@ from flexmech.model.four_bar import FourBar
 from flexmech.solve import drivers
 from flexmech.solve.linkages import linkage_of
 from flexmech.solve.settings import model_code
+from flexmech.verification import four_bar_elastic_foreshortening as dense
 
 from .test_foreshortening import rate_term, vibrating_state
+from .test_four_bar import branches, lengths
 from .test_lumped import highest_frequency
 
 
@@ -57,6 +62,54 @@ def four_bar(n3, n4, branch, **fields):
         omega2=90.0,
         **fields,
     )
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    n3=st.integers(1, 12),
+    n4=st.integers(1, 12),
+    theta2=st.floats(0.0, 2 * math.pi),
+    lengths=lengths(),
+    branch=branches,
+    stiffer=st.floats(0.2, 5.0),
+    thicker=st.floats(0.5, 2.0),
+    omega2=st.floats(1.0, 200.0),
+    kind=st.sampled_from(["both", "both", "rates only", "deflections only"]),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_the_kernel_equals_the_dense_reference(
+    n3, n4, theta2, lengths, branch, stiffer, thicker, omega2, kind, seed
+):
+    """Both links' accelerations and the eight joint forces (the coupler's at A and B, the
+    rocker's at O4 and B, each in its deformed chord's frame) against
+    ``verification.four_bar_elastic_foreshortening``, which closes the loop on the two
+    chords its own way (B on two circles, the rates by 2 x 2 solves of the loop's
+    derivatives), writes every balance of both links with the deformed arms and solves
+    the affine system densely: equal to rounding, 1e-12 of the largest term as the
+    other linkages' tests (measured over 300 random cases: 1.0e-14 for the accelerations,
+    5e-16 for the forces)."""
+    L1, L2, L4 = lengths
+    mech = FourBar(
+        n_masses=n3,
+        length_ratio=L2,
+        ground_ratio=L1,
+        rocker_ratio=L4,
+        branch=branch,
+        omega2=omega2,
+        rocker_n_masses=n4,
+        rocker_E=6.9e10 * stiffer,
+        rocker_h=0.00206 * thicker,
+    )
+    v, vd = state(mech, np.random.default_rng(seed), kind)
+    a, f = drivers.response(mech, theta2, v, vd, "foreshortening")
+    rocker = dense.rocker_of(mech)
+    w, wd = v[n3:], vd[n3:]
+    vdd, wdd = dense.accelerations(mech, rocker, theta2, v[:n3], vd[:n3], w, wd)
+    jf = dense.joint_forces(mech, rocker, theta2, v[:n3], vd[:n3], w, wd, vdd, wdd)
+    scale = acc_scale(mech, v, vd)
+    assert np.max(np.abs(a - np.r_[vdd, wdd])) <= 1e-12 * scale
+    expected = np.r_[jf.F23, jf.F43, jf.F14, jf.F34]
+    assert np.max(np.abs(f - expected)) <= 1e-12 * (mech.M3 + mech.M4) * scale
 
 
 @pytest.mark.parametrize("n3, n4", [(1, 1), (2, 5), (9, 4), (31, 17)])
