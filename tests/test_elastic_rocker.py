@@ -37,6 +37,23 @@ def rigid_equivalent(mech: FourBar) -> FourBar:
     )
 
 
+def elastic_four_bar(n3, n4, lengths, branch, omega2, stiffer, thicker) -> FourBar:
+    """A valid four-bar of ``tests.test_four_bar.lengths`` (L1, L2, L4 over L3) whose rocker
+    is elastic: the coupler's section, its E and h scaled by ``stiffer`` and ``thicker``."""
+    L1, L2, L4 = lengths
+    return FourBar(
+        n_masses=n3,
+        length_ratio=L2,
+        ground_ratio=L1,
+        rocker_ratio=L4,
+        branch=branch,
+        omega2=omega2,
+        rocker_n_masses=n4,
+        rocker_E=6.9e10 * stiffer,
+        rocker_h=0.00206 * thicker,
+    )
+
+
 @settings(max_examples=60, deadline=None)
 @given(
     n3=st.integers(1, 9),
@@ -57,18 +74,7 @@ def test_the_kernel_equals_the_dense_reference(
     rocker's at O4 and B) against ``verification.four_bar_elastic``, which assembles every
     balance of both links and solves them densely: equal to rounding, 1e-12 of the largest
     term as the rigid rocker's test (measured: 1e-14)."""
-    L1, L2, L4 = lengths
-    mech = FourBar(
-        n_masses=n3,
-        length_ratio=L2,
-        ground_ratio=L1,
-        rocker_ratio=L4,
-        branch=branch,
-        omega2=omega2,
-        rocker_n_masses=n4,
-        rocker_E=6.9e10 * stiffer,
-        rocker_h=0.00206 * thicker,
-    )
+    mech = elastic_four_bar(n3, n4, lengths, branch, omega2, stiffer, thicker)
     rocker = dense.ElasticRocker(n_masses=n4, E=6.9e10 * stiffer, h=0.00206 * thicker)
     rocker = rocker.resolve(mech)
     rng = np.random.default_rng(seed)

@@ -22,6 +22,7 @@ from flexmech.solve.linkages import linkage_of
 from flexmech.solve.settings import model_code
 from flexmech.verification import four_bar_elastic_foreshortening as dense
 
+from .test_elastic_rocker import elastic_four_bar
 from .test_foreshortening import rate_term, vibrating_state
 from .test_four_bar import branches, lengths
 from .test_lumped import highest_frequency
@@ -88,18 +89,7 @@ def test_the_kernel_equals_the_dense_reference(
     the affine system densely: equal to rounding, 1e-12 of the largest term as the
     other linkages' tests (measured over 300 random cases: 1.0e-14 for the accelerations,
     5e-16 for the forces)."""
-    L1, L2, L4 = lengths
-    mech = FourBar(
-        n_masses=n3,
-        length_ratio=L2,
-        ground_ratio=L1,
-        rocker_ratio=L4,
-        branch=branch,
-        omega2=omega2,
-        rocker_n_masses=n4,
-        rocker_E=6.9e10 * stiffer,
-        rocker_h=0.00206 * thicker,
-    )
+    mech = elastic_four_bar(n3, n4, lengths, branch, omega2, stiffer, thicker)
     v, vd = state(mech, np.random.default_rng(seed), kind)
     a, f = drivers.response(mech, theta2, v, vd, "foreshortening")
     rocker = dense.rocker_of(mech)

@@ -32,6 +32,7 @@ from flexmech.verification import four_bar_elastic as fbe
 from flexmech.verification import four_bar_elastic_foreshortening as fef
 from flexmech.verification.reference import difference_matrix
 
+from .test_elastic_rocker import elastic_four_bar
 from .test_four_bar import branches, lengths
 
 #: Crank-rockers and a double-crank (Grashof, away from their toggles; ``FourBar``
@@ -115,18 +116,7 @@ def slopes(n, L, q):
 
 def random_four_bar(n3, n4, lengths, branch, omega2, stiffer, thicker):
     """A valid four-bar of ``tests.test_four_bar.lengths`` with its elastic rocker."""
-    L1, L2, L4 = lengths
-    mech = FourBar(
-        n_masses=n3,
-        length_ratio=L2,
-        ground_ratio=L1,
-        rocker_ratio=L4,
-        branch=branch,
-        omega2=omega2,
-        rocker_n_masses=n4,
-        rocker_E=6.9e10 * stiffer,
-        rocker_h=0.00206 * thicker,
-    )
+    mech = elastic_four_bar(n3, n4, lengths, branch, omega2, stiffer, thicker)
     return mech, fef.rocker_of(mech)
 
 
