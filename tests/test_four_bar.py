@@ -303,12 +303,15 @@ def test_simulate_and_the_command_line_run_the_four_bar(tmp_path, capsys):
     got = read_dataset(out)
     assert np.array_equal(got["midpoint_deflection"].values, ds["midpoint_deflection"].values)
     capsys.readouterr()
-    # The foreshortening kernel shortens the chord of an elastic coupler between rigid links:
-    # an elastic rocker is refused, in one line.
-    elastic = [*args, "--rocker-masses", "3", "--model", "foreshortening"]
-    assert main([*elastic, "-o", str(tmp_path / "x.nc")]) == 2
+    # The foreshortening model shortens an elastic coupler's chord, and an elastic rocker's
+    # beside it; a rigid coupler is refused, in one line.
+    elastic = [*args, "--rocker-masses", "3", "--model", "foreshortening", "--cycles", "0.1"]
+    assert main([*elastic, "-o", str(tmp_path / "y.nc")]) == 0
+    assert read_dataset(tmp_path / "y.nc").attrs["model"] == "foreshortening"
+    capsys.readouterr()
+    assert main([*elastic, "--n-masses", "0", "-o", str(tmp_path / "x.nc")]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "not allowed with an elastic rocker" in err
+    assert err.count("\n") == 1 and "not allowed with a rigid coupler" in err
     assert not (tmp_path / "x.nc").exists()
     with pytest.raises(ParameterError, match="linkage = 'six-bar' is not allowed"):
         flexmech.simulate(linkage="six-bar")
@@ -369,9 +372,11 @@ def test_a_four_bar_sweep_is_refused_where_a_combination_cannot_turn():
     config["sweeps"]["fb"]["integration"]["model"] = "foreshortening"
     validate_config(config)  # a rigid rocker: the foreshortening model's loop
     config["sweeps"]["fb"]["rocker_n_masses"] = 3
+    validate_config(config)  # both chords shorten
+    config["sweeps"]["fb"]["parameters"]["n_masses"] = [0]
     with pytest.raises(
         ParameterError,
-        match="config key sweeps.fb: model = 'foreshortening' is not allowed with an elastic",
+        match="config key sweeps.fb: model = 'foreshortening' is not allowed with a rigid",
     ):
         validate_config(config)
 

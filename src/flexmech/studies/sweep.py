@@ -168,10 +168,11 @@ class Sweep:
         self.cycles, self.steps_per_cycle = checked.cycles, checked.steps_per_cycle
         self.cases_per_job = positive_int("cases_per_job", self.cases_per_job, "cases per job")
         check_budget(self)  # before the per-value checks below: a sweep too large stops here
-        # Every value must make a valid mechanism: checked before anything runs.
+        # Every value must make a valid mechanism, with a kernel of the model (an n_masses
+        # axis may hold 0, a rigid coupler): checked before anything runs.
         for name, values in self.axes.items():
             for value in values:
-                self.mechanism_of({name: value})
+                check_model(self.mechanism_of({name: value}), checked.model)
         self._check_geometry_product()
 
     def _check_geometry_product(self) -> None:

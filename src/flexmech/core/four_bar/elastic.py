@@ -66,6 +66,10 @@ K_OWN, K_OTHER, K_TURN = fs.R_FSEC, fs.R_TAN, fs.R_KF
 # Each link's solve, compiled once as a function of its own: inlined (as the slider-crank's
 # kernel has it), its four calls here doubled the kernels' compile time from cold.
 _link_solve = njit(cache=True)(coupler.coupler_solve.py_func)
+# The same for the foreshortening model's two passes (inlined twice, they added a third to
+# a cold ``warm_up``).
+_link_pass1 = njit(cache=True, error_model="numpy")(fs.pass1.py_func)
+_link_march = njit(cache=True, error_model="numpy")(fs.march.py_func)
 
 
 @njit(cache=True, inline="always")
@@ -231,13 +235,13 @@ def _foreshortening(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, 
     pc, pr, work_c, work_r, acc_c, acc_r, fr = _views(p, work, acc, B)
     state_c = np.empty((12, B))
     state_r = np.empty((12, B))
-    fs.pass1(v[:n3], vd[:n3], pc, work_c, acc_c, state_c, B)
-    fs.pass1(v[n3:], vd[n3:], pr, work_r, acc_r, state_r, B)
+    _link_pass1(v[:n3], vd[:n3], pc, work_c, acc_c, state_c, B)
+    _link_pass1(v[n3:], vd[n3:], pr, work_r, acc_r, state_r, B)
     _two_chords(rigid_tables, table_of_case, row, pc, acc_c, acc_r, B)
     lanes_c = np.empty((2, n3, B))
     lanes_r = np.empty((2, n4, B))
-    fs.march(v[:n3], vd[:n3], pc, work_c, acc_c, state_c, vdd[:n3], lanes_c, B)
-    fs.march(v[n3:], vd[n3:], pr, work_r, acc_r, state_r, vdd[n3:], lanes_r, B)
+    _link_march(v[:n3], vd[:n3], pc, work_c, acc_c, state_c, vdd[:n3], lanes_c, B)
+    _link_march(v[n3:], vd[n3:], pr, work_r, acc_r, state_r, vdd[n3:], lanes_r, B)
     _pin_solve(acc_c, acc_r, state_c, state_r, B)
     for c in range(B):
         A0, A0r = acc_c[fs.R_MARCH, c], acc_r[fs.R_MARCH, c]
