@@ -63,6 +63,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import ParameterError
 from ..model.four_bar import BRANCHES, FourBar
 from ..model.lumped import highest_frequency
 from ..model.mechanism import Mechanism
@@ -89,10 +90,11 @@ def _axial(h, v, vd, vdd):
 def _check_linkage(mech: Mechanism) -> None:
     """Refuse what this reference does not model: an elastic rocker, a rigid coupler."""
     if isinstance(mech, FourBar) and (mech.rocker_elastic or mech.n_masses < 1):
-        raise ValueError(
+        raise ParameterError(
             f"rocker_n_masses = {mech.rocker_n_masses}, n_masses = {mech.n_masses} is not "
             "allowed here: the foreshortening reference takes a four-bar with an elastic "
-            "coupler (n_masses >= 1) and a rigid rocker (rocker_n_masses = 0)"
+            "coupler (n_masses >= 1) and a rigid rocker (rocker_n_masses = 0; an elastic "
+            "rocker's is verification.four_bar_elastic_foreshortening)"
         )
 
 
