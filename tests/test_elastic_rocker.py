@@ -416,6 +416,16 @@ def test_the_sweep_command_takes_the_rocker_masses(tmp_path, monkeypatch):
     assert main([*args, "--rocker-masses", "-1", "-o", str(tmp_path / "x.nc")]) == 2
     sc = ["sweep", "--omega2", "40", "--rocker-masses", "3", "-o", str(tmp_path / "y.nc")]
     assert main(sc) == 2  # the slider-crank's sweep: the option is the four-bar's
+    # --model: the foreshortening model's sweep (both chords shorten) is its own, and the
+    # file says which ran; a rigid coupler is refused with it.
+    out = tmp_path / "f.nc"
+    fore = [*args, "--rocker-masses", "3", "--cycles", "0.1", "--model", "foreshortening"]
+    assert main([*fore, "-o", str(out)]) == 0
+    thesis = read_dataset(tmp_path / "s3.nc")["peak_midpoint_deflection"].values
+    got = read_dataset(out)
+    assert '"model": "foreshortening"' in got.attrs["sweep"]
+    assert got["peak_midpoint_deflection"].values != pytest.approx(thesis, rel=1e-6)
+    assert main([*fore, "--n-masses", "0", "-o", str(tmp_path / "z.nc")]) == 2
 
 
 def test_blocks_of_mixed_links_and_full_blocks_are_each_case_on_its_own():

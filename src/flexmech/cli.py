@@ -263,6 +263,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sw.add_argument("--cycles", default=2.0, help="crank revolutions from rest (default 2)")
     sw.add_argument(
+        "--model",
+        default=None,
+        choices=MODELS,
+        help="the equations of every case, as simulate's --model (default nonlinear; a "
+        "config's sweep names its own)",
+    )
+    sw.add_argument(
         "--cases-per-job", default=4096, metavar="N", help="cases per dask task (default 4096)"
     )
     sw.add_argument(
@@ -413,8 +420,10 @@ def _sweep(args) -> int:
     if args.config:
         if not args.name:
             raise ParameterError("--config needs --name: the sweep to run")
-        if ranges:
-            raise ParameterError("give the ranges in the config or on the command line, not both")
+        if ranges or args.model is not None:
+            raise ParameterError(
+                "give the ranges and the model in the config or on the command line, not both"
+            )
         sw = sweep.Sweep.from_config(load_config(args.config), args.name)
     else:
         if not ranges:
@@ -433,6 +442,7 @@ def _sweep(args) -> int:
             cases_per_job=args.cases_per_job,
             linkage=args.linkage,
             mechanism={k: getattr(checked, k) for k in fields},
+            model=args.model or "nonlinear",
         )
     workers = None
     if args.workers is not None:

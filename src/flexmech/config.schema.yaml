@@ -86,8 +86,8 @@ properties:
         description: >-
           equations of motion: nonlinear (all terms of eq. 2.79), linear (the products
           with the deflection dropped) or foreshortening (the bent coupler keeps its
-          length, its chord shortens: docs/model.md section 10; a four-bar's rocker must be
-          rigid)
+          length, its chord shortens: docs/model.md section 10; an elastic rocker's too,
+          section 15; the coupler must be elastic)
       rho_inf:
         type: number
         minimum: 0

@@ -362,10 +362,13 @@ def simulate(
     linkage : str
         ``"slider-crank"`` (``flexmech.Mechanism``; default) or ``"four-bar"``
         (``flexmech.model.FourBar``: ``mass_ratio`` is then the rigid rocker's mass over
-        M3); ``model="foreshortening"`` takes an elastic coupler and a rigid rocker.
+        M3); ``model="foreshortening"`` takes an elastic coupler (and shortens an elastic
+        rocker's chord too).
     **mechanism
         offset_ratio e/L3 [1] (slider-crank), ground_ratio L1/L3 [1], rocker_ratio L4/L3
-        [1], branch, rocker_inertia_ratio [1] (four-bar), L3 [m], E [Pa], rho [kg/m^3],
+        [1], branch, rocker_inertia_ratio [1] (four-bar), rocker_n_masses [1] (an elastic
+        rocker, n4 >= 1) with rocker_E [Pa], rocker_rho [kg/m^3], rocker_b [m], rocker_h
+        [m] (each the coupler's when not given), L3 [m], E [Pa], rho [kg/m^3],
         b [m], h [m], rayleigh_alpha [1/s], rayleigh_beta [s]; defaults: the thesis example
         mechanism (offset_ratio 0: in-line; the four-bar's: ``FOUR_BAR_SOURCE``).
 

@@ -519,9 +519,10 @@ def response(
     -------
     vdd : ndarray, shape (n,)
         Accelerations [m/s^2].
-    forces : ndarray, shape (4,)
+    forces : ndarray, shape (4,) or (8,)
         F23_x, F23_y, F43_x, F43_y on the coupler in its frame (the chord's, for the
-        foreshortening model) [N].
+        foreshortening model) [N]; with an elastic rocker then F14_x, F14_y, F34_x, F34_y
+        on the rocker in its frame.
 
     Raises
     ------
