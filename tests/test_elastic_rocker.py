@@ -54,8 +54,8 @@ def elastic_four_bar(n3, n4, lengths, branch, omega2, stiffer, thicker) -> FourB
     )
 
 
-@settings(max_examples=60, deadline=None)
-@given(
+#: Random valid elastic four-bars and states for ``elastic_four_bar`` (hypothesis).
+ELASTIC_FOUR_BARS = dict(
     n3=st.integers(1, 9),
     n4=st.integers(1, 9),
     theta2=st.floats(0.0, 2 * math.pi),
@@ -64,9 +64,12 @@ def elastic_four_bar(n3, n4, lengths, branch, omega2, stiffer, thicker) -> FourB
     stiffer=st.floats(0.2, 5.0),
     thicker=st.floats(0.5, 2.0),
     omega2=st.floats(1.0, 200.0),
-    nonlinear=st.booleans(),
     seed=st.integers(0, 2**32 - 1),
 )
+
+
+@settings(max_examples=60, deadline=None)
+@given(**ELASTIC_FOUR_BARS, nonlinear=st.booleans())
 def test_the_kernel_equals_the_dense_reference(
     n3, n4, theta2, lengths, branch, stiffer, thicker, omega2, nonlinear, seed
 ):

@@ -22,9 +22,8 @@ from flexmech.solve.linkages import linkage_of
 from flexmech.solve.settings import model_code
 from flexmech.verification import four_bar_elastic_foreshortening as dense
 
-from .test_elastic_rocker import elastic_four_bar
+from .test_elastic_rocker import ELASTIC_FOUR_BARS, elastic_four_bar
 from .test_foreshortening import rate_term, vibrating_state
-from .test_four_bar import branches, lengths
 from .test_lumped import highest_frequency
 
 
@@ -67,16 +66,8 @@ def four_bar(n3, n4, branch, **fields):
 
 @settings(max_examples=60, deadline=None)
 @given(
-    n3=st.integers(1, 12),
-    n4=st.integers(1, 12),
-    theta2=st.floats(0.0, 2 * math.pi),
-    lengths=lengths(),
-    branch=branches,
-    stiffer=st.floats(0.2, 5.0),
-    thicker=st.floats(0.5, 2.0),
-    omega2=st.floats(1.0, 200.0),
+    **ELASTIC_FOUR_BARS,
     kind=st.sampled_from(["both", "both", "rates only", "deflections only"]),
-    seed=st.integers(0, 2**32 - 1),
 )
 def test_the_kernel_equals_the_dense_reference(
     n3, n4, theta2, lengths, branch, stiffer, thicker, omega2, kind, seed
@@ -87,8 +78,8 @@ def test_the_kernel_equals_the_dense_reference(
     chords its own way (B on two circles, the rates by 2 x 2 solves of the loop's
     derivatives), writes every balance of both links with the deformed arms and solves
     the affine system densely: equal to rounding, 1e-12 of the largest term as the
-    other linkages' tests (measured over 300 random cases: 1.0e-14 for the accelerations,
-    5e-16 for the forces)."""
+    other linkages' tests (measured over 300 cases drawn in the same ranges with numpy,
+    seed 0, n up to 12: 1.0e-14 for the accelerations, 5e-16 for the forces)."""
     mech = elastic_four_bar(n3, n4, lengths, branch, omega2, stiffer, thicker)
     v, vd = state(mech, np.random.default_rng(seed), kind)
     a, f = drivers.response(mech, theta2, v, vd, "foreshortening")
@@ -109,7 +100,8 @@ def test_at_rest_it_is_the_thesis_kernel_to_rounding(n3, n4, branch):
     # the model is the thesis model's elastic four-bar (docs/model.md, Section 13), whose
     # kernel couples the links by a rank-one solve at B on the table's loop terms. This
     # kernel closes the loop anew on the chords and solves four unknowns at B, so the two
-    # agree to rounding, not to the bit (measured: 2e-16 of the scale).
+    # agree to rounding, not to the bit (measured on the cases and angles below: 1.0e-16
+    # of the scale).
     mech = four_bar(n3, n4, branch)
     zero = np.zeros(n3 + n4)
     scale = acc_scale(mech, zero, zero)

@@ -32,7 +32,7 @@ from flexmech.verification import four_bar_elastic as fbe
 from flexmech.verification import four_bar_elastic_foreshortening as fef
 from flexmech.verification.reference import difference_matrix
 
-from .test_elastic_rocker import elastic_four_bar
+from .test_elastic_rocker import elastic_four_bar, rigid_equivalent
 from .test_four_bar import branches, lengths
 
 #: Crank-rockers and a double-crank (Grashof, away from their toggles; ``FourBar``
@@ -575,21 +575,6 @@ def test_the_power_balance_holds_along_an_integrated_trajectory(foreshortening):
 
 
 # 6. The stiff rocker ---------------------------------------------------------------------
-
-
-def rigid_equivalent(mech):
-    """The rigid rocker of the elastic one's mass and inertia about O4: sum m_j x_j^2 =
-    M4 L4^2 (1/3 - 1/(12 n4^2)) (``tests/test_elastic_rocker.py``)."""
-    n4 = mech.rocker_n_masses
-    return mech.replace(
-        rocker_n_masses=0,
-        rocker_E=None,
-        rocker_rho=None,
-        rocker_b=None,
-        rocker_h=None,
-        mass_ratio=mech.M4 / mech.M3,
-        rocker_inertia_ratio=1 / 3 - 1 / (12 * n4**2),
-    )
 
 
 def quasi_static_rocker(mech, rocker, kin, F43):

@@ -321,13 +321,8 @@ def _pin_solve(acc_c, acc_r, state_c, state_r, B):
         S = acc_r[K_TURN, c]
         k33, k34 = acc_c[K_OWN, c], acc_c[K_OTHER, c]
         k43, k44 = acc_r[K_OTHER, c], acc_r[K_OWN, c]
-        sn3, sn4 = acc_c[fs.R_SN, c], acc_r[fs.R_SN, c]
-        d30 = (state_c[2, c] + acc_c[fs.R_EN, c]) - sn3 * state_c[3, c]
-        d3a = state_c[6, c] - sn3 * state_c[7, c]
-        d3d = state_c[10, c] - sn3 * state_c[11, c]
-        d40 = (state_r[2, c] + acc_r[fs.R_EN, c]) - sn4 * state_r[3, c]
-        d4a = state_r[6, c] - sn4 * state_r[7, c]
-        d4d = state_r[10, c] - sn4 * state_r[11, c]
+        d30, d3a, d3d = fs.end_ddelta(state_c, acc_c, c)
+        d40, d4a, d4d = fs.end_ddelta(state_r, acc_r, c)
         # [[d3d k33 - 1, d3d k34], [d4d k43, d4d k44 - 1]] (dd3, dd4) = -(d30 + d3a A_0,
         # d40 + d4a A_0r); its inverse N.
         m11, m12 = d3d * k33 - 1.0, d3d * k34

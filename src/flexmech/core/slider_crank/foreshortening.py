@@ -358,6 +358,20 @@ def _march_lanes(v, vd, work, acc, state, vdd, lanes, B):
 
 
 @njit(cache=True, inline="always")
+def end_ddelta(state, acc, c):
+    """d2u/dt2 at the far pin of case c's three lanes after the march (the value, per
+    unit A_0, per unit of the third lane's unknown): the last mass's carried over the last
+    segment (slope s_n, d2v = 0 at the pin), d2u_B = d2u_n + h ds_n^2 - s_n d2v_n; the
+    chord's d2delta/dt2 must equal it."""
+    sn = acc[R_SN, c]
+    return (
+        (state[L_U, c] + acc[R_EN, c]) - sn * state[L_W, c],
+        state[L_U + 4, c] - sn * state[L_W + 4, c],
+        state[L_U + 8, c] - sn * state[L_W + 8, c],
+    )
+
+
+@njit(cache=True, inline="always")
 def march(v, vd, p, work, acc, state, vdd, lanes, B):
     """Pass 2 of ``response``, the march from the first pin (also each link's,
     ``four_bar.elastic``): a case at a time in small blocks, lane by lane in larger ones.
@@ -577,20 +591,19 @@ def _response(linkage, rigid_tables, table_of_case, row, v, vd, p, vdd, work, ac
     lanes = np.empty((2, n, B))
     march(v, vd, p, work, acc, state, vdd, lanes, B)
     for c in range(B):
-        A, S, U, W = state[L_A, c], state[L_S, c], state[L_U, c], state[L_W, c]
-        A_a, S_a, U_a, W_a = state[4, c], state[5, c], state[6, c], state[7, c]
-        A_d, S_d, U_d, W_d = state[8, c], state[9, c], state[10, c], state[11, c]
+        A, S = state[L_A, c], state[L_S, c]
+        A_a, S_a = state[L_A + 4, c], state[L_S + 4, c]
+        A_d, S_d = state[L_A + 8, c], state[L_S + 8, c]
         # The two end conditions: the slider, F43_x cos theta3 - F43_y sin theta3 = F43_X
-        # with (F43_x, F43_y) = -(A_n, S_n); and d2delta/dt2 = d2u/dt2 at B (the last
-        # segment: slope s_n, d2v = 0 at the pin).
+        # with (F43_x, F43_y) = -(A_n, S_n); and d2delta/dt2 = d2u/dt2 at B
+        # (``end_ddelta``).
         tan3 = acc[R_TAN, c]
-        sn = acc[R_SN, c]
         a11 = A_a - tan3 * S_a
         a12 = (A_d - tan3 * S_d) + acc[R_KF, c]
         b1 = -((A - tan3 * S) + acc[R_FSEC, c])
-        a21 = U_a - sn * W_a
-        a22 = (U_d - sn * W_d) - 1.0
-        b2 = -((U + acc[R_EN, c]) - sn * W)
+        d0, a21, d_d = end_ddelta(state, acc, c)
+        a22 = d_d - 1.0
+        b2 = -d0
         # 1/det: at rest det = -1, so that A_0 keeps the thesis kernel's bits.
         inv_det = 1.0 / (a11 * a22 - a12 * a21)
         acc[R_MARCH, c] = (b1 * a22 - a12 * b2) * inv_det
