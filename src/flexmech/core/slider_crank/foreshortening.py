@@ -362,7 +362,24 @@ def end_ddelta(state, acc, c):
     """d2u/dt2 at the far pin of case c's three lanes after the march (the value, per
     unit A_0, per unit of the third lane's unknown): the last mass's carried over the last
     segment (slope s_n, d2v = 0 at the pin), d2u_B = d2u_n + h ds_n^2 - s_n d2v_n; the
-    chord's d2delta/dt2 must equal it."""
+    chord's d2delta/dt2 must equal it.
+
+    Parameters
+    ----------
+    state : ndarray, shape (12, B)
+        The march's lanes at the last mass (``march``).
+    acc : ndarray, shape (>= N_ACC, B)
+        The scratch of pass 1: the last segment's slope and h ds^2 (rows ``R_SN``,
+        ``R_EN``).
+    c : int
+        The case.
+
+    Returns
+    -------
+    tuple of 3 floats
+        d2u/dt2 at the far pin [m/s^2], its derivatives per unit A_0 [m/s^2/N] and per unit
+        of the third lane's unknown.
+    """
     sn = acc[R_SN, c]
     return (
         (state[L_U, c] + acc[R_EN, c]) - sn * state[L_W, c],
