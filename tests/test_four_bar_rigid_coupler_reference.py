@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.linalg import eigh
 
@@ -240,6 +240,34 @@ def positions(mech, theta2, xi, w):
     return A, B, O4 + np.outer(xi, e4) + np.outer(w, j4)
 
 
+def displacements(mech, theta2, s, xi, w, dw):
+    """The moves of A, B and the rocker's masses from ``positions`` (theta2, w) to theta2 +
+    s, w + dw, global, in long double, each computed as a move, so that its rounding is
+    eps |move|, not eps |position| (positions ~ L1 + L4, moves ~ |v| omega2 h). The crank's
+    by cos(theta2 + s) - cos(theta2) = -2 sin(s/2) sin(theta2 + s/2) and its like; B's by
+    Newton from dB = 0 on the two circles written in the moves (B0 closes the loop to
+    rounding): 2 (B0 - A0).(dB - dA) + |dB - dA|^2 = 0, 2 (B0 - O4).dB + |dB|^2 = 0; the
+    masses' from (R4): (xi dB + dw j(B0 + dB - O4) + w j(dB)) / L4, j turning by +90
+    degrees."""
+    L2, L4 = LONG(mech.lengths[1]), LONG(mech.lengths[3])
+    A0, B0, _ = positions(mech, theta2, xi, w)
+    u, v = B0 - A0, B0 - np.array([LONG(mech.lengths[0]), LONG(0)])
+    mid = theta2 + s / 2
+    dA = 2 * L2 * np.sin(s / 2) * np.array([-np.sin(mid), np.cos(mid)])
+    dB = np.zeros(2, dtype=LONG)
+    for _ in range(5):  # quadratic from |dB|/L3 < 2e-3: at rounding after the fourth step
+        p, q = u + dB - dA, v + dB
+        f = [2 * u @ (dB - dA) + (dB - dA) @ (dB - dA), 2 * v @ dB + dB @ dB]
+        det = 2 * (p[0] * q[1] - p[1] * q[0])
+        dB = dB - np.array([q[1] * f[0] - p[1] * f[1], p[0] * f[1] - q[0] * f[0]]) / det
+
+    def turned(x):
+        """x turned by +90 degrees."""
+        return np.array([-x[1], x[0]])
+
+    return dA, dB, (np.outer(xi, dB) + np.outer(dw, turned(v + dB)) + np.outer(w, turned(dB))) / L4
+
+
 def second_differences(f, h):
     """d^2 f/dt^2 at t = 0 by the seven-point (sixth-order) central difference."""
     stencil = [(-3, 2.0), (-2, -27.0), (-1, 270.0), (0, -490.0), (1, 270.0), (2, -27.0)]
@@ -247,12 +275,32 @@ def second_differences(f, h):
     return sum(c * f(k * h) for k, c in stencil) / (180 * h * h)
 
 
-# Derandomized: a fresh clone's draw (theta2 5.5, lengths (1.75, 0.0625, 1.8125), open,
-# omega2 49, n4 1, h4 0.00390625, E4 2.32e10, inertia 2, seed 14360) reached 1.1e-10, over
-# the bound; a shorter step made it 1.8e-10, so it is the differences' rounding on a short
-# crank (positions ~ L1 + L4, accelerations ~ L2 omega2^2), which the bound does not yet
-# take in. Until it does, the same 30 draws every run.
-@settings(max_examples=30, deadline=None, derandomize=True)
+# Two that broke the bound when the positions themselves were differenced at omega2 h =
+# 0.002 (the docstring): a short crank, by their rounding (a random draw, 1.1e-10; 9.4e-11
+# at these rounded values), and lengths at a toggle's margin, by the truncation (1.3e-10).
+@example(
+    theta2=5.5,
+    lengths=(1.75, 0.0625, 1.8125),
+    branch="open",
+    omega2=49.0,
+    n4=1,
+    h4=0.00390625,
+    E4=2.32e10,
+    inertia=2.0,
+    seed=14360,
+)
+@example(
+    theta2=0.0,
+    lengths=(1.0, 0.85, 1.0),
+    branch="crossed",
+    omega2=20.0,
+    n4=1,
+    h4=0.0015,
+    E4=2e10,
+    inertia=1.0,
+    seed=0,
+)
+@settings(max_examples=30, deadline=None)
 @given(
     theta2=st.floats(0.0, 2 * math.pi),
     lengths=lengths(),
@@ -283,11 +331,21 @@ def test_the_joint_forces_balance_every_part_of_the_linkage(
     - the rocker's bending equation at each station, its moment now taken from the part
       beyond the cut (towards B), the solve having used the part before it.
 
-    Each to 1e-10 of the largest term in its sum (a moment's size |arm| |force|); the
-    differences (omega2 h = 0.002) in long double keep their rounding below 1e-13 of the
-    accelerations and their truncation below 1e-11 (on a platform whose long double is a
-    double: omega2 h = 0.01 and 1e-7). Measured: at most 1.7e-11 over 300 random states
-    (the third law and the crank's forces: 4e-16)."""
+    Each to 1e-10 of the largest term in its sum (a moment's size |arm| |force|; 1e-7
+    where long double is a double). The differences are of the moves from the present
+    positions (``displacements``), not of the positions: positions rounded to eps |r|
+    (|r| ~ L1 + L4) put up to eps (sum |c|/180 = 6.04) |r| / h^2 into a second difference,
+    which beside the accelerations of a short crank (~ L2 omega2^2, less where they
+    cancel) need not be small: in the first @example, 2e-10 m/s^2 (|r| ~ 0.5 m, eps
+    1.1e-19, omega2 h = 0.002) against the rocker mass's 0.40 m/s^2 gave 9.4e-11 of the
+    rocker's forces (F34, 0.088 N, the largest; 2.9e-10 at half the step). A move ~ |k| h
+    |v| rounded to eps of itself puts in only eps (sum |c k|/180 = 3.67) |v| / h, so the
+    step is set by the truncation, ~ h^6 |d^8 r/dt^8| / 560, largest where the lengths
+    come nearest a toggle (the second @example, at the bounds of ``lengths``): 1.3e-10 at
+    omega2 h = 0.002, 64 times less per halving, so omega2 h = 0.0005: 3e-14, the moves'
+    rounding ~ 1e-13 of a balance (|v| ~ 20 m/s). Measured: at most 1.1e-13 over 4000
+    random states, 1.3e-14 over 300 (the third law: 6e-16, the crank's: 0); with doubles
+    and the same step, 7.7e-11."""
     L1, L2, L4 = lengths
     mech = FourBar(length_ratio=L2, ground_ratio=L1, rocker_ratio=L4, branch=branch, omega2=omega2)
     rocker = fbe.ElasticRocker(n_masses=n4, h=h4, E=E4).resolve(mech)
@@ -298,13 +356,13 @@ def test_the_joint_forces_balance_every_part_of_the_linkage(
     jf = rc.joint_forces(mech, rocker, theta2, w, wd, wdd, coupler_inertia=IG)
     g = jf.global_components()
     xi = fbe.stations(n4, mech.lengths[3])
-    h = LONG(0.002 if EXTENDED else 0.01) / LONG(omega2)
+    h = LONG(0.0005) / LONG(omega2)
 
     def at(t):
-        """A, B and the rocker's masses at time t from now."""
-        return positions(mech, theta2 + omega2 * t, xi, w + wd * t + wdd * t * t / 2)
+        """The moves of A, B and the rocker's masses from now to time t from now."""
+        return displacements(mech, theta2, omega2 * t, xi, w, wd * t + wdd * t * t / 2)
 
-    A, B, r4 = (np.asarray(x, float) for x in at(LONG(0)))
+    A, B, r4 = (np.asarray(x, float) for x in positions(mech, theta2, xi, w))
     O4 = np.array([mech.lengths[0], 0.0])
     G = 0.5 * (A + B)
     a4 = np.asarray(second_differences(lambda t: at(t)[2], h), float)
