@@ -105,7 +105,7 @@ def t_station(x_left, x, x_right, i, n, inv2l):
     return t_inner(x_left, x, x_right, inv2l)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def apply_T(work, src, dst, acc, inv2l_row, n):
     """Apply the tridiagonal T = G^-1 in place: work[dst] = T work[src], every case.
 
@@ -177,7 +177,7 @@ def t_row(i, n):
     return 2.0, 1.0, 1.0
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def midpoint(v, c):
     """Deflection of case ``c`` at x = L3/2, from the deflections at the stations.
 
@@ -202,7 +202,7 @@ def midpoint(v, c):
     return 0.5 * (v[n // 2 - 1, c] + v[n // 2, c])
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def summarise_link(v, sigma, c, last, summary, moments, col):
     """Fold one link's midpoint deflection and bending stress into case c's summary.
 
@@ -236,7 +236,7 @@ def summarise_link(v, sigma, c, last, summary, moments, col):
             summary[c, col + 3] = i + 1  # 1-based, as the dataset's station
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def finish_link(summary, c, rms_samples, col):
     """Turn the link's sum of midpoint squares (column ``col + 1``) into its RMS [m].
 

@@ -17,6 +17,17 @@ doubled the cold compile of every right-hand side. The call sites pass ``np.int6
 of one (small helpers, as ``beam.apply_T``, take literal offsets at no cost worth noting).
 ``tests/test_reliability.py`` counts the compiled overloads of the large kernels.
 
+Reference counts: every kernel called once an evaluation or a step that allocates nothing
+(the right-hand sides, the damping, the moments, the summaries, the state check) is
+compiled with ``_nrt=False``. numba otherwise counts references to each array argument
+and each view (a slice, a row of the scratch) with an atomic add and subtract, about 12
+ns a pair on this machine: in a one-case RK4 step, the half of the elastic four-bar's
+time and a third of the slider-crank's at n = 9 (``perf record``), for no arithmetic.
+Without them a step costs 0.45 (slider-crank) and 0.37 (elastic four-bar) of what it
+did at n = 5, the same bits (``python benchmarks/versions.py``). Such a kernel cannot
+allocate: its scratch comes from ``scratch`` (the foreshortening march's state and
+lanes are rows of it); the integrators, which allocate, keep the counts.
+
 Every linkage follows the same array protocol, described in ``evaluate``. A linkage
 may have several models of its elastic link, by code (slider-crank: ``MODEL_*`` of
 ``flexmech.core.layout``); where they have kernels of their own, the same call sites
@@ -121,7 +132,7 @@ def table_width(linkage):
     return coupler.N_RIGID
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def rigid_table(linkage, theta0, dtheta, geometry, table):
     """Tabulate the linkage's crank-angle terms on a uniform grid.
 
@@ -146,7 +157,7 @@ def rigid_table(linkage, theta0, dtheta, geometry, table):
         mathieu.rigid_table(theta0, dtheta, geometry[0], geometry[1], table)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def response(linkage, rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces):
     """Accelerations of the elastic coordinates, and the joint forces, for a block.
 
@@ -234,7 +245,7 @@ def evaluate(
         damping(linkage, vd, p, work, acc, vdd)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def is_damped(linkage, p):
     """Whether any case (any link) of a block has Rayleigh damping.
 
@@ -259,7 +270,7 @@ def is_damped(linkage, p):
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def damping(linkage, vd, p, work, acc, vdd):
     """Subtract the Rayleigh damping of each elastic link from a block's accelerations.
 
@@ -284,7 +295,7 @@ def damping(linkage, vd, p, work, acc, vdd):
         elastic.damping(vd, p, work, acc, vdd)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def moments(linkage, work, p, acc, out):
     """Bending moments of a block from the scratch of the last ``response`` call.
 
@@ -305,7 +316,7 @@ def moments(linkage, work, p, acc, out):
         elastic.bending_moments(work, p, acc, out)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def summarise(linkage, v, forces, p, c, last, summary, moments):
     """Fold one evaluation of case c into its running summary (N_SUMMARY columns).
 
@@ -334,7 +345,7 @@ def summarise(linkage, v, forces, p, c, last, summary, moments):
         elastic.summarise(v, forces, p, c, last, summary, moments)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def finish_summary(linkage, summary, c, rms_samples):
     """Close case c's running summary: square roots of the RMS sum and force squares.
 

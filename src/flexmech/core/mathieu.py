@@ -18,7 +18,7 @@ from numba import njit
 from .layout import P_OMEGA2
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def rigid_table(theta0, dtheta, delta, eps, table):
     """Tabulate delta + eps cos theta2 on a uniform grid (column 0 of ``table``).
 
@@ -35,7 +35,7 @@ def rigid_table(theta0, dtheta, delta, eps, table):
         table[k, 0] = delta + eps * math.cos(theta0 + k * dtheta)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def response(rigid_tables, table_of_case, row, v, p, vdd):
     """x'' = -omega2^2 (delta + eps cos theta2) x for a block, from a row of the table.
 

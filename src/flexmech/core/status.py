@@ -9,7 +9,7 @@ from numba import njit
 from .layout import DIVERGED, NONFINITE, OK
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def check_state(v, vd, c, bound):
     """Status of case ``c`` of a block after a step: OK, NONFINITE or DIVERGED.
 

@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from ..beam import finish_link, summarise_link
@@ -65,11 +64,11 @@ K_OWN, K_OTHER, K_TURN = fs.R_FSEC, fs.R_TAN, fs.R_KF
 
 # Each link's solve, compiled once as a function of its own: inlined (as the slider-crank's
 # kernel has it), its four calls here doubled the kernels' compile time from cold.
-_link_solve = njit(cache=True)(coupler.coupler_solve.py_func)
+_link_solve = njit(cache=True, _nrt=False)(coupler.coupler_solve.py_func)
 # The same for the foreshortening model's two passes (inlined twice, they added a third to
 # a cold ``warm_up``).
-_link_pass1 = njit(cache=True, error_model="numpy")(fs.pass1.py_func)
-_link_march = njit(cache=True, error_model="numpy")(fs.march.py_func)
+_link_pass1 = njit(cache=True, error_model="numpy", _nrt=False)(fs.pass1.py_func)
+_link_march = njit(cache=True, error_model="numpy", _nrt=False)(fs.march.py_func)
 
 
 @njit(cache=True, inline="always")
@@ -97,7 +96,7 @@ def _rocker_frame(rigid_tables, table_of_case, row, p, acc):
 
 # error_model="numpy": the foreshortening model's loops over the cases divide, and numba's
 # default check of every divisor keeps them scalar (``slider_crank.foreshortening``).
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces):
     """Accelerations of both links and their joint forces, for a block.
 
@@ -233,13 +232,13 @@ def _foreshortening(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, 
     n4 = v.shape[0] - n3
     B = v.shape[1]
     pc, pr, work_c, work_r, acc_c, acc_r, fr = _views(p, work, acc, B)
-    state_c = np.empty((12, B))
-    state_r = np.empty((12, B))
+    state_c = acc_c[fs.R_STATE : fs.R_STATE + 12]
+    state_r = acc_r[fs.R_STATE : fs.R_STATE + 12]
     _link_pass1(v[:n3], vd[:n3], pc, work_c, acc_c, state_c, B)
     _link_pass1(v[n3:], vd[n3:], pr, work_r, acc_r, state_r, B)
     _two_chords(rigid_tables, table_of_case, row, pc, acc_c, acc_r, B)
-    lanes_c = np.empty((2, n3, B))
-    lanes_r = np.empty((2, n4, B))
+    lanes_c = work_c[fs.W_LANES : fs.W_LANES + 2]
+    lanes_r = work_r[fs.W_LANES : fs.W_LANES + 2]
     _link_march(v[:n3], vd[:n3], pc, work_c, acc_c, state_c, vdd[:n3], lanes_c, B)
     _link_march(v[n3:], vd[n3:], pr, work_r, acc_r, state_r, vdd[n3:], lanes_r, B)
     _pin_solve(acc_c, acc_r, state_c, state_r, B)
@@ -484,7 +483,7 @@ def _rocker_forces(fr, forces):
             forces[c, coupler.N_FORCES + j] = fr[c, j]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def damping(vd, p, work, acc, vdd):
     """Subtract each link's Rayleigh damping (``coupler.rayleigh_damping``), with its own
     constants, after ``response``; a rigid coupler has none.
@@ -508,7 +507,7 @@ def damping(vd, p, work, acc, vdd):
     coupler.rayleigh_damping(vd[n3:], pr, work_r, acc_r, vdd[n3:])
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def bending_moments(work, p, acc, out):
     """Bending moments of both links, sagging positive, from ``response``'s scratch: each
     link's ``coupler.bending_moments``.
@@ -528,7 +527,7 @@ def bending_moments(work, p, acc, out):
     coupler.bending_moments(work_r, pr, acc_r, out[n3:])
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def summarise(v, forces, p, c, last, summary, moments):
     """Fold one evaluation of case c into its summary: the coupler's measures
     (``coupler.summarise``), the rocker's midpoint and stress, the force at O4.
@@ -561,7 +560,7 @@ def summarise(v, forces, p, c, last, summary, moments):
     summary[c, S_PEAK_FO4] = max(summary[c, S_PEAK_FO4], f)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def finish_summary(summary, c, rms_samples):
     """Close case c's summary: the coupler's (``coupler.finish_summary``), the rocker's RMS
     and the peak force magnitude at O4.

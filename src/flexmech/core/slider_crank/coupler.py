@@ -136,7 +136,7 @@ def rigid_table(theta0, dtheta, lam, eps, table):
             table[k, c] = terms[c]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def case_rigid(rigid_tables, table_of_case, row, p, acc):
     """acc[0:7, c] = the terms of rigid_tables[table_of_case[c], row] scaled to case c.
 
@@ -170,7 +170,7 @@ def case_rigid(rigid_tables, table_of_case, row, p, acc):
         acc[6, c] = rigid_tables[t, row, 6]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def rayleigh_damping(vd, p, work, acc, vdd):
     """Subtract Rayleigh damping from the accelerations of a block: ddv -= (alpha + beta S) dv.
 
@@ -220,7 +220,7 @@ def rayleigh_damping(vd, p, work, acc, vdd):
             vdd[i, c] -= p[c, P_ALPHA] * vd[i, c] + p[c, P_BETA] * s_dv
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def coupler_response(rigid_tables, table_of_case, row, v, vd, p, nonlinear, vdd, work, acc, forces):
     """Accelerations ddv_i of the lumped coupler, and its joint forces, for a block of cases.
 
@@ -508,7 +508,7 @@ def _solve_block(v, vd, p, nonlinear, vdd, work, acc, forces, end_weight):
         )  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def bending_moments(work, p, acc, out):
     """Bending moments M_i = EI (d2v/dx2)_i, sagging positive (2.82).
 
@@ -530,7 +530,7 @@ def bending_moments(work, p, acc, out):
             out[i, c] = -p[c, P_EI] * work[1, i, c] * w_factor * acc[A_INV2L, c]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def summarise(v, forces, p, c, last, summary, moments):
     """Fold the state at the start of a step into case c's summary (peaks, RMS sums).
 
@@ -556,7 +556,7 @@ def summarise(v, forces, p, c, last, summary, moments):
     summarise_forces(forces, c, summary)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def summarise_forces(forces, c, summary):
     """Fold the squared magnitudes of the joint forces at A and B into case c's summary.
 
@@ -574,7 +574,7 @@ def summarise_forces(forces, c, summary):
     summary[c, S_PEAK_FB] = max(summary[c, S_PEAK_FB], forces[c, 2] ** 2 + forces[c, 3] ** 2)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def finish_summary(summary, c, rms_samples):
     """Turn case c's running sums into the RMS and the peak force magnitudes.
 

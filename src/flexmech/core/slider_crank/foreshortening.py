@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from ..beam import t_row
@@ -39,7 +38,10 @@ from .coupler import A_INV2L, A_INV_L3, A_INV_M
 #: the segment left of it [m/s^2], W_SL that segment's slope [1], W_NU and W_MU the
 #: slope Dv/DX [1] and DM/DX [N] of the segment right of it, W_G 1/(1 + nu s) [1].
 W_Z, W_X, W_DU, W_EL, W_SL, W_NU, W_MU, W_G = range(1, 9)
-N_WORK = 9
+#: Two rows from W_LANES: the march's d2v_i/dt2 per unit A_0 and per unit d2delta/dt2
+#: (``march``'s ``lanes``).
+W_LANES = 9
+N_WORK = W_LANES + 2
 
 #: Rows of the per-case scratch ``acc`` (N_ACC, B); 15-17 hold 1/(2l), 1/m and 1/L3 as
 #: in ``coupler`` (``A_INV2L``, ``A_INV_M``, ``A_INV_L3``: the damping and the bending
@@ -53,15 +55,17 @@ R_AX, R_AY, R_W3SQ, R_AL3, R_OM3, R_FSEC, R_TAN, R_KAPPA, R_KF = range(9)
 R_U, R_DU, R_NU0, R_MU0, R_SN, R_EN = 9, 10, 11, 12, 13, 14
 #: The march's solution: A_0 = F23_x [N] and d2delta/dt2 [m/s^2], two rows from R_MARCH.
 R_MARCH = 18
-#: Rows of the march's state per case (its own array, 12 rows): three lanes (the value,
+#: Rows of the march's state per case (12 rows of ``acc`` from ``R_STATE``): three lanes (the value,
 #: per unit A_0, per unit d2delta/dt2) of four rows each, in steps of 4 from ``L_A``: the
 #: axial and transverse resultants A, S [N], d2u/dt2 and d2v/dt2 of the last mass
 #: [m/s^2] (per unit: per N, per m/s^2).
 L_A, L_S, L_U, L_W = 0, 1, 2, 3
 #: Rows of ``acc`` with m [kg] and 2 omega3 [rad/s], so that the march reads rows only.
 L_M = R_MARCH + 2
-#: Two rows more, that only the four-bar's chord terms use (``T4_*``).
-N_ACC = L_M + 4
+#: Two rows more, that only the four-bar's chord terms use (``T4_*``), then the march's
+#: state.
+R_STATE = L_M + 4
+N_ACC = R_STATE + 12
 #: Rows of ``acc`` that hold, before the rows they share are written, l [m] and EI
 #: [N m^2] (pass 1), and omega2 [rad/s], L3 [m] and M4 [kg] (``_chord_terms``): loops
 #: over the cases that read rows only vectorise, ``p``'s columns are strided.
@@ -520,7 +524,7 @@ def pass1(v, vd, p, work, acc, state, B):
 # error_model="numpy": a float division raises nothing (an impossible state gives inf or
 # nan, which the integrators report as NONFINITE), so that the loops over the cases
 # vectorise; numba's default checks every divisor for zero, a branch that keeps them scalar.
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def response(linkage, rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
     """Accelerations d2v/dt2 of the foreshortening model, and its joint forces, for a block.
 
@@ -587,7 +591,7 @@ def _response(linkage, rigid_tables, table_of_case, row, v, vd, p, vdd, work, ac
     """The body of ``response`` for a block of B cases (B = v.shape[1])."""
     n = v.shape[0]
     # The march's state, and pass 1's running sums before it.
-    state = np.empty((12, B))
+    state = acc[R_STATE : R_STATE + 12]
     pass1(v, vd, p, work, acc, state, B)
     if linkage == FOUR_BAR:
         _four_bar_chord_terms(rigid_tables, table_of_case, row, p, acc, B)
@@ -603,9 +607,10 @@ def _response(linkage, rigid_tables, table_of_case, row, v, vd, p, vdd, work, ac
     # give d2v_i = g_i ((S_{i-1} - DM_i/DX_i - nu_i A') / m - R_i), g_i = 1/(1 + nu_i s).
     # Three lanes: the value (A_0 = d2delta = 0), and the responses to a unit A_0 and to a
     # unit d2delta/dt2 (which enters through alpha3 = alpha3(0) + kappa d2delta).
-    # The march's state and two of its three outputs in arrays of their own: loads and
-    # stores of one array's rows in a loop over the cases keep it from vectorising.
-    lanes = np.empty((2, n, B))
+    # The march's state and two of its three outputs in rows of the scratch, so that the
+    # kernel allocates nothing and runs without reference counts (``eom``, "Reference
+    # counts").
+    lanes = work[W_LANES : W_LANES + 2]
     march(v, vd, p, work, acc, state, vdd, lanes, B)
     for c in range(B):
         A, S = state[L_A, c], state[L_S, c]
