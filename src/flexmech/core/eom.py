@@ -162,9 +162,10 @@ def response(linkage, rigid_tables, table_of_case, row, v, vd, p, model, vdd, wo
     """Accelerations of the elastic coordinates, and the joint forces, for a block.
 
     ``evaluate`` with the damping of ``is_damped``: the one call for callers outside the
-    integrators' inner loops. Inside them, a call to this function would cost about 120 ns
-    an evaluation more (``make bench``, one case at n = 5, 2.9 against 2.3 us per RK4
-    step): ``generalized_alpha`` inlines ``evaluate``, ``rk4`` writes its branches out.
+    integrators' inner loops. Inside them, a call to this function would cost about 15 ns
+    an evaluation more (one case at n = 5, 346 against 282 ns per RK4 step, ``python
+    benchmarks/versions.py`` on the two versions): ``generalized_alpha`` inlines
+    ``evaluate``, ``rk4`` writes its branches out.
 
     Parameters
     ----------
@@ -197,9 +198,10 @@ def response(linkage, rigid_tables, table_of_case, row, v, vd, p, model, vdd, wo
     )  # fmt: skip
 
 
-# Inlined: a call through a function costs about 120 ns an evaluation (``response``). The
-# inlined copy, tried in ``rk4`` once, still cost about 60 ns an evaluation at n = 5 (an
-# RK4 step 919 against 678 ns, one case), so ``rk4`` writes its branches out instead.
+# Inlined: a call through a function costs about 15 ns an evaluation (``response``). The
+# inlined copy, tried in ``rk4`` (with every kernel below it free of reference counts),
+# cost more, about 85 ns an evaluation at n = 5 (an RK4 step 633 against 294 ns, one
+# case), so ``rk4`` writes its branches out instead.
 @njit(cache=True, inline="always")
 def evaluate(
     linkage, model, damped, rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces
