@@ -177,7 +177,7 @@ def t_row(i, n):
     return 2.0, 1.0, 1.0
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def midpoint(v, c):
     """Deflection of case ``c`` at x = L3/2, from the deflections at the stations.
 
@@ -202,7 +202,7 @@ def midpoint(v, c):
     return 0.5 * (v[n // 2 - 1, c] + v[n // 2, c])
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def summarise_link(v, sigma, c, last, summary, moments, col):
     """Fold one link's midpoint deflection and bending stress into case c's summary.
 

@@ -78,10 +78,10 @@ def split(p):
 
 
 @njit(cache=True, inline="always")
-def _rocker_frame(rigid_tables, table_of_case, row, p, acc):
+def _rocker_frame(rigid_tables, table_of_case, row, p, acc, B):
     """Rows 0-6 of the rocker's ``acc``: O4 fixed, the frame's omega4^2, alpha4, omega4,
     and the condition at B F34_x = acc[5] (the axial force phi, set by the caller)."""
-    for c in range(p.shape[0]):
+    for c in range(B):
         t = table_of_case[c]
         om = p[c, P_OMEGA2]
         om4 = rigid_tables[t, row, R_OM4] * om
@@ -128,16 +128,29 @@ def response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, 
     forces : ndarray, shape (B, N_FORCES)
         Output: the joint forces [N], the coupler's in its frame, then the rocker's in its.
     """
-    if model == MODEL_FORESHORTENING:
-        _foreshortening(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
-        return
-    _rocker_frame(rigid_tables, table_of_case, row, p[: v.shape[1]], acc[LINK_ACC:])
-    if split(p) == 0:
-        _rigid_coupler(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces)
-    elif model == MODEL_LINEAR:
-        _linear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
+    if v.shape[1] == 1:
+        _response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces, 1)
     else:
-        _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
+        _response(
+            rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces, v.shape[1]
+        )
+
+
+# Inlined: ``response`` calls it twice, once with a constant block width of one, so that a
+# single case's loops over the cases fold away (as ``foreshortening.response``).
+@njit(cache=True, error_model="numpy", inline="always")
+def _response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces, B):
+    """The body of ``response`` for a block of B cases (B = v.shape[1])."""
+    if model == MODEL_FORESHORTENING:
+        _foreshortening(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces, B)
+        return
+    _rocker_frame(rigid_tables, table_of_case, row, p[:B], acc[LINK_ACC:], B)
+    if split(p) == 0:
+        _rigid_coupler(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces, B)
+    elif model == MODEL_LINEAR:
+        _linear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces, B)
+    else:
+        _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces, B)
 
 
 @njit(cache=True, inline="always")
@@ -158,34 +171,33 @@ def _views(p, work, acc, B):
 
 
 @njit(cache=True, inline="always")
-def _unit_axial(pr, work_r, acc_r, n4):
+def _unit_axial(pr, work_r, acc_r, n4, B):
     """The rocker's d = d(F34 . n4)/d phi and sum_j (T w)_j of each case, into its acc rows
     ``R_D``, ``R_TOTAL`` (``_nonlinear``): phi adds -phi w_j to its moments, so -phi
     (T w)_j / m to its accelerations (its solve's step after the moments is T, then 1/m:
     no rank-one term, the condition at B having no F34_y), -phi sum x_j (T w)_j / L4 to
     F34 . n4 (its moment about O4). Rows 7-14 are its solve's sums, spent by then."""
-    for c in range(pr.shape[0]):
+    for c in range(B):
         acc_r[R_D, c] = 0.0
         acc_r[R_TOTAL, c] = 0.0
     for j in range(n4):
-        for c in range(pr.shape[0]):
+        for c in range(B):
             z = work_r[1, j, c]
             acc_r[R_D, c] += (2.0 * j + 1.0) * pr[c, P_L] * z
             acc_r[R_TOTAL, c] += z
-    for c in range(pr.shape[0]):
+    for c in range(B):
         acc_r[R_D, c] = -acc_r[R_D, c] / pr[c, P_L3]
 
 
 @njit(cache=True, inline="always")
-def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
+def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces, B):
     """All the terms: the rocker at phi = 0 and its derivative in phi, then the coupler
     with the rocker's condition at B, then phi and the rocker's state at it."""
     n3 = split(p)
     n4 = v.shape[0] - n3
-    B = v.shape[1]
     pc, pr, work_c, work_r, acc_c, acc_r, fr = _views(p, work, acc, B)
     _link_solve(v[n3:], vd[n3:], pr, MODEL_NONLINEAR, vdd[n3:], work_r, acc_r, fr)
-    _unit_axial(pr, work_r, acc_r, n4)
+    _unit_axial(pr, work_r, acc_r, n4, B)
     # The coupler, with the rocker's condition at B in the slider's places: with
     # s = sin(theta3 - theta4), k = cos(theta3 - theta4), n4 . i = s, n4 . j = k,
     # e4 . i = k, e4 . j = -s, and F34 . n4 = c + d phi, F43 . (d e4 - n4) = c reads
@@ -216,11 +228,11 @@ def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, force
     for j in range(n4):
         for c in range(B):
             vdd[n3 + j, c] -= acc_r[5, c] * work_r[1, j, c]
-    _rocker_forces(fr, forces)
+    _rocker_forces(fr, forces, B)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _foreshortening(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
+def _foreshortening(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces, B):
     """The foreshortening model on both links (``docs/model.md``, Section 15): each link
     is the slider-crank's foreshortening coupler in its own chord frame (``pass1``, then
     its march from its first pin, A or O4, in three lanes: the value, per unit axial
@@ -230,17 +242,19 @@ def _foreshortening(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, 
     definition of each link's d2delta/dt2 (``_pin_solve``)."""
     n3 = split(p)
     n4 = v.shape[0] - n3
-    B = v.shape[1]
     pc, pr, work_c, work_r, acc_c, acc_r, fr = _views(p, work, acc, B)
     state_c = acc_c[fs.R_STATE : fs.R_STATE + 12]
     state_r = acc_r[fs.R_STATE : fs.R_STATE + 12]
-    _link_pass1(v[:n3], vd[:n3], pc, work_c, acc_c, state_c, B)
-    _link_pass1(v[n3:], vd[n3:], pr, work_r, acc_r, state_r, B)
+    # The links' passes take the block width as a variable: a constant would compile them
+    # a second time (``eom``, "Literals"); ``fs.march`` branches on it once a call.
+    width = v.shape[1]
+    _link_pass1(v[:n3], vd[:n3], pc, work_c, acc_c, state_c, width)
+    _link_pass1(v[n3:], vd[n3:], pr, work_r, acc_r, state_r, width)
     _two_chords(rigid_tables, table_of_case, row, pc, acc_c, acc_r, B)
     lanes_c = work_c[fs.W_LANES : fs.W_LANES + 2]
     lanes_r = work_r[fs.W_LANES : fs.W_LANES + 2]
-    _link_march(v[:n3], vd[:n3], pc, work_c, acc_c, state_c, vdd[:n3], lanes_c, B)
-    _link_march(v[n3:], vd[n3:], pr, work_r, acc_r, state_r, vdd[n3:], lanes_r, B)
+    _link_march(v[:n3], vd[:n3], pc, work_c, acc_c, state_c, vdd[:n3], lanes_c, width)
+    _link_march(v[n3:], vd[n3:], pr, work_r, acc_r, state_r, vdd[n3:], lanes_r, width)
     _pin_solve(acc_c, acc_r, state_c, state_r, B)
     for c in range(B):
         A0, A0r = acc_c[fs.R_MARCH, c], acc_r[fs.R_MARCH, c]
@@ -362,14 +376,13 @@ def _pin_solve(acc_c, acc_r, state_c, state_r, B):
 
 
 @njit(cache=True, inline="always")
-def _linear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
+def _linear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces, B):
     """The linearised variant: every force that multiplies a deflection at its rigid-body
     value. The axial forces at B multiply the deflections (F43_x v_i, F34_x w_j), so each
     link is driven by the rigid linkage's: the coupler with the rigid rocker's condition
     at B (the table's, for the lumped rocker's inertia), the rocker with the rigid
     phi = -F43 . e4; the joint forces then follow from both links' balances."""
     n3 = split(p)
-    B = v.shape[1]
     pc, pr, work_c, work_r, acc_c, acc_r, fr = _views(p, work, acc, B)
     coupler.case_rigid(rigid_tables, table_of_case, row, pc, acc_c)
     _link_solve(v[:n3], vd[:n3], pc, MODEL_LINEAR, vdd[:n3], work_c, acc_c, forces)
@@ -399,11 +412,11 @@ def _linear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
         phi = -(Fx * k - forces[c, 3] * s)
         fr[c, 0] += fr[c, 2] - phi
         fr[c, 2] = phi
-    _rocker_forces(fr, forces)
+    _rocker_forces(fr, forces, B)
 
 
 @njit(cache=True, inline="always")
-def _rigid_coupler(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces):
+def _rigid_coupler(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces, B):
     """A rigid coupler (n3 = 0: mass M3 in its rows' ``P_M``, inertia about A I_A in their
     ``P_EI``, its centre at mid-chord) and the elastic rocker: the rocker at phi = 0 and
     its derivative in phi, the coupler's moment about A, L3 F43_y = M3 (L3/2) aA_y +
@@ -412,7 +425,6 @@ def _rigid_coupler(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work,
     linearised variant drives the rocker with the rigid linkage's phi, its condition at B
     the rigid rocker's (the table's, for the lumped rocker's inertia), and takes F43 . n4
     from the rocker's balance."""
-    B = v.shape[1]
     n4 = v.shape[0]
     pc, pr, work_c, work_r, acc_c, acc_r, fr = _views(p, work, acc, B)
     coupler.case_rigid(rigid_tables, table_of_case, row, pc, acc_c)
@@ -434,10 +446,10 @@ def _rigid_coupler(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work,
             phi = -(Fx * k - Fy * s)
             fr[c, 0] += fr[c, 2] - phi
             fr[c, 2] = phi
-        _rocker_forces(fr, forces)
+        _rocker_forces(fr, forces, B)
         return
     _link_solve(v, vd, pr, MODEL_NONLINEAR, vdd, work_r, acc_r, fr)
-    _unit_axial(pr, work_r, acc_r, n4)
+    _unit_axial(pr, work_r, acc_r, n4, B)
     for c in range(B):
         t = table_of_case[c]
         s = rigid_tables[t, row, R_S34]
@@ -455,7 +467,7 @@ def _rigid_coupler(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work,
     for j in range(n4):
         for c in range(B):
             vdd[j, c] -= acc_r[5, c] * work_r[1, j, c]
-    _rocker_forces(fr, forces)
+    _rocker_forces(fr, forces, B)
 
 
 @njit(cache=True, inline="always")
@@ -476,9 +488,9 @@ def _rigid_coupler_forces(pc, acc_c, c, Fx, Fy, forces):
 
 
 @njit(cache=True, inline="always")
-def _rocker_forces(fr, forces):
+def _rocker_forces(fr, forces, B):
     """The rocker's forces, kept in scratch during the solve, into their columns 4-7."""
-    for c in range(forces.shape[0]):
+    for c in range(B):
         for j in range(coupler.N_FORCES):
             forces[c, coupler.N_FORCES + j] = fr[c, j]
 
@@ -507,7 +519,7 @@ def damping(vd, p, work, acc, vdd):
     coupler.rayleigh_damping(vd[n3:], pr, work_r, acc_r, vdd[n3:])
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def bending_moments(work, p, acc, out):
     """Bending moments of both links, sagging positive, from ``response``'s scratch: each
     link's ``coupler.bending_moments``.
@@ -527,7 +539,7 @@ def bending_moments(work, p, acc, out):
     coupler.bending_moments(work_r, pr, acc_r, out[n3:])
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def summarise(v, forces, p, c, last, summary, moments):
     """Fold one evaluation of case c into its summary: the coupler's measures
     (``coupler.summarise``), the rocker's midpoint and stress, the force at O4.

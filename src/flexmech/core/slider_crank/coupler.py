@@ -508,7 +508,7 @@ def _solve_block(v, vd, p, nonlinear, vdd, work, acc, forces, end_weight):
         )  # fmt: skip
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def bending_moments(work, p, acc, out):
     """Bending moments M_i = EI (d2v/dx2)_i, sagging positive (2.82).
 
@@ -530,7 +530,7 @@ def bending_moments(work, p, acc, out):
             out[i, c] = -p[c, P_EI] * work[1, i, c] * w_factor * acc[A_INV2L, c]
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def summarise(v, forces, p, c, last, summary, moments):
     """Fold the state at the start of a step into case c's summary (peaks, RMS sums).
 
@@ -556,7 +556,7 @@ def summarise(v, forces, p, c, last, summary, moments):
     summarise_forces(forces, c, summary)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def summarise_forces(forces, c, summary):
     """Fold the squared magnitudes of the joint forces at A and B into case c's summary.
 
