@@ -48,6 +48,21 @@ def best_of(fn, repeat=5):
     return min(times)
 
 
+def in_turn(runs, repeat=9):
+    """Best wall time of each call [s], the calls timed in turn after one warm-up each, so
+    that a shared machine's drift (its speed moves by tens of per cent within minutes)
+    falls on all of them alike."""
+    for run in runs:
+        run()
+    best = [float("inf")] * len(runs)
+    for _ in range(repeat):
+        for k, run in enumerate(runs):
+            t0 = time.perf_counter()
+            run()
+            best[k] = min(best[k], time.perf_counter() - t0)
+    return best
+
+
 def table(title, header, rows):
     print(f"\n{title}")
     widths = [max(len(str(h)), *(len(str(r[i])) for r in rows)) for i, h in enumerate(header)]
@@ -228,7 +243,6 @@ def scipy_comparison(n=9, target=1e-6):
     while midpoint_error(midpoint(run_case(mech, Settings(steps_per_cycle=spc)).V), ref) > target:
         spc += 360
     err_fm = midpoint_error(midpoint(run_case(mech, Settings(steps_per_cycle=spc)).V), ref)
-    t_fm = best_of(lambda: run_case(mech, Settings(steps_per_cycle=spc)))
     # The plain one-case kernel (plain_kernel.py, the goal's baseline) at the same steps,
     # with the crank-angle table that it reads built in the run, as run_case builds it.
     p, stride, y0 = case_constants(mech), spc // 360, np.zeros(2 * n)
@@ -237,7 +251,7 @@ def scipy_comparison(n=9, target=1e-6):
     def plain_run():
         plain_rk4(rigid_tables(mech, spc)[0], p[0], y0[:n], y0[:n], spc, 2 * spc, stride, V, VD)
 
-    t_plain = best_of(plain_run)
+    plain_run()
     err_plain = midpoint_error(midpoint(V), ref)
     # scipy: DOP853 with the numpy right-hand side; loosest rtol meeting the target.
     rhs = make_rhs(mech)
@@ -256,7 +270,6 @@ def scipy_comparison(n=9, target=1e-6):
         err_sp = midpoint_error(midpoint(sol.y[:n].T), ref)
         if err_sp <= target:
             break
-    t_sp = best_of(lambda: scipy_run(rtol), 2)
     # The same case inside a sweep: 64 cases (slightly different mass ratios) in one
     # lockstep block, one thread, summary only, at the same steps per revolution.
     import numba
@@ -266,11 +279,20 @@ def scipy_comparison(n=9, target=1e-6):
     )
     threads = numba.get_num_threads()
     numba.set_num_threads(1)
-    t_batch = best_of(lambda: run_summary(batch, 0, 64), 3) / 64
+    t_sp, t_fm, t_plain, t_batch = in_turn(
+        [
+            lambda: scipy_run(rtol),
+            lambda: run_case(mech, Settings(steps_per_cycle=spc)),
+            plain_run,
+            lambda: run_summary(batch, 0, 64),
+        ],
+        repeat=3,
+    )
+    t_batch /= 64
     numba.set_num_threads(threads)
     table(
         f"Time per case, n = {n}, 2 revolutions, midpoint deflection within {target:g} relative "
-        "(same run, same machine)",
+        "(same run, same machine, the four timed in turn, best of 3)",
         ["method", "setting", "error", "rhs calls", "time [ms]", "speed-up"],
         [
             (

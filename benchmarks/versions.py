@@ -18,7 +18,6 @@ import subprocess
 import sys
 import tarfile
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
@@ -28,7 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from flexmech.core.layout import N_SUMMARY, SLIDER_CRANK  # noqa: E402
 from plain_kernel import plain_rk4, setup  # noqa: E402
-from run import table  # noqa: E402
+from run import in_turn, table  # noqa: E402
 
 
 def checkout(rev: str, into: Path, name: str) -> None:
@@ -39,19 +38,6 @@ def checkout(rev: str, into: Path, name: str) -> None:
     with tarfile.open(fileobj=io.BytesIO(data)) as tar:
         tar.extractall(into / "tmp", filter="data")
     (into / "tmp" / "src" / "flexmech" / "core").rename(into / name)
-
-
-def in_turn(runs, repeat=9):
-    """Best wall time of each call [s], the calls timed in turn after one warm-up each."""
-    for run in runs:
-        run()
-    best = [float("inf")] * len(runs)
-    for _ in range(repeat):
-        for k, run in enumerate(runs):
-            t0 = time.perf_counter()
-            run()
-            best[k] = min(best[k], time.perf_counter() - t0)
-    return best
 
 
 def one_case(kernels, model, steps=20000):
