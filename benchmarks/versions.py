@@ -6,14 +6,16 @@ On a shared 2-core machine the same kernel's time moves by up to 30 % from one p
 the next, so a change is judged here: ``src/flexmech/core`` of each revision is copied
 (``git archive``) into a temporary folder as a package of its own, both are imported into
 this process and timed in turn, best of 9, beside the plain one-case kernel of
-``plain_kernel.py``. Two tables: one case storing its history (as ``run.py``'s "One
-case"), and per case in a summary-only block of 64.
+``plain_kernel.py``. Three tables: one case storing its history (as ``run.py``'s "One
+case"), per case in a summary-only block of 64, and one case of the four-bar with both
+links elastic.
 """
 
 from __future__ import annotations
 
 import importlib
 import io
+import math
 import subprocess
 import sys
 import tarfile
@@ -25,7 +27,10 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from flexmech.core.layout import N_SUMMARY, SLIDER_CRANK  # noqa: E402
+from flexmech.core.layout import FOUR_BAR_ELASTIC, N_SUMMARY, SLIDER_CRANK  # noqa: E402
+from flexmech.model import FourBar  # noqa: E402
+from flexmech.solve.drivers import case_constants, rigid_tables  # noqa: E402
+from flexmech.solve.settings import rk4_step_limit  # noqa: E402
 from plain_kernel import plain_rk4, setup  # noqa: E402
 from run import in_turn, table  # noqa: E402
 
@@ -75,6 +80,25 @@ def block(kernels, model, B=64, steps=1000):
     return rows
 
 
+def elastic_four_bar(kernels, model, steps=20000):
+    """One case, summary only, of the four-bar with both links elastic (n masses each):
+    each revision's ``rk4`` in turn, ns per step."""
+    rows = []
+    for n in (5, 9, 31, 127):
+        mech = FourBar(n_masses=n, rocker_n_masses=n)
+        period = math.ceil(mech.cycle_time / (0.8 * rk4_step_limit(mech)))
+        m = mech.n_coordinates
+        p, tables = case_constants(mech), rigid_tables(mech, period)
+        zero, none = np.zeros((m, 1)), np.empty((0, m, 1))
+        status, stop = np.empty(1, np.int64), np.empty(1, np.int64)
+        summary, tab = np.zeros((1, N_SUMMARY)), np.zeros(1, np.int64)
+        args = (zero, zero, period, steps, 1, none, none, status, stop, summary)
+        runs = [lambda k=k: k.rk4(FOUR_BAR_ELASTIC, p, tables, tab, model, *args) for k in kernels]
+        best = [b / steps * 1e9 for b in in_turn(runs)]
+        rows.append((n, *(f"{b:.0f}" for b in best), f"{best[1] / best[0]:.2f}"))
+    return rows
+
+
 def main(old: str, new: str, model: int = 1) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
@@ -93,6 +117,12 @@ def main(old: str, new: str, model: int = 1) -> None:
             f"Per case in a summary-only block of 64, RK4 ns/step: {old}, {new}",
             ["n", old, new, f"{new}/{old}"],
             block(kernels, model),
+        )
+        table(
+            f"One case, summary only, RK4 ns/step of the four-bar with both links elastic (n "
+            f"masses each, model {model}): {old}, {new}",
+            ["n per link", old, new, f"{new}/{old}"],
+            elastic_four_bar(kernels, model),
         )
 
 

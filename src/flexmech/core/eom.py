@@ -20,11 +20,12 @@ of one (small helpers, as ``beam.apply_T``, take literal offsets at no cost wort
 Reference counts: every kernel called once an evaluation or a step that allocates nothing
 (the right-hand sides, the damping, the moments, the summaries, the state check) is
 compiled with ``_nrt=False``. numba otherwise counts references to each array argument
-and each view (a slice, a row of the scratch) with an atomic add and subtract, about 12
-ns a pair on this machine: in a one-case RK4 step, the half of the elastic four-bar's
-time and a third of the slider-crank's at n = 9 (``perf record``), for no arithmetic.
-Without them a step costs 0.45 (slider-crank) and 0.37 (elastic four-bar) of what it
-did at n = 5, the same bits (``python benchmarks/versions.py``). Such a kernel cannot
+and each view (a slice, a row of the scratch) with an atomic add and subtract: in a
+one-case RK4 step, the half of the elastic four-bar's time and a third of the
+slider-crank's at n = 9 (``perf record`` of such a run: ``NRT_incref`` and ``NRT_decref``
+on top), for no arithmetic. Without them a one-case step costs 0.52 (slider-crank,
+storing its history) and 0.32 (elastic four-bar) of what it did at n = 5, the same bits
+(``python benchmarks/versions.py 3c99a70 f6e7778``). Such a kernel cannot
 allocate: its scratch comes from ``scratch`` (the foreshortening march's state and
 lanes are rows of it); the integrators, which allocate, keep the counts.
 
@@ -163,8 +164,9 @@ def response(linkage, rigid_tables, table_of_case, row, v, vd, p, model, vdd, wo
 
     ``evaluate`` with the damping of ``is_damped``: the one call for callers outside the
     integrators' inner loops. Inside them, a call to this function would cost about 15 ns
-    an evaluation more (one case at n = 5, 346 against 282 ns per RK4 step, ``python
-    benchmarks/versions.py`` on the two versions): ``generalized_alpha`` inlines
+    an evaluation more (one case at n = 5, 346 against 282 ns per RK4 step: ``python
+    benchmarks/versions.py`` against a copy of ``rk4`` that called it, not kept):
+    ``generalized_alpha`` inlines
     ``evaluate``, ``rk4`` writes its branches out.
 
     Parameters
@@ -201,7 +203,8 @@ def response(linkage, rigid_tables, table_of_case, row, v, vd, p, model, vdd, wo
 # Inlined: a call through a function costs about 15 ns an evaluation (``response``). The
 # inlined copy, tried in ``rk4`` (with every kernel below it free of reference counts),
 # cost more, about 85 ns an evaluation at n = 5 (an RK4 step 633 against 294 ns, one
-# case), so ``rk4`` writes its branches out instead.
+# case, ``benchmarks/versions.py`` against that copy), so ``rk4`` writes its branches out
+# instead.
 @njit(cache=True, inline="always")
 def evaluate(
     linkage, model, damped, rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces
