@@ -129,7 +129,11 @@ def response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, 
         Output: the joint forces [N], the coupler's in its frame, then the rocker's in its.
     """
     if v.shape[1] == 1:
-        _response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces, 1)
+        if model == MODEL_NONLINEAR and split(p) > 0:
+            _rocker_frame(rigid_tables, table_of_case, row, p[:1], acc[LINK_ACC:], 1)
+            _nonlinear_one(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
+        else:
+            _response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces, 1)
     else:
         _response(
             rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, forces, v.shape[1]
@@ -194,15 +198,38 @@ def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, force
     """All the terms: the rocker at phi = 0 and its derivative in phi, then the coupler
     with the rocker's condition at B, then phi and the rocker's state at it."""
     n3 = split(p)
-    n4 = v.shape[0] - n3
     pc, pr, work_c, work_r, acc_c, acc_r, fr = _views(p, work, acc, B)
     _link_solve(v[n3:], vd[n3:], pr, MODEL_NONLINEAR, vdd[n3:], work_r, acc_r, fr)
-    _unit_axial(pr, work_r, acc_r, n4, B)
-    # The coupler, with the rocker's condition at B in the slider's places: with
-    # s = sin(theta3 - theta4), k = cos(theta3 - theta4), n4 . i = s, n4 . j = k,
-    # e4 . i = k, e4 . j = -s, and F34 . n4 = c + d phi, F43 . (d e4 - n4) = c reads
-    # F43_x (d k - s) - F43_y (d s + k) = c.
-    coupler.case_rigid(rigid_tables, table_of_case, row, pc, acc_c)
+    _condition_at_B(rigid_tables, table_of_case, row, v, p, work_r, acc_c, acc_r, fr, B)
+    _link_solve(v[:n3], vd[:n3], pc, MODEL_NONLINEAR, vdd[:n3], work_c, acc_c, forces)
+    _rocker_at_phi(rigid_tables, table_of_case, row, v, p, vdd, work_r, acc_r, fr, forces, B)
+
+
+# ``_nonlinear`` for a single case, each link's solve inlined: that saves two calls, each
+# passing seven arrays field by field, about 30 ns an evaluation in all (n = 5 per link, 860
+# against 730 ns per RK4 step). Inlined into the block's kernel as well, they tripled the
+# cold compile of ``response`` (26 s to 79 s), so the block keeps its calls.
+@njit(cache=True, inline="always")
+def _nonlinear_one(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
+    """``_nonlinear`` for a block of one."""
+    n3 = split(p)
+    pc, pr, work_c, work_r, acc_c, acc_r, fr = _views(p, work, acc, 1)
+    coupler.solve_one(v[n3:], vd[n3:], pr, True, vdd[n3:], work_r, acc_r, fr)
+    _condition_at_B(rigid_tables, table_of_case, row, v, p, work_r, acc_c, acc_r, fr, 1)
+    coupler.solve_one(v[:n3], vd[:n3], pc, True, vdd[:n3], work_c, acc_c, forces)
+    _rocker_at_phi(rigid_tables, table_of_case, row, v, p, vdd, work_r, acc_r, fr, forces, 1)
+
+
+@njit(cache=True, inline="always")
+def _condition_at_B(rigid_tables, table_of_case, row, v, p, work_r, acc_c, acc_r, fr, B):
+    """After the rocker's solve at phi = 0: its derivative in phi (``_unit_axial``), the
+    coupler's frame terms, and the rocker's condition at B in the slider's places of the
+    coupler's ``acc``. With s = sin(theta3 - theta4), k = cos(theta3 - theta4),
+    n4 . i = s, n4 . j = k, e4 . i = k, e4 . j = -s, and F34 . n4 = c + d phi,
+    F43 . (d e4 - n4) = c reads F43_x (d k - s) - F43_y (d s + k) = c."""
+    n3 = split(p)
+    _unit_axial(p[B:], work_r, acc_r, v.shape[0] - n3, B)
+    coupler.case_rigid(rigid_tables, table_of_case, row, p[:B], acc_c)
     for c in range(B):
         t = table_of_case[c]
         s = rigid_tables[t, row, R_S34]
@@ -211,9 +238,14 @@ def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, force
         den = d * k - s
         acc_c[5, c] = fr[c, 3] / den
         acc_c[6, c] = (d * s + k) / den
-    _link_solve(v[:n3], vd[:n3], pc, MODEL_NONLINEAR, vdd[:n3], work_c, acc_c, forces)
-    # phi = F34 . e4 = -(F43_x k - F43_y s); the rocker's forces and accelerations at it
-    # (F14 = -F34 - sum D: F14_x moves by -phi, F14_y by -phi (d + sum (T w)_j)).
+
+
+@njit(cache=True, inline="always")
+def _rocker_at_phi(rigid_tables, table_of_case, row, v, p, vdd, work_r, acc_r, fr, forces, B):
+    """After the coupler's solve: phi = F34 . e4 = -(F43_x k - F43_y s), the rocker's
+    forces and accelerations at it (F14 = -F34 - sum D: F14_x moves by -phi, F14_y by
+    -phi (d + sum (T w)_j)), and its forces into ``forces``."""
+    n3 = split(p)
     for c in range(B):
         t = table_of_case[c]
         s = rigid_tables[t, row, R_S34]
@@ -225,7 +257,7 @@ def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, force
         fr[c, 2] = phi
         fr[c, 3] += phi * d
         acc_r[5, c] = phi * acc_r[coupler.A_INV_M, c]  # phi/m, the rows' factor below
-    for j in range(n4):
+    for j in range(v.shape[0] - n3):
         for c in range(B):
             vdd[n3 + j, c] -= acc_r[5, c] * work_r[1, j, c]
     _rocker_forces(fr, forces, B)

@@ -375,14 +375,9 @@ def coupler_solve(v, vd, p, nonlinear, vdd, work, acc, forces):
     (in the block's loops they live in rows of ``acc``, which the compiler must reload
     at every station), the same arithmetic in the same order: the same numbers.
     """
-    n = v.shape[0]
     B = v.shape[1]
-    for c in range(B):
-        acc[A_INV2L, c] = 0.5 / p[c, P_L]
-        acc[A_INV_M, c] = 1.0 / p[c, P_M]
-        acc[A_INV_L3, c] = 1.0 / p[c, P_L3]
-    # 1/W_i: 1/(2l) inside, 1/(1.5 l) at the end masses, 1/l for a single mass.
-    end_weight = 2.0 if n == 1 else 4.0 / 3.0
+    _inverses(p, acc, B)
+    end_weight = _end_weight(v.shape[0])
     if B == 1:
         # The model's branches taken out of the loops (numba folds the constant).
         if nonlinear:
@@ -391,6 +386,30 @@ def coupler_solve(v, vd, p, nonlinear, vdd, work, acc, forces):
             _solve_one(v, vd, p, False, vdd, work, acc, forces, end_weight)
     else:
         _solve_block(v, vd, p, nonlinear, vdd, work, acc, forces, end_weight)
+
+
+@njit(cache=True, inline="always")
+def solve_one(v, vd, p, nonlinear, vdd, work, acc, forces):
+    """``coupler_solve`` for a block of one with a constant model (``nonlinear`` True or
+    False): for a caller that inlines each link's solve (the elastic four-bar's single
+    case), which saves it a call's passing of seven arrays, field by field."""
+    _inverses(p, acc, 1)
+    _solve_one(v, vd, p, nonlinear, vdd, work, acc, forces, _end_weight(v.shape[0]))
+
+
+@njit(cache=True, inline="always")
+def _inverses(p, acc, B):
+    """The rows ``A_INV2L``, ``A_INV_M``, ``A_INV_L3`` of ``acc``: 1/(2l), 1/m, 1/L3."""
+    for c in range(B):
+        acc[A_INV2L, c] = 0.5 / p[c, P_L]
+        acc[A_INV_M, c] = 1.0 / p[c, P_M]
+        acc[A_INV_L3, c] = 1.0 / p[c, P_L3]
+
+
+@njit(cache=True, inline="always")
+def _end_weight(n):
+    """1/W_i over 1/(2l) at the end masses: 1/(1.5 l) at each, 1/l for a single mass."""
+    return 2.0 if n == 1 else 4.0 / 3.0
 
 
 @njit(cache=True, inline="always")
