@@ -61,6 +61,9 @@ LINK_ACC = max(coupler.N_ACC, fs.N_ACC)
 #: loop's terms of ``two_chord_terms``: d alpha/d d2delta of the link's own chord and of
 #: the other's [rad/m], and C (coupler) or S (rocker) [1].
 K_OWN, K_OTHER, K_TURN = fs.R_FSEC, fs.R_TAN, fs.R_KF
+#: The most masses (both links) of a single case whose links' solves are inlined
+#: (``_nonlinear_one``).
+INLINE_MASSES = 40
 
 # Each link's solve, compiled once as a function of its own: inlined (as the slider-crank's
 # kernel has it), its four calls here doubled the kernels' compile time from cold.
@@ -129,7 +132,7 @@ def response(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work, acc, 
         Output: the joint forces [N], the coupler's in its frame, then the rocker's in its.
     """
     if v.shape[1] == 1:
-        if model == MODEL_NONLINEAR and split(p) > 0:
+        if model == MODEL_NONLINEAR and split(p) > 0 and v.shape[0] <= INLINE_MASSES:
             _rocker_frame(rigid_tables, table_of_case, row, p[:1], acc[LINK_ACC:], 1)
             _nonlinear_one(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces)
         else:
@@ -206,9 +209,11 @@ def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, force
 
 
 # ``_nonlinear`` for a single case, each link's solve inlined: that saves two calls, each
-# passing seven arrays field by field, about 30 ns an evaluation in all (n = 5 per link, 860
-# against 730 ns per RK4 step). Inlined into the block's kernel as well, they tripled the
-# cold compile of ``response`` (26 s to 79 s), so the block keeps its calls.
+# passing seven arrays field by field, about 25 ns an evaluation (an RK4 step 0.88 of its
+# time at n = 5 per link, 0.90-0.94 at n = 9: ``python benchmarks/versions.py fbc45f9
+# HEAD``, its third table, with fbc45f9 the commit before it). From n = 31 per link it gains nothing, and at n = 127 it cost 5-7 %: there
+# the calls stay (``INLINE_MASSES``). Inlined into the block's kernel as well, the solves
+# tripled the cold compile of ``response`` (26 s to 79 s), so the block keeps its calls.
 @njit(cache=True, inline="always")
 def _nonlinear_one(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, forces):
     """``_nonlinear`` for a block of one."""
