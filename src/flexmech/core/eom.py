@@ -29,6 +29,14 @@ storing its history) and 0.32 (elastic four-bar) of what it did at n = 5, the sa
 allocate: its scratch comes from ``scratch`` (the foreshortening march's state and
 lanes are rows of it); the integrators, which allocate, keep the counts.
 
+Calls: a kernel compiled on its own is called with each array argument passed field by
+field (its pointer, shape and strides), about 12 ns for a link's solve of seven arrays. A
+single case pays that alone, so a right-hand side may inline, in its block-of-one branch,
+what it calls once an evaluation: the elastic four-bar's single case inlines both links'
+solves (``four_bar.elastic._nonlinear_one``, up to ``INLINE_MASSES`` masses), 0.88 of its
+RK4 step at n = 5 per link. A block keeps its calls: the inlined copies add to the cold
+compile (in both of ``elastic.response``'s branches they tripled it).
+
 Every linkage follows the same array protocol, described in ``evaluate``. A linkage
 may have several models of its elastic link, by code (slider-crank: ``MODEL_*`` of
 ``flexmech.core.layout``); where they have kernels of their own, the same call sites

@@ -211,7 +211,7 @@ def _nonlinear(rigid_tables, table_of_case, row, v, vd, p, vdd, work, acc, force
 # ``_nonlinear`` for a single case, each link's solve inlined: that saves two calls, each
 # passing seven arrays field by field, about 25 ns an evaluation (an RK4 step 0.88 of its
 # time at n = 5 per link, 0.90-0.94 at n = 9: the third table of ``python
-# benchmarks/versions.py fbc45f9 HEAD``, fbc45f9 the commit before it). From n = 31 per
+# benchmarks/versions.py fbc45f9 f855265``). From n = 31 per
 # link it gains nothing, and at n = 127 it cost 5-7 %: there the calls stay
 # (``INLINE_MASSES``). Inlined into the block's kernel as well, the solves tripled the cold
 # compile of ``response`` (26 s to 79 s), so the block keeps its calls.
