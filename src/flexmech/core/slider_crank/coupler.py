@@ -390,9 +390,21 @@ def coupler_solve(v, vd, p, nonlinear, vdd, work, acc, forces):
 
 @njit(cache=True, inline="always")
 def solve_one(v, vd, p, nonlinear, vdd, work, acc, forces):
-    """``coupler_solve`` for a block of one with a constant model (``nonlinear`` True or
-    False): for a caller that inlines each link's solve (the elastic four-bar's single
-    case), which saves it a call's passing of seven arrays, field by field."""
+    """``coupler_solve`` for a block of one with a constant model: for a caller that
+    inlines each link's solve (the elastic four-bar's single case), which saves it a
+    call's passing of seven arrays, field by field (``eom``, "Calls").
+
+    Parameters
+    ----------
+    v, vd : ndarray, shape (n, 1)
+        The link's deflections [m] and rates [m/s].
+    p : ndarray, shape (1, N_CONSTANTS)
+        The link's constants, as ``coupler_solve``.
+    nonlinear : bool
+        True (all terms) or False (linearised), a constant at the call site.
+    vdd, work, acc, forces : ndarray
+        As ``coupler_solve``, for one case.
+    """
     _inverses(p, acc, 1)
     _solve_one(v, vd, p, nonlinear, vdd, work, acc, forces, _end_weight(v.shape[0]))
 
