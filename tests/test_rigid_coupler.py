@@ -139,16 +139,16 @@ def test_the_elastic_rocker_is_what_the_checks_and_the_damping_see():
 
 
 def test_what_has_no_elastic_link_says_so():
-    with pytest.raises(ParameterError, match=r"n_masses = 0 \(a rigid coupler\) is not allowed"):
-        FourBar(n_masses=0)
+    # Both links rigid is the rigid four-bar (tests/test_rigid_four_bar.py); the slider-
+    # crank has no rigid coupler.
+    assert FourBar(n_masses=0).link_beams() == ()
     with pytest.raises(ParameterError, match="n_masses = 0 is not allowed: .* whole number >= 1"):
         flexmech.simulate(n_masses=0)  # the slider-crank's coupler is elastic
     with pytest.raises(ParameterError, match="coupler_inertia_ratio = 0.0 is not allowed"):
         FourBar(n_masses=0, rocker_n_masses=3, coupler_inertia_ratio=0.0)
-    # 0 in the forms every whole number takes: a rigid rocker, then no elastic link.
+    # 0 in the forms every whole number takes.
     assert FourBar(rocker_n_masses="0.0").rocker_n_masses == 0
-    with pytest.raises(ParameterError, match=r"n_masses = 0 \(a rigid coupler\)"):
-        FourBar(n_masses="0e0", rocker_n_masses=0.0)
+    assert FourBar(n_masses="0e0", rocker_n_masses=0.0).n_coordinates == 0
 
 
 def test_shooting_and_floquet_take_the_rocker_alone():

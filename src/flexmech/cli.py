@@ -336,11 +336,13 @@ def _simulate(args) -> int:
         rho_inf=args.rho_inf,
     )
     write_dataset(ds, args.output)
-    name = "midpoint_deflection" if "midpoint_deflection" in ds else "rocker_midpoint_deflection"
-    peak = float(abs(ds[name]).max())
-    what = "midpoint deflection" if name == "midpoint_deflection" else "rocker midpoint deflection"
     cycles = ds.attrs["cycles"]
-    print(f"wrote {args.output}: peak |{what}| {peak:.6g} m over {cycles:g} revolutions")
+    for name in ("midpoint_deflection", "rocker_midpoint_deflection", "crank_torque"):
+        if name in ds:  # the first elastic link's; the rigid four-bar's torque
+            break
+    peak = float(abs(ds[name]).max())
+    what = f"{name.replace('_', ' ')}| {peak:.6g} {ds[name].attrs['units']}"
+    print(f"wrote {args.output}: peak |{what} over {cycles:g} revolutions")
     return 0
 
 

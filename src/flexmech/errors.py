@@ -8,19 +8,23 @@ class ParameterError(ValueError):
 
 
 class SolverError(RuntimeError):
-    """The integration could not be carried to the end (the state or Newton failed).
+    """The integration could not be carried to the end (the state or Newton failed, a dask
+    cluster did not start or its worker died).
 
     Parameters
     ----------
     message : str
         What failed, and where.
-    status : int
-        The status code (``flexmech.core.layout``).
+    status : int or None
+        The status code (``flexmech.core.layout``); None (default) where no case failed
+        (a dask cluster that did not start, a worker that died).
     crank_angle_deg : float
-        Crank angle at which the case was stopped [degree] (NaN if unknown).
+        Crank angle at which the case was stopped [degree] (NaN, the default, if unknown).
     """
 
-    def __init__(self, message: str, status: int, crank_angle_deg: float):
+    def __init__(
+        self, message: str, status: int | None = None, crank_angle_deg: float = float("nan")
+    ):
         super().__init__(message)
         self.status = status
         self.crank_angle_deg = crank_angle_deg

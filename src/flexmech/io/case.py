@@ -58,6 +58,14 @@ ELASTIC_ROCKER_SUMMARY = (
     "driving torque, with the case's mechanism and integration step."
 )
 
+#: The same of the rigid four-bar's (no elastic link).
+RIGID_TITLE = "flexmech case: rigid four-bar, one case"
+RIGID_SUMMARY = (
+    "One case of the four-bar O2 A B O4 whose coupler AB (a bar of the given inertia) and "
+    "rocker O4B are both rigid: over crank angle, the joint forces on the coupler at the "
+    "crank pin A and the rocker pin B and the crank's driving torque of its kinematics "
+    "(Newton-Euler), with the case's mechanism."
+)
 RIGID_COUPLER_TITLE = "flexmech case: four-bar with a rigid coupler and an elastic rocker"
 RIGID_COUPLER_SUMMARY = (
     "One case of the four-bar O2 A B O4 whose coupler AB is rigid (a bar of the given "
@@ -108,6 +116,9 @@ def linkage_part(mech: Mechanism) -> tuple[dict, dict, tuple[str, str]]:
         if not mech.coupler_elastic:
             data["coupler_inertia"] = ((), mech.I3)
         attrs = {"linkage": "four-bar", "branch": mech.branch, "mechanism_source": FOUR_BAR_SOURCE}
+        if not mech.coupler_elastic and not mech.rocker_elastic:
+            attrs.update(coupler="rigid", rocker="rigid")
+            return data, attrs, (RIGID_TITLE, RIGID_SUMMARY)
         if not mech.coupler_elastic:
             attrs.update(coupler="rigid", rocker="elastic")
             return data, attrs, (RIGID_COUPLER_TITLE, RIGID_COUPLER_SUMMARY)

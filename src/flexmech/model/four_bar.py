@@ -163,9 +163,11 @@ class FourBar(Mechanism):
         The elastic rocker's Young's modulus [Pa], density [kg/m^3], section width and
         height [m], each > 0; None (default): the coupler's ``E``, ``rho``, ``b``, ``h``.
     n_masses : int
-        The coupler's lumped masses, as ``Mechanism``'s (default 9); 0 with an elastic
-        rocker: the coupler is rigid, a bar of mass M3 = rho b h L3 (its section's) with
-        its centre at mid-chord and the inertia below (``docs/model.md``, Section 14).
+        The coupler's lumped masses, as ``Mechanism``'s (default 9); 0: the coupler is
+        rigid, a bar of mass M3 = rho b h L3 (its section's) with its centre at mid-chord
+        and the inertia below (``docs/model.md``, Section 14); with a rigid rocker too, the
+        linkage is the rigid four-bar, whose state is empty (its run gives the joint forces
+        and the torque of its kinematics).
     coupler_inertia_ratio : float
         A rigid coupler's moment of inertia about its centre over M3 L3^2 [1], > 0; 1/12
         (default) is a uniform bar. Not used by an elastic coupler.
@@ -217,17 +219,9 @@ class FourBar(Mechanism):
         super().__post_init__()
 
     def _checked_n_masses(self, value, what: str) -> int:
-        """As ``Mechanism``'s, and 0, a rigid coupler, where the rocker is elastic."""
-        n = non_negative_int("n_masses", value, what)
-        if n:
-            return n
-        if not self.rocker_elastic:
-            raise ParameterError(
-                "n_masses = 0 (a rigid coupler) is not allowed with a rigid rocker: a "
-                "linkage with no elastic link has nothing to integrate; give n_masses >= 1 "
-                "or rocker_n_masses >= 1"
-            )
-        return 0
+        """As ``Mechanism``'s, and 0, a rigid coupler (with a rigid rocker too: the rigid
+        four-bar, ``docs/model.md``, Section 14)."""
+        return non_negative_int("n_masses", value, what)
 
     @classmethod
     def turns_fully(cls, length_ratio, ground_ratio, rocker_ratio, **_):
@@ -348,7 +342,7 @@ class FourBar(Mechanism):
 
     def link_beams(self) -> tuple[Mechanism, ...]:
         """The elastic links as beams: the coupler (this four-bar, its rocker rigid), and
-        an elastic rocker's ``rocker_beam``.
+        an elastic rocker's ``rocker_beam``; none for the rigid four-bar.
 
         Returns
         -------
@@ -356,7 +350,7 @@ class FourBar(Mechanism):
             One per elastic link, in the order of the state's coordinates.
         """
         if not self.rocker_elastic:
-            return (self,)
+            return (self,) if self.coupler_elastic else ()
         if not self.coupler_elastic:
             return (self.rocker_beam(),)
         return self.replace(rocker_n_masses=0), self.rocker_beam()

@@ -37,6 +37,14 @@ FIELD_DESCRIPTIONS = {
 }
 
 
+#: The start of the one-line refusal of what needs an elastic link, for the rigid
+#: four-bar; the caller ends it with what is missing.
+NO_ELASTIC_LINK = (
+    "the linkage has no elastic link (n_masses = 0 and rocker_n_masses = 0, the rigid "
+    "four-bar), so "
+)
+
+
 @dataclass(frozen=True)
 class Mechanism:
     """Slider-crank with a rigid crank and an elastic pin-ended coupler, in-line or offset.
@@ -326,8 +334,31 @@ class Mechanism:
     @property
     def link_omega1(self) -> float:
         """First natural frequency at rest of the first elastic link [rad/s]: the coupler's
-        ``omega1``; a four-bar's rigid coupler's: its elastic rocker's."""
+        ``omega1``; a four-bar's rigid coupler's: its elastic rocker's.
+
+        Raises
+        ------
+        ParameterError
+            For the rigid four-bar (no elastic link): it has no natural frequency.
+        """
+        self.require_elastic_link("it has no natural frequency")
         return self.link_beams()[0].omega1
+
+    def require_elastic_link(self, why: str) -> None:
+        """Refuse, in one line, what needs an elastic link, for the rigid four-bar.
+
+        Parameters
+        ----------
+        why : str
+            The end of the message: what the linkage lacks without one.
+
+        Raises
+        ------
+        ParameterError
+            If the linkage has no elastic link (``link_beams`` is empty).
+        """
+        if not self.link_beams():
+            raise ParameterError(NO_ELASTIC_LINK + why)
 
     @property
     def coupler_elastic(self) -> bool:

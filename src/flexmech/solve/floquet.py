@@ -153,11 +153,15 @@ def monodromy(
     ------
     ParameterError
         For an unknown ``method``, a step count the method cannot take (named in the
-        message), or a monodromy too large for memory or time (``budget``).
+        message), a monodromy too large for memory or time (``budget``), or the rigid
+        four-bar (no elastic link: no state).
     SolverError
         If a run failed: its state became non-finite, or Newton did not converge (at the
         finest default step tried, or at the step given). Never a verdict.
     """
+    mech.require_elastic_link(
+        "it has no Floquet multipliers: its motion is its kinematics, periodic by construction"
+    )
     if method not in METHODS:
         raise ParameterError(
             f"method = {method!r} is not allowed: choose one of {', '.join(METHODS)}"

@@ -171,14 +171,8 @@ class ElasticRockerLinkage(Linkage):
             The coupler's rows, then the rocker's.
         """
         rocker = rocker_columns(columns, count)
-        n3 = np.broadcast_to(np.asarray(columns["n_masses"]), count)
-        own = kernel_constants({**columns, "n_masses": np.maximum(n3, 1)}, count)
+        own = kernel_constants(columns, count)
         own[:, layout.P_M4] = rocker["rho"] * rocker["b"] * rocker["h"] * rocker["L3"]
-        # A rigid coupler (n3 = 0): its whole mass in P_M, its inertia about A in P_EI.
-        rigid = n3 == 0
-        M3, L3 = own[:, layout.P_M], own[:, layout.P_L3]
-        kappa = 0.25 + np.broadcast_to(np.asarray(columns["coupler_inertia_ratio"]), count)
-        own[rigid, layout.P_EI] = (kappa * M3 * L3**2)[rigid]
         beam = kernel_constants(rocker, count)
         beam[:, layout.P_SPLIT] = np.broadcast_to(columns["n_masses"], count)
         return np.vstack([own, beam])
@@ -288,10 +282,13 @@ def kernel_constants(columns: Mapping, count: int) -> np.ndarray:
     ndarray, shape (count, N_CONSTANTS)
         L2 [m], L3 [m], omega2 [rad/s], m = M3/n [kg], M4 [kg], EI [N m^2],
         l = L3/(2n) [m], (h/2)/I [1/m^3], the divergence bound L3 [m], and the Rayleigh
-        alpha [1/s], beta [s] of each case, in the columns ``P_*``.
+        alpha [1/s], beta [s] of each case, in the columns ``P_*``. A rigid coupler (a
+        four-bar's, n = 0): its whole mass M3 in ``P_M``, its inertia about A,
+        M3 L3^2 (1/4 + coupler_inertia_ratio), in ``P_EI``, l = L3/2 (unused).
     """
     col = {k: np.broadcast_to(np.asarray(v), count) for k, v in columns.items()}
-    n = col["n_masses"].astype(np.int64)
+    rigid = col["n_masses"] == 0
+    n = np.maximum(col["n_masses"], 1).astype(np.int64)
     A = col["b"] * col["h"]
     I = col["b"] * col["h"] ** 3 / 12  # noqa: E741 - the symbol of beam theory
     M3 = col["rho"] * A * col["L3"]
@@ -307,4 +304,7 @@ def kernel_constants(columns: Mapping, count: int) -> np.ndarray:
     p[:, layout.P_BOUND] = col["L3"]
     p[:, layout.P_ALPHA] = col["rayleigh_alpha"]
     p[:, layout.P_BETA] = col["rayleigh_beta"]
+    if rigid.any():
+        kappa = 0.25 + col["coupler_inertia_ratio"]
+        p[rigid, layout.P_EI] = (kappa * M3 * col["L3"] ** 2)[rigid]
     return p

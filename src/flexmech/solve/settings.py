@@ -294,8 +294,8 @@ def rk4_step_limit_bound(mech: Mechanism) -> float:
         links'.
     """
     links = mech.link_beams()
-    if links != (mech,):  # the linkage's elastic links, each a beam of its own
-        return min(rk4_step_limit_bound(link) for link in links)
+    if links != (mech,):  # the linkage's elastic links, each a beam of its own; none: inf
+        return min((rk4_step_limit_bound(link) for link in links), default=math.inf)
     return RK4_STABILITY_BOUND / highest_frequency_bound(mech)
 
 
@@ -336,8 +336,8 @@ def rk4_step_limit(mech: Mechanism) -> float:
         (``budget.require_memory``), or the damping leaves RK4 no stable step.
     """
     links = mech.link_beams()
-    if links != (mech,):  # the highest frequency of all the elastic links
-        return min(rk4_step_limit(link) for link in links)
+    if links != (mech,):  # the highest frequency of all the elastic links; none: inf
+        return min((rk4_step_limit(link) for link in links), default=math.inf)
     n = mech.n_masses
     budget.require_memory(
         f"the lumped spectrum of n_masses = {n} (a dense {n} x {n} eigenproblem)",

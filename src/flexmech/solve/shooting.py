@@ -53,11 +53,15 @@ def shoot(
     Raises
     ------
     ParameterError
-        If the step is refused, or a revolution is too large (``drivers.revolution``).
+        If the step is refused, a revolution is too large (``drivers.revolution``), or the
+        linkage is the rigid four-bar (no elastic link: no state).
     SolverError
         If a revolution fails, or Newton does not converge in ``max_iter`` iterations: a
         failed computation, not bad input.
     """
+    mech.require_elastic_link(
+        "it has no steady state to shoot for: its motion is its kinematics, periodic from the start"
+    )
     settings = settings or Settings()
     steps = resolve_steps(mech, settings)
     n = mech.n_coordinates

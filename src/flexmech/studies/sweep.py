@@ -561,13 +561,20 @@ def sweep_attributes(sweep: Sweep, content: str = "summary measures") -> dict:
     links = "coupler"
     if getattr(base, "rocker_elastic", False):
         links = "coupler and rocker" if base.coupler_elastic else "rocker"
+    subject = f"elastic {what} {links}"
+    measures = (
+        "per case (of each elastic link) the peak and RMS midpoint deflection, the peak "
+        "bending stress and where it occurs, the peak joint forces, omega2/omega1 and the "
+        "status"
+    )
+    coupler_masses = sweep.axes.get("n_masses", [base.n_masses])
+    if not getattr(base, "rocker_elastic", True) and not any(coupler_masses):
+        subject, measures = "rigid four-bar", "per case the peak joint forces and the status"
     attrs = {
         **global_attributes(
-            f"flexmech sweep {sweep.name!r}: {content} of the elastic {what} {links}",
-            f"The design-space sweep {sweep.name!r} of the elastic {what} {links} over "
-            f"{', '.join(sweep.axes)}, one case per point of their product: per case (of each "
-            "elastic link) the peak and RMS midpoint deflection, the peak bending stress and "
-            "where it occurs, the peak joint forces, omega2/omega1 and the status (the "
+            f"flexmech sweep {sweep.name!r}: {content} of the {subject}",
+            f"The design-space sweep {sweep.name!r} of the {subject} over "
+            f"{', '.join(sweep.axes)}, one case per point of their product: {measures} (the "
             "summary); the full histories of the cases the sweep selects (the histories).",
         ),
         "sweep_name": sweep.name,

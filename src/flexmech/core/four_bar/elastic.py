@@ -33,7 +33,6 @@ from ..layout import (
     MODEL_FORESHORTENING,
     MODEL_LINEAR,
     MODEL_NONLINEAR,
-    P_EI,
     P_L,
     P_L3,
     P_M,
@@ -471,16 +470,16 @@ def _rigid_coupler(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work,
             t = table_of_case[c]
             s = rigid_tables[t, row, R_S34]
             k = rigid_tables[t, row, R_C34]
-            Fy = _rigid_coupler_Fy(pc, acc_c, c)
+            Fy = coupler.rigid_coupler_Fy(pc, acc_c, c)
             acc_r[5, c] = -((acc_c[5, c] + acc_c[6, c] * Fy) * k - Fy * s)
         _link_solve(v, vd, pr, MODEL_LINEAR, vdd, work_r, acc_r, fr)
         for c in range(B):
             t = table_of_case[c]
             s = rigid_tables[t, row, R_S34]
             k = rigid_tables[t, row, R_C34]
-            Fy = _rigid_coupler_Fy(pc, acc_c, c)
+            Fy = coupler.rigid_coupler_Fy(pc, acc_c, c)
             Fx = -(fr[c, 3] + Fy * k) / s  # F43 . n4 = -F34_y
-            _rigid_coupler_forces(pc, acc_c, c, Fx, Fy, forces)
+            coupler.rigid_coupler_forces(pc, acc_c, c, Fx, Fy, forces)
             phi = -(Fx * k - Fy * s)
             fr[c, 0] += fr[c, 2] - phi
             fr[c, 2] = phi
@@ -493,9 +492,9 @@ def _rigid_coupler(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work,
         s = rigid_tables[t, row, R_S34]
         k = rigid_tables[t, row, R_C34]
         d = acc_r[R_D, c]
-        Fy = _rigid_coupler_Fy(pc, acc_c, c)
+        Fy = coupler.rigid_coupler_Fy(pc, acc_c, c)
         Fx = (fr[c, 3] + Fy * (d * s + k)) / (d * k - s)  # F43 . (d e4 - n4) = c
-        _rigid_coupler_forces(pc, acc_c, c, Fx, Fy, forces)
+        coupler.rigid_coupler_forces(pc, acc_c, c, Fx, Fy, forces)
         phi = -(Fx * k - Fy * s)
         fr[c, 0] -= phi
         fr[c, 1] -= phi * (d + acc_r[R_TOTAL, c])
@@ -506,23 +505,6 @@ def _rigid_coupler(rigid_tables, table_of_case, row, v, vd, p, model, vdd, work,
         for c in range(B):
             vdd[j, c] -= acc_r[5, c] * work_r[1, j, c]
     _rocker_forces(fr, forces, B)
-
-
-@njit(cache=True, inline="always")
-def _rigid_coupler_Fy(pc, acc_c, c):
-    """F43_y of a rigid coupler from its moment about A: (M3 (L3/2) aA_y + I_A alpha3)/L3."""
-    return 0.5 * pc[c, P_M] * acc_c[1, c] + pc[c, P_EI] * acc_c[3, c] / pc[c, P_L3]
-
-
-@njit(cache=True, inline="always")
-def _rigid_coupler_forces(pc, acc_c, c, Fx, Fy, forces):
-    """A rigid coupler's forces in its frame: F43 = (Fx, Fy) at B, F23 = M3 aG - F43 at A,
-    aG = aA + alpha3 (L3/2) j3 - omega3^2 (L3/2) e3."""
-    half = 0.5 * pc[c, P_L3]
-    forces[c, 0] = pc[c, P_M] * (acc_c[0, c] - acc_c[2, c] * half) - Fx
-    forces[c, 1] = pc[c, P_M] * (acc_c[1, c] + acc_c[3, c] * half) - Fy
-    forces[c, 2] = Fx
-    forces[c, 3] = Fy
 
 
 @njit(cache=True, inline="always")

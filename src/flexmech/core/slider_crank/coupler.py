@@ -377,6 +377,9 @@ def coupler_solve(v, vd, p, nonlinear, vdd, work, acc, forces):
     """
     B = v.shape[1]
     _inverses(p, acc, B)
+    if v.shape[0] == 0:
+        _rigid_solve(p, acc, forces, B)
+        return
     end_weight = _end_weight(v.shape[0])
     if B == 1:
         # The model's branches taken out of the loops (numba folds the constant).
@@ -386,6 +389,63 @@ def coupler_solve(v, vd, p, nonlinear, vdd, work, acc, forces):
             _solve_one(v, vd, p, False, vdd, work, acc, forces, end_weight)
     else:
         _solve_block(v, vd, p, nonlinear, vdd, work, acc, forces, end_weight)
+
+
+@njit(cache=True, inline="always")
+def _rigid_solve(p, acc, forces, B):
+    """``coupler_solve`` of a rigid coupler (n = 0, the rigid four-bar's): its joint forces
+    from its moment about A and its balance, with the condition at its second pin."""
+    for c in range(B):
+        Fy = rigid_coupler_Fy(p, acc, c)
+        rigid_coupler_forces(p, acc, c, acc[5, c] + acc[6, c] * Fy, Fy, forces)
+
+
+@njit(cache=True, inline="always")
+def rigid_coupler_Fy(p, acc, c):
+    """F_y at the second pin of a rigid coupler from its moment about its first pin A:
+    (M3 (L3/2) aA_y + I_A alpha3)/L3 (``docs/model.md``, Section 14).
+
+    Parameters
+    ----------
+    p : ndarray, shape (B, N_CONSTANTS)
+        The coupler's constants: M3 in ``P_M``, I_A in ``P_EI``, L3 (``kernel_constants``
+        of a rigid coupler).
+    acc : ndarray, shape (N_ACC, B)
+        Rows 0-6 as ``coupler_solve``'s: aA_y [m/s^2] and alpha3 [rad/s^2] are read.
+    c : int
+        The case.
+
+    Returns
+    -------
+    float
+        F_y [N], in the coupler's frame.
+    """
+    return 0.5 * p[c, P_M] * acc[1, c] + p[c, P_EI] * acc[3, c] / p[c, P_L3]
+
+
+@njit(cache=True, inline="always")
+def rigid_coupler_forces(p, acc, c, Fx, Fy, forces):
+    """A rigid coupler's joint forces in its frame: F43 = (Fx, Fy) at its second pin,
+    F23 = M3 aG - F43 at A, aG = aA + alpha3 (L3/2) j3 - omega3^2 (L3/2) i3.
+
+    Parameters
+    ----------
+    p : ndarray, shape (B, N_CONSTANTS)
+        The coupler's constants, as ``rigid_coupler_Fy``.
+    acc : ndarray, shape (N_ACC, B)
+        Rows 0-3 as ``coupler_solve``'s (aA_x, aA_y, omega3^2, alpha3).
+    c : int
+        The case.
+    Fx, Fy : float
+        The force on the coupler at its second pin, in its frame [N].
+    forces : ndarray, shape (B, >= 4)
+        Output: row c gets (F23_x, F23_y, F43_x, F43_y) [N].
+    """
+    half = 0.5 * p[c, P_L3]
+    forces[c, 0] = p[c, P_M] * (acc[0, c] - acc[2, c] * half) - Fx
+    forces[c, 1] = p[c, P_M] * (acc[1, c] + acc[3, c] * half) - Fy
+    forces[c, 2] = Fx
+    forces[c, 3] = Fy
 
 
 @njit(cache=True, inline="always")
@@ -583,7 +643,8 @@ def summarise(v, forces, p, c, last, summary, moments):
     moments : ndarray, shape (n, B)
         Bending moments of the same evaluation [N m].
     """
-    summarise_link(v, p[c, P_SIGMA], c, last, summary, moments, S_PEAK_MID)
+    if v.shape[0] > 0:  # a rigid coupler (the rigid four-bar's): its columns stay 0
+        summarise_link(v, p[c, P_SIGMA], c, last, summary, moments, S_PEAK_MID)
     summarise_forces(forces, c, summary)
 
 
