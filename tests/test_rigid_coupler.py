@@ -202,9 +202,9 @@ def test_a_sweep_takes_the_rigid_coupler_beside_elastic_ones():
         peak = np.abs(one["rocker_midpoint_deflection"].values).max()
         assert float(ds["peak_rocker_midpoint_deflection"][k]) == peak
         assert np.isnan(float(ds["peak_midpoint_deflection"][k])) == (n == 0)
-    # The config: the same axis is taken with an elastic rocker, refused in one line
-    # without one (the four-bar's rule) and on the slider-crank (whose coupler is its only
-    # elastic link).
+    # The config: the same axis is taken with an elastic rocker and without one (the rigid
+    # four-bar's cases beside the elastic coupler's), and refused in one line on the
+    # slider-crank (whose coupler is its only elastic link).
     config = reduced_config()
     config["sweeps"] = {
         "rc": {
@@ -215,8 +215,7 @@ def test_a_sweep_takes_the_rigid_coupler_beside_elastic_ones():
     }
     validate_config(config)
     config["sweeps"]["rc"]["rocker_n_masses"] = 0
-    with pytest.raises(ParameterError, match=r"n_masses = 0 \(a rigid coupler\) is not allowed"):
-        validate_config(config)
+    validate_config(config)
     config["sweeps"] = {"sc": {"parameters": {"n_masses": [0, 3]}}}
     with pytest.raises(ParameterError, match="n_masses = 0 is not allowed: .* whole number >= 1"):
         validate_config(config)
