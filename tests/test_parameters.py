@@ -47,9 +47,9 @@ BAD = [
     ("length_ratio", 1.0, "must lie in (0, 1)"),
     ("length_ratio", 0.0, "must lie in (0, 1)"),
     ("length_ratio", 1.5, "must lie in (0, 1)"),
-    ("n_masses", 0, "whole number >= 1"),
-    ("n_masses", 2.5, "whole number >= 1"),
-    ("n_masses", True, "whole number >= 1"),
+    ("n_masses", -1, "whole number >= 0"),
+    ("n_masses", 2.5, "whole number >= 0"),
+    ("n_masses", True, "whole number >= 0"),
 ]
 
 

@@ -43,7 +43,7 @@ BAD = {
         ("grid", {"length_ratio": [0.0]}),
         "length_ratio",
     ),
-    "n < 1": (dict(n_masses=0), ["--n-masses", "0"], ("grid", {"n_masses": [0]}), "n_masses"),
+    "n < 0": (dict(n_masses=-1), ["--n-masses", "-1"], ("grid", {"n_masses": [-1]}), "n_masses"),
     "fractional n": (
         dict(n_masses=2.5),
         ["--n-masses", "2.5"],

@@ -139,11 +139,11 @@ def test_the_elastic_rocker_is_what_the_checks_and_the_damping_see():
 
 
 def test_what_has_no_elastic_link_says_so():
-    # Both links rigid is the rigid four-bar (tests/test_rigid_four_bar.py); the slider-
-    # crank has no rigid coupler.
-    assert FourBar(n_masses=0).link_beams() == ()
-    with pytest.raises(ParameterError, match="n_masses = 0 is not allowed: .* whole number >= 1"):
-        flexmech.simulate(n_masses=0)  # the slider-crank's coupler is elastic
+    # Both links rigid is the rigid four-bar, a rigid coupler the rigid slider-crank
+    # (tests/test_rigid_linkages.py).
+    assert FourBar(n_masses=0).link_beams() == flexmech.Mechanism(n_masses=0).link_beams() == ()
+    with pytest.raises(ParameterError, match="n_masses = -1 is not allowed: .* whole number >= 0"):
+        flexmech.simulate(n_masses=-1)
     with pytest.raises(ParameterError, match="coupler_inertia_ratio = 0.0 is not allowed"):
         FourBar(n_masses=0, rocker_n_masses=3, coupler_inertia_ratio=0.0)
     # 0 in the forms every whole number takes.
@@ -203,8 +203,8 @@ def test_a_sweep_takes_the_rigid_coupler_beside_elastic_ones():
         assert float(ds["peak_rocker_midpoint_deflection"][k]) == peak
         assert np.isnan(float(ds["peak_midpoint_deflection"][k])) == (n == 0)
     # The config: the same axis is taken with an elastic rocker and without one (the rigid
-    # four-bar's cases beside the elastic coupler's), and refused in one line on the
-    # slider-crank (whose coupler is its only elastic link).
+    # four-bar's cases beside the elastic coupler's), and on the slider-crank (the rigid
+    # slider-crank's beside them); a negative n is refused in one line.
     config = reduced_config()
     config["sweeps"] = {
         "rc": {
@@ -217,5 +217,7 @@ def test_a_sweep_takes_the_rigid_coupler_beside_elastic_ones():
     config["sweeps"]["rc"]["rocker_n_masses"] = 0
     validate_config(config)
     config["sweeps"] = {"sc": {"parameters": {"n_masses": [0, 3]}}}
-    with pytest.raises(ParameterError, match="n_masses = 0 is not allowed: .* whole number >= 1"):
+    validate_config(config)
+    config["sweeps"] = {"sc": {"parameters": {"n_masses": [-1, 3]}}}
+    with pytest.raises(ParameterError, match="n_masses"):
         validate_config(config)

@@ -124,7 +124,7 @@ def test_cli_writes_the_dataset(tmp_path):
     "args, message",
     [
         (["--length-ratio", "1.2"], "length_ratio = 1.2 is not allowed"),
-        (["--n-masses", "0"], "n_masses = 0 is not allowed"),
+        (["--n-masses", "-1"], "n_masses = -1 is not allowed"),
         (["--E", "-1"], "E = -1.0 is not allowed"),
         (["--cycles", "0"], "cycles = 0.0 is not allowed"),
         (["--steps-per-cycle", "360"], "stability limit"),

@@ -66,6 +66,13 @@ RIGID_SUMMARY = (
     "crank pin A and the rocker pin B and the crank's driving torque of its kinematics "
     "(Newton-Euler), with the case's mechanism."
 )
+RIGID_SLIDER_CRANK_TITLE = "flexmech case: rigid slider-crank, one case"
+RIGID_SLIDER_CRANK_SUMMARY = (
+    "One case of the slider-crank whose coupler AB is rigid (a uniform bar of its section): "
+    "over crank angle, the joint forces on the coupler at the crank pin A and the slider pin "
+    "B and the crank's driving torque of its kinematics (Newton-Euler), with the case's "
+    "mechanism."
+)
 RIGID_COUPLER_TITLE = "flexmech case: four-bar with a rigid coupler and an elastic rocker"
 RIGID_COUPLER_SUMMARY = (
     "One case of the four-bar O2 A B O4 whose coupler AB is rigid (a bar of the given "
@@ -127,6 +134,10 @@ def linkage_part(mech: Mechanism) -> tuple[dict, dict, tuple[str, str]]:
             return data, attrs, (ELASTIC_ROCKER_TITLE, ELASTIC_ROCKER_SUMMARY)
         return data, attrs, (FOUR_BAR_TITLE, FOUR_BAR_SUMMARY)
     attrs = {"mechanism_source": THESIS_EXAMPLE_SOURCE}
+    if not mech.coupler_elastic:
+        attrs["coupler"] = "rigid"
+        data = {"slider_offset": ((), mech.e), "coupler_inertia": ((), mech.I3)}
+        return data, attrs, (RIGID_SLIDER_CRANK_TITLE, RIGID_SLIDER_CRANK_SUMMARY)
     return {"slider_offset": ((), mech.e)}, attrs, (TITLE, SUMMARY)
 
 

@@ -13,7 +13,7 @@ from typing import ClassVar
 import numpy as np
 
 from ..errors import ParameterError
-from .checks import in_open_unit_interval, non_negative, positive, positive_int, real
+from .checks import in_open_unit_interval, non_negative, non_negative_int, positive, real
 
 THESIS_EXAMPLE_SOURCE = (
     "Çömen, D. (2011), Dynamic Analysis of Planar Flexible Mechanisms, MSc thesis, "
@@ -37,11 +37,10 @@ FIELD_DESCRIPTIONS = {
 }
 
 
-#: The start of the one-line refusal of what needs an elastic link, for the rigid
-#: four-bar; the caller ends it with what is missing.
+#: The start of the one-line refusal of what needs an elastic link, for a rigid linkage;
+#: the caller ends it with what is missing.
 NO_ELASTIC_LINK = (
-    "the linkage has no elastic link (n_masses = 0 and rocker_n_masses = 0, the rigid "
-    "four-bar), so "
+    "the linkage has no elastic link (n_masses = 0, a rigid coupler, and no elastic rocker), so "
 )
 
 
@@ -76,7 +75,10 @@ class Mechanism:
     omega2 : float
         Constant crank speed [rad/s], counter-clockwise, > 0.
     n_masses : int
-        Number of equal lumped masses on the coupler [1], >= 1.
+        Number of equal lumped masses on the coupler [1], >= 1; 0: the coupler is rigid, a
+        uniform bar of its section (mass M3, inertia M3 L3^2/12 about its centre), and the
+        linkage is the rigid slider-crank, whose state is empty (``docs/model.md``,
+        Section 14).
     rayleigh_alpha, rayleigh_beta : float
         Rayleigh damping [1/s], [s], >= 0, default 0 (the thesis is undamped); mode k
         then has damping ratio alpha/(2 omega_k) + beta omega_k/2 (see
@@ -125,9 +127,8 @@ class Mechanism:
         self._check_derived()
 
     def _checked_n_masses(self, value, what: str) -> int:
-        """The coupler's number of masses, checked: the slider-crank's coupler is elastic,
-        n >= 1 (``FourBar`` also takes 0, a rigid coupler)."""
-        return positive_int("n_masses", value, what)
+        """The coupler's number of masses, checked: n >= 1, or 0, a rigid coupler."""
+        return non_negative_int("n_masses", value, what)
 
     def _check_geometry(self) -> None:
         """Refuse a linkage whose crank cannot turn through a full revolution.
@@ -169,7 +170,7 @@ class Mechanism:
         """Refuse fields whose derived quantities overflow or underflow (e.g. rho = 1e-300):
         every quantity the model computes from them must be a finite number > 0."""
         L3, E, rho, b, h = self.L3, self.E, self.rho, self.b, self.h
-        n = max(self.n_masses, 1)  # a rigid coupler (a four-bar's n = 0): its section's M3
+        n = max(self.n_masses, 1)  # a rigid coupler (n = 0): its section's M3
         spacing = L3 / (2 * n)  # l: half the mass spacing [m]
         derived = {
             "section area A = b h [m^2]": lambda: b * h,
@@ -339,13 +340,13 @@ class Mechanism:
         Raises
         ------
         ParameterError
-            For the rigid four-bar (no elastic link): it has no natural frequency.
+            For a rigid linkage (no elastic link): it has no natural frequency.
         """
         self.require_elastic_link("it has no natural frequency")
         return self.link_beams()[0].omega1
 
     def require_elastic_link(self, why: str) -> None:
-        """Refuse, in one line, what needs an elastic link, for the rigid four-bar.
+        """Refuse, in one line, what needs an elastic link, for a rigid linkage.
 
         Parameters
         ----------
@@ -362,20 +363,26 @@ class Mechanism:
 
     @property
     def coupler_elastic(self) -> bool:
-        """Whether the coupler is an elastic beam (``n_masses`` >= 1; always, but for a
-        four-bar's rigid coupler)."""
+        """Whether the coupler is an elastic beam (``n_masses`` >= 1), not a rigid bar."""
         return self.n_masses > 0
+
+    @property
+    def I3(self) -> float:
+        """A rigid coupler's moment of inertia about its centre: a uniform bar's,
+        M3 L3^2/12 [kg m^2] (a four-bar's: its ``coupler_inertia_ratio``)."""
+        return self.M3 * self.L3**2 / 12.0
 
     def link_beams(self) -> tuple[Mechanism, ...]:
         """The elastic links as beams, in the order of the state's coordinates: each a
-        ``Mechanism`` whose coupler is the link (the slider-crank: itself).
+        ``Mechanism`` whose coupler is the link (the slider-crank: itself; none with a
+        rigid coupler).
 
         Returns
         -------
         tuple of Mechanism
             One per elastic link.
         """
-        return (self,)
+        return (self,) if self.coupler_elastic else ()
 
     @property
     def omega1(self) -> float:

@@ -282,9 +282,10 @@ def kernel_constants(columns: Mapping, count: int) -> np.ndarray:
     ndarray, shape (count, N_CONSTANTS)
         L2 [m], L3 [m], omega2 [rad/s], m = M3/n [kg], M4 [kg], EI [N m^2],
         l = L3/(2n) [m], (h/2)/I [1/m^3], the divergence bound L3 [m], and the Rayleigh
-        alpha [1/s], beta [s] of each case, in the columns ``P_*``. A rigid coupler (a
-        four-bar's, n = 0): its whole mass M3 in ``P_M``, its inertia about A,
-        M3 L3^2 (1/4 + coupler_inertia_ratio), in ``P_EI``, l = L3/2 (unused).
+        alpha [1/s], beta [s] of each case, in the columns ``P_*``. A rigid coupler
+        (n = 0): its whole mass M3 in ``P_M``, its inertia about A,
+        M3 L3^2 (1/4 + coupler_inertia_ratio), in ``P_EI`` (1/12 for the slider-crank's,
+        a uniform bar), l = L3/2 (unused).
     """
     col = {k: np.broadcast_to(np.asarray(v), count) for k, v in columns.items()}
     rigid = col["n_masses"] == 0
@@ -304,7 +305,7 @@ def kernel_constants(columns: Mapping, count: int) -> np.ndarray:
     p[:, layout.P_BOUND] = col["L3"]
     p[:, layout.P_ALPHA] = col["rayleigh_alpha"]
     p[:, layout.P_BETA] = col["rayleigh_beta"]
-    if rigid.any():
-        kappa = 0.25 + col["coupler_inertia_ratio"]
+    if rigid.any():  # the slider-crank's rigid coupler is a uniform bar
+        kappa = 0.25 + np.broadcast_to(columns.get("coupler_inertia_ratio", 1.0 / 12.0), count)
         p[rigid, layout.P_EI] = (kappa * M3 * col["L3"] ** 2)[rigid]
     return p

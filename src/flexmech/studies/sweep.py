@@ -568,8 +568,9 @@ def sweep_attributes(sweep: Sweep, content: str = "summary measures") -> dict:
         "status"
     )
     coupler_masses = sweep.axes.get("n_masses", [base.n_masses])
-    if not getattr(base, "rocker_elastic", True) and not any(coupler_masses):
-        subject, measures = "rigid four-bar", "per case the peak joint forces and the status"
+    if not getattr(base, "rocker_elastic", False) and not any(coupler_masses):
+        subject = f"rigid {sweep.linkage}"
+        measures = "per case the peak joint forces and the status"
     attrs = {
         **global_attributes(
             f"flexmech sweep {sweep.name!r}: {content} of the {subject}",
