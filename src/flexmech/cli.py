@@ -338,7 +338,7 @@ def _simulate(args) -> int:
     write_dataset(ds, args.output)
     cycles = ds.attrs["cycles"]
     for name in ("midpoint_deflection", "rocker_midpoint_deflection", "crank_torque"):
-        if name in ds:  # the first elastic link's; the rigid four-bar's torque
+        if name in ds:  # the first elastic link's; a rigid linkage's torque
             break
     peak = float(abs(ds[name]).max())
     what = f"{name.replace('_', ' ')}| {peak:.6g} {ds[name].attrs['units']}"

@@ -393,7 +393,7 @@ def coupler_solve(v, vd, p, nonlinear, vdd, work, acc, forces):
 
 @njit(cache=True, inline="always")
 def _rigid_solve(p, acc, forces, B):
-    """``coupler_solve`` of a rigid coupler (n = 0, the rigid four-bar's): its joint forces
+    """``coupler_solve`` of a rigid coupler (n = 0, a rigid linkage's): its joint forces
     from its moment about A and its balance, with the condition at its second pin."""
     for c in range(B):
         Fy = rigid_coupler_Fy(p, acc, c)
@@ -643,7 +643,7 @@ def summarise(v, forces, p, c, last, summary, moments):
     moments : ndarray, shape (n, B)
         Bending moments of the same evaluation [N m].
     """
-    if v.shape[0] > 0:  # a rigid coupler (the rigid four-bar's): its columns stay 0
+    if v.shape[0] > 0:  # a rigid coupler (a rigid linkage's): its columns stay 0
         summarise_link(v, p[c, P_SIGMA], c, last, summary, moments, S_PEAK_MID)
     summarise_forces(forces, c, summary)
 
