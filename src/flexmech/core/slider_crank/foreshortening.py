@@ -224,7 +224,7 @@ VECTOR_BLOCK = 8
 
 
 @njit(cache=True, inline="always")
-def _lane(A, S, U, W, m, inv_m, s, nu, mu, g, el, Q, R):
+def _lane(A, S, U, W, m, inv_m, s, nu, g, mu, el, Q, R, moment, load):
     """One mass of one lane of the march: its d2v_i/dt2 and the lane's new (A, S, U, W).
 
     With P = d2u_{i-1} + h ds^2 - s d2v_{i-1} (the part of d2u_i/dt2 known before d2v_i),
@@ -233,51 +233,48 @@ def _lane(A, S, U, W, m, inv_m, s, nu, mu, g, el, Q, R):
     give d2v_i = g_i ((S_{i-1} - DM_i/DX_i - nu_i A') / m - R_i), g_i = 1/(1 + nu_i s).
     The lanes per unit A_0 and per unit d2delta/dt2 are the same step with DM/DX, h ds^2,
     Q and R replaced by their parts in A_0 (none) and in d2delta/dt2 (m kappa v_i in Q,
-    kappa X_i in R: alpha3 = alpha3(0) + kappa d2delta).
+    kappa X_i in R: alpha3 = alpha3(0) + kappa d2delta). ``moment`` and ``load``
+    (constants at each call) say whether the lane has DM/DX and h ds^2, and Q and R: the
+    terms a lane lacks are left out, not added as zeros (which the compiler may not drop,
+    as x + 0 is not x for x = -0), the same numbers but for the sign of a zero.
     """
-    P = (U + el) - s * W
-    Ap = (A + Q) + m * P
-    W = g * (((S - mu) - nu * Ap) * inv_m - R)
+    P = ((U + el) if moment else U) - s * W
+    Ap = ((A + Q) if load else A) + m * P
+    T = ((S - mu) if moment else S) - nu * Ap
+    W = g * ((T * inv_m - R) if load else T * inv_m)
     U = P + s * W
     A = Ap + m * (s * W)
-    return A, mu + nu * A, U, W
+    return A, ((mu + nu * A) if moment else nu * A), U, W
 
 
 @njit(cache=True, inline="always")
-def _lane_in_rows(state, k, i, c, work, acc, mu, el, Q, R):
+def _lane_in_rows(state, k, i, c, work, acc, mu, el, Q, R, moment, load):
     """``_lane`` at mass i of case c on the lane held in rows k..k+3 of ``state``, which it
     updates; returns the lane's d2v_i/dt2."""
     A, S, U, W = _lane(
-        state[k, c],
-        state[k + 1, c],
-        state[k + 2, c],
-        state[k + 3, c],
-        acc[L_M, c],
-        acc[A_INV_M, c],
-        work[W_SL, i, c],
-        work[W_NU, i, c],
-        mu,
-        work[W_G, i, c],
-        el,
-        Q,
-        R,
-    )
+        state[k, c], state[k + 1, c], state[k + 2, c], state[k + 3, c], acc[L_M, c],
+        acc[A_INV_M, c], work[W_SL, i, c], work[W_NU, i, c], work[W_G, i, c], mu, el, Q, R,
+        moment, load,
+    )  # fmt: skip
     state[k, c], state[k + 1, c], state[k + 2, c], state[k + 3, c] = A, S, U, W
     return W
 
 
 @njit(cache=True, inline="always")
 def _loads(i, c, v, vd, work, acc):
-    """Q_i and R_i of the value lane, and the d2delta/dt2 lane's, of mass i, case c."""
-    m = acc[L_M, c]
-    al3 = acc[R_AL3, c]
-    w3sq = acc[R_W3SQ, c]
-    om3_2 = acc[L_M + 1, c]
-    kappa = acc[R_KAPPA, c]
-    vi = v[i, c]
-    X = work[W_X, i, c]
-    Q = -m * (((acc[R_AX, c] - al3 * vi) - w3sq * X) - om3_2 * vd[i, c])
-    R = ((acc[R_AY, c] + al3 * X) - w3sq * vi) - om3_2 * work[W_DU, i, c]
+    """``_loads_at`` of mass i, case c, from the rows of the block's scratch."""
+    return _loads_at(
+        v[i, c], vd[i, c], work[W_X, i, c], work[W_DU, i, c], acc[L_M, c], acc[R_AX, c],
+        acc[R_AY, c], acc[R_AL3, c], acc[R_W3SQ, c], acc[L_M + 1, c], acc[R_KAPPA, c],
+    )  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _loads_at(vi, vdi, X, du, m, aAx, aAy, al3, w3sq, om3_2, kappa):
+    """Q_i and R_i of the value lane, and the d2delta/dt2 lane's, of a mass with
+    deflection vi, rate vdi, chord coordinate X and du/dt, in its case's chord frame."""
+    Q = -m * (((aAx - al3 * vi) - w3sq * X) - om3_2 * vdi)
+    R = ((aAy + al3 * X) - w3sq * vi) - om3_2 * du
     return Q, R, (m * kappa) * vi, kappa * X
 
 
@@ -294,15 +291,17 @@ def _march_start(acc, state, B):
 
 @njit(cache=True, inline="always")
 def _march_cases(v, vd, work, acc, state, vdd, lanes, B):
-    """The march a case at a time, its three lanes together in registers.
+    """The march a case at a time, its three lanes together in registers, and the case's
+    constants too (read from rows of ``acc`` in the loop, they would be reloaded at every
+    mass: the stores to ``vdd`` and ``lanes`` might alias them).
 
     Parameters as ``_march_lanes``.
     """
     n = v.shape[0]
     _march_start(acc, state, B)
     for c in range(B):
-        m = acc[L_M, c]
-        inv_m = acc[A_INV_M, c]
+        m, inv_m, aAx, aAy = acc[L_M, c], acc[A_INV_M, c], acc[R_AX, c], acc[R_AY, c]
+        al3, w3sq, om3_2, kappa = acc[R_AL3, c], acc[R_W3SQ, c], acc[L_M + 1, c], acc[R_KAPPA, c]
         A, S, U, W = state[0, c], state[1, c], state[2, c], state[3, c]
         A_a, S_a, U_a, W_a = state[4, c], state[5, c], state[6, c], state[7, c]
         A_d, S_d, U_d, W_d = state[8, c], state[9, c], state[10, c], state[11, c]
@@ -310,12 +309,20 @@ def _march_cases(v, vd, work, acc, state, vdd, lanes, B):
             s = work[W_SL, i, c]
             nu = work[W_NU, i, c]
             g = work[W_G, i, c]
-            Q, R, Q_d, R_d = _loads(i, c, v, vd, work, acc)
+            Q, R, Q_d, R_d = _loads_at(
+                v[i, c], vd[i, c], work[W_X, i, c], work[W_DU, i, c], m, aAx, aAy, al3, w3sq,
+                om3_2, kappa,
+            )  # fmt: skip
             A, S, U, W = _lane(
-                A, S, U, W, m, inv_m, s, nu, work[W_MU, i, c], g, work[W_EL, i, c], Q, R
+                A, S, U, W, m, inv_m, s, nu, g, work[W_MU, i, c], work[W_EL, i, c], Q, R,
+                True, True,
+            )  # fmt: skip
+            A_a, S_a, U_a, W_a = _lane(
+                A_a, S_a, U_a, W_a, m, inv_m, s, nu, g, 0.0, 0.0, 0.0, 0.0, False, False
             )
-            A_a, S_a, U_a, W_a = _lane(A_a, S_a, U_a, W_a, m, inv_m, s, nu, 0.0, g, 0.0, 0.0, 0.0)
-            A_d, S_d, U_d, W_d = _lane(A_d, S_d, U_d, W_d, m, inv_m, s, nu, 0.0, g, 0.0, Q_d, R_d)
+            A_d, S_d, U_d, W_d = _lane(
+                A_d, S_d, U_d, W_d, m, inv_m, s, nu, g, 0.0, 0.0, Q_d, R_d, False, True
+            )
             vdd[i, c] = W
             lanes[0, i, c] = W_a
             lanes[1, i, c] = W_d
@@ -351,14 +358,18 @@ def _march_lanes(v, vd, work, acc, state, vdd, lanes, B):
         for c in range(B):
             Q, R, _, _ = _loads(i, c, v, vd, work, acc)
             mu, el = work[W_MU, i, c], work[W_EL, i, c]
-            vdd[i, c] = _lane_in_rows(state, 0, i, c, work, acc, mu, el, Q, R)
+            vdd[i, c] = _lane_in_rows(state, 0, i, c, work, acc, mu, el, Q, R, True, True)
     for i in range(n):
         for c in range(B):
-            lanes[0, i, c] = _lane_in_rows(state, 4, i, c, work, acc, 0.0, 0.0, 0.0, 0.0)
+            lanes[0, i, c] = _lane_in_rows(
+                state, 4, i, c, work, acc, 0.0, 0.0, 0.0, 0.0, False, False
+            )
     for i in range(n):
         for c in range(B):
             _, _, Q_d, R_d = _loads(i, c, v, vd, work, acc)
-            lanes[1, i, c] = _lane_in_rows(state, 8, i, c, work, acc, 0.0, 0.0, Q_d, R_d)
+            lanes[1, i, c] = _lane_in_rows(
+                state, 8, i, c, work, acc, 0.0, 0.0, Q_d, R_d, False, True
+            )
 
 
 @njit(cache=True, inline="always")
@@ -420,6 +431,78 @@ def march(v, vd, p, work, acc, state, vdd, lanes, B):
         _march_lanes(v, vd, work, acc, state, vdd, lanes, B)
 
 
+@njit(cache=True, inline="always")
+def _station_factors(i, n, end_weight):
+    """The factors of pass 1 at mass i of n that differ at the pins: T's rows at i and
+    i + 1 (``t_row``) and their weights 1/W over 1/(2l), and of the segments left and
+    right of mass i its neighbour's factor (0 past a pin), its slope's factor in units of
+    1/(2l) and its length in units of l; the mass's x_i/l and the neighbours' indices."""
+    a0, bm0, bp0 = t_row(i, n)
+    w0 = end_weight if (i == 0 or i == n - 1) else 1.0
+    a1, bm1, bp1 = t_row(i + 1, n) if i + 1 < n else (0.0, 0.0, 0.0)
+    w1 = end_weight if i + 1 == n - 1 else 1.0
+    cl, fl, hl = (0.0, 2.0, 1.0) if i == 0 else (1.0, 1.0, 2.0)
+    cr, fr, hr = (0.0, 2.0, 1.0) if i == n - 1 else (1.0, 1.0, 2.0)
+    return (
+        (a0, bm0, bp0, w0, a1, bm1, bp1, w1, cl, fl, hl, cr, fr, 2.0 / hr, 2.0 * i + 1.0),
+        (max(i - 1, 0), min(i + 1, n - 1), min(i + 2, n - 1)),
+    )
+
+
+@njit(cache=True, inline="always")
+def _left_station(f, vm, v0, vp, vdm, vd0, u, du, inv2l, l):
+    """Pass 1 at a mass, the segment left of it: its slope s and h ds/dt^2, the running
+    u and du/dt, z = (T v)_i and the chord coordinate X = x_i - u (factors ``f`` of
+    ``_station_factors``). Returns (z, s, X, u, du, h ds^2)."""
+    a0, bm0, bp0, cl, fl, hl, xf = f[0], f[1], f[2], f[8], f[9], f[10], f[14]
+    sl = (v0 - cl * vm) * (fl * inv2l)
+    sd = (vd0 - cl * vdm) * (fl * inv2l)
+    h = hl * l
+    u = u + 0.5 * h * sl * sl
+    du = du + h * sl * sd
+    return inv2l * (a0 * v0 - bm0 * vm - bp0 * vp), sl, xf * l - u, u, du, h * sd * sd
+
+
+@njit(cache=True, inline="always")
+def _right_station(f, vm, v0, vp, vpp, inv2l, ei):
+    """Pass 1 at a mass, the segment right of it: (nu, DM/DX, g) (``pass1``)."""
+    a0, bm0, bp0, w0, a1, bm1, bp1, w1 = f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7]
+    cl, fl, cr, fr, inv_hr = f[8], f[9], f[11], f[12], f[13]
+    m0 = -ei * (inv2l * (a0 * v0 - bm0 * vm - bp0 * vp)) * (w0 * inv2l)
+    m1 = -ei * (inv2l * (a1 * vp - bm1 * v0 - bp1 * vpp)) * (w1 * inv2l)
+    sl = (v0 - cl * vm) * (fl * inv2l)
+    sr = (cr * vp - v0) * (fr * inv2l)
+    # One division for three quotients (they cost more than the rest of the loop): with
+    # d = stretch + s_r s_l = stretch (1 + nu s_l), r = 1/(stretch d) gives 1/stretch =
+    # d r and g = stretch/d = stretch^2 r (exactly 1 at rest).
+    stretch = 1.0 - 0.5 * sr * sr
+    d = stretch + sr * sl
+    r = 1.0 / (stretch * d)
+    return sr * (d * r), (m1 - m0) * (d * r) * (inv_hr * inv2l), stretch * (stretch * r)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _pin_segments(v, vd, work, acc, c, u, du, end_weight):
+    """Pass 1's segments at the pins of case c (rows ``R_NU0``, ``R_MU0``, ``R_SN``,
+    ``R_EN``) and delta, ddelta/dt (``R_U``, ``R_DU``), from the running u, du/dt at the
+    last mass."""
+    n = v.shape[0]
+    inv2l = acc[A_INV2L, c]
+    l = acc[T_L, c]
+    sl = work[W_SL, 0, c]
+    # One division: r = 1/(l stretch), not 1/l to the bit at rest, multiplies zeros there.
+    r = 1.0 / (l * (1.0 - 0.5 * sl * sl))
+    acc[R_NU0, c] = sl * (l * r)
+    m0 = -acc[T_EI, c] * work[W_Z, 0, c] * (end_weight * inv2l)
+    acc[R_MU0, c] = m0 * r
+    sn = -v[n - 1, c] * (2.0 * inv2l)
+    sdn = -vd[n - 1, c] * (2.0 * inv2l)
+    acc[R_SN, c] = sn
+    acc[R_U, c] = u + 0.5 * l * sn * sn
+    acc[R_DU, c] = du + l * sn * sdn
+    acc[R_EN, c] = l * sdn * sdn
+
+
 @njit(cache=True, error_model="numpy", inline="always")
 def pass1(v, vd, p, work, acc, state, B):
     """Pass 1 of ``response``: the deformed geometry and the moments, from A (also each
@@ -432,8 +515,12 @@ def pass1(v, vd, p, work, acc, state, B):
     s/(1 - s^2/2) and DM/DX (``W_NU``, ``W_MU``; M_i = EI (K v)_i = -EI z_i / W_i, M = 0 at
     the pins), and g_i = 1/(1 + nu s_i) (``W_G``). Then the segments at the pins (rows
     ``R_NU0``, ``R_MU0`` at A, ``R_SN``, ``R_EN`` at B) and delta, ddelta/dt (``R_U``,
-    ``R_DU``). Each loop over the cases reads rows of its own and has no branch, so
-    that it vectorises; the factors that differ at the pins come from outside it.
+    ``R_DU``). The equations are the station functions (``_left_station``,
+    ``_right_station``): a block runs them in loops over the cases that read rows of
+    their own and have no branch, so that they vectorise; a block of one in one loop over
+    the masses with its sums in registers (in a block's loops they live in rows of
+    ``state``, which the compiler must reload at every mass), the same arithmetic: the
+    same numbers.
 
     Parameters
     ----------
@@ -446,6 +533,8 @@ def pass1(v, vd, p, work, acc, state, B):
         ``A_INV2L``, ``A_INV_M``, ``A_INV_L3`` (and ``T_L``, ``T_EI``, spent here).
     state : ndarray, shape (>= 2, B)
         Scratch: the running u and du/dt in rows 0 and 1.
+    B : int
+        Cases in the block (a constant where ``response`` calls with one case).
     """
     n = v.shape[0]
     end_weight = 2.0 if n == 1 else 4.0 / 3.0
@@ -457,68 +546,74 @@ def pass1(v, vd, p, work, acc, state, B):
         acc[T_EI, c] = p[c, P_EI]
         state[0, c] = 0.0
         state[1, c] = 0.0
+    if B == 1:
+        _pass1_one(v, vd, work, acc, end_weight)
+        return
     for i in range(n):
-        # Neighbours past a pin are read at a clamped index with the factor 0; segment
-        # lengths h = l at the pins, 2l between masses.
-        im, ip, ipp = max(i - 1, 0), min(i + 1, n - 1), min(i + 2, n - 1)
-        a0, bm0, bp0 = t_row(i, n)
-        w0 = end_weight if (i == 0 or i == n - 1) else 1.0
-        a1, bm1, bp1 = t_row(i + 1, n) if i + 1 < n else (0.0, 0.0, 0.0)
-        w1 = end_weight if i + 1 == n - 1 else 1.0
-        cl, fl, hl = (0.0, 2.0, 1.0) if i == 0 else (1.0, 1.0, 2.0)
-        cr, fr, hr = (0.0, 2.0, 1.0) if i == n - 1 else (1.0, 1.0, 2.0)
-        inv_hr = 2.0 / hr  # 1/h of the right segment in units of 1/(2l)
-        xf = 2.0 * i + 1.0
+        # Neighbours past a pin are read at a clamped index with the factor 0.
+        f, (im, ip, ipp) = _station_factors(i, n, end_weight)
         # Two loops, each with few rows to write: more, and the vectoriser gives up on the
         # checks that the rows do not overlap.
         for c in range(B):
-            inv2l = acc[A_INV2L, c]
-            l = acc[T_L, c]
-            vm, v0, vp = v[im, c], v[i, c], v[ip, c]
-            sl = (v0 - cl * vm) * (fl * inv2l)
-            sd = (vd[i, c] - cl * vd[im, c]) * (fl * inv2l)
-            h = hl * l
-            u = state[0, c] + 0.5 * h * sl * sl
-            du = state[1, c] + h * sl * sd
+            z, sl, X, u, du, el = _left_station(
+                f, v[im, c], v[i, c], v[ip, c], vd[im, c], vd[i, c], state[0, c], state[1, c],
+                acc[A_INV2L, c], acc[T_L, c],
+            )  # fmt: skip
             state[0, c] = u
             state[1, c] = du
-            work[W_Z, i, c] = inv2l * (a0 * v0 - bm0 * vm - bp0 * vp)
+            work[W_Z, i, c] = z
             work[W_SL, i, c] = sl
-            work[W_X, i, c] = xf * l - u
+            work[W_X, i, c] = X
             work[W_DU, i, c] = du
-            work[W_EL, i, c] = h * sd * sd
+            work[W_EL, i, c] = el
         for c in range(B):
-            inv2l = acc[A_INV2L, c]
-            ei = acc[T_EI, c]
-            vm, v0, vp, vpp = v[im, c], v[i, c], v[ip, c], v[ipp, c]
-            m0 = -ei * (inv2l * (a0 * v0 - bm0 * vm - bp0 * vp)) * (w0 * inv2l)
-            m1 = -ei * (inv2l * (a1 * vp - bm1 * v0 - bp1 * vpp)) * (w1 * inv2l)
-            sl = (v0 - cl * vm) * (fl * inv2l)
-            sr = (cr * vp - v0) * (fr * inv2l)
-            # One division for three quotients (they cost more than the rest of the loop):
-            # with d = stretch + s_r s_l = stretch (1 + nu s_l), r = 1/(stretch d) gives
-            # 1/stretch = d r and g = stretch/d = stretch^2 r (exactly 1 at rest).
-            stretch = 1.0 - 0.5 * sr * sr
-            d = stretch + sr * sl
-            r = 1.0 / (stretch * d)
-            work[W_NU, i, c] = sr * (d * r)
-            work[W_MU, i, c] = (m1 - m0) * (d * r) * (inv_hr * inv2l)
-            work[W_G, i, c] = stretch * (stretch * r)
+            work[W_NU, i, c], work[W_MU, i, c], work[W_G, i, c] = _right_station(
+                f, v[im, c], v[i, c], v[ip, c], v[ipp, c], acc[A_INV2L, c], acc[T_EI, c]
+            )
     for c in range(B):
-        inv2l = acc[A_INV2L, c]
-        l = acc[T_L, c]
-        sl = work[W_SL, 0, c]
-        # One division: r = 1/(l stretch), not 1/l to the bit at rest, multiplies zeros there.
-        r = 1.0 / (l * (1.0 - 0.5 * sl * sl))
-        acc[R_NU0, c] = sl * (l * r)
-        m0 = -acc[T_EI, c] * work[W_Z, 0, c] * (end_weight * inv2l)
-        acc[R_MU0, c] = m0 * r
-        sn = -v[n - 1, c] * (2.0 * inv2l)
-        sdn = -vd[n - 1, c] * (2.0 * inv2l)
-        acc[R_SN, c] = sn
-        acc[R_U, c] = state[0, c] + 0.5 * l * sn * sn
-        acc[R_DU, c] = state[1, c] + l * sn * sdn
-        acc[R_EN, c] = l * sdn * sdn
+        _pin_segments(v, vd, work, acc, c, state[0, c], state[1, c], end_weight)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _pass1_one(v, vd, work, acc, end_weight):
+    """``pass1``'s loops over the masses for a block of one, in one loop over the masses,
+    the inner ones (1 <= i < n - 2, whose factors are all those of the beam's inside)
+    with their factors as constants: the branches that choose them per mass cost as much
+    as the rest of the loop."""
+    n = v.shape[0]
+    inv2l = acc[A_INV2L, 0]
+    l = acc[T_L, 0]
+    ei = acc[T_EI, 0]
+    u = 0.0
+    du = 0.0
+    inner = max(n - 2, 1)
+    for i in range(min(n, 1)):
+        f, ix = _station_factors(i, n, end_weight)
+        u, du = _mass_one(i, f, ix, v, vd, work, u, du, inv2l, l, ei)
+    for i in range(1, inner):
+        f = (2.0, 1.0, 1.0, 1.0, 2.0, 1.0, 1.0, 1.0, 1.0, 1.0, 2.0, 1.0, 1.0, 1.0, 2.0 * i + 1.0)
+        u, du = _mass_one(i, f, (i - 1, i + 1, i + 2), v, vd, work, u, du, inv2l, l, ei)
+    for i in range(inner, n):
+        f, ix = _station_factors(i, n, end_weight)
+        u, du = _mass_one(i, f, ix, v, vd, work, u, du, inv2l, l, ei)
+    _pin_segments(v, vd, work, acc, 0, u, du, end_weight)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _mass_one(i, f, ix, v, vd, work, u, du, inv2l, l, ei):
+    """``_pass1_one`` at mass i (factors ``f``, neighbours ``ix``): returns u, du/dt."""
+    im, ip, ipp = ix
+    vm, v0, vp = v[im, 0], v[i, 0], v[ip, 0]
+    z, sl, X, u, du, el = _left_station(f, vm, v0, vp, vd[im, 0], vd[i, 0], u, du, inv2l, l)
+    work[W_Z, i, 0] = z
+    work[W_SL, i, 0] = sl
+    work[W_X, i, 0] = X
+    work[W_DU, i, 0] = du
+    work[W_EL, i, 0] = el
+    work[W_NU, i, 0], work[W_MU, i, 0], work[W_G, i, 0] = _right_station(
+        f, vm, v0, vp, v[ipp, 0], inv2l, ei
+    )
+    return u, du
 
 
 # error_model="numpy": a float division raises nothing (an impossible state gives inf or
