@@ -153,8 +153,8 @@ def monodromy(
     ------
     ParameterError
         For an unknown ``method``, a step count the method cannot take (named in the
-        message), a monodromy too large for memory or time (``budget``), or the rigid
-        four-bar (no elastic link: no state).
+        message), a monodromy too large for memory or time (``budget``), or a rigid
+        linkage (no elastic link: no state).
     SolverError
         If a run failed: its state became non-finite, or Newton did not converge (at the
         finest default step tried, or at the step given). Never a verdict.

@@ -54,7 +54,7 @@ def shoot(
     ------
     ParameterError
         If the step is refused, a revolution is too large (``drivers.revolution``), or the
-        linkage is the rigid four-bar (no elastic link: no state).
+        linkage is rigid (no elastic link: no state).
     SolverError
         If a revolution fails, or Newton does not converge in ``max_iter`` iterations: a
         failed computation, not bad input.
