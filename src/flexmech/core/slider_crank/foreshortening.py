@@ -432,29 +432,30 @@ def march(v, vd, p, work, acc, state, vdd, lanes, B):
 
 
 @njit(cache=True, inline="always")
-def _station_factors(i, n, end_weight):
-    """The factors of pass 1 at mass i of n that differ at the pins: T's rows at i and
-    i + 1 (``t_row``) and their weights 1/W over 1/(2l), and of the segments left and
-    right of mass i its neighbour's factor (0 past a pin), its slope's factor in units of
-    1/(2l) and its length in units of l; the mass's x_i/l and the neighbours' indices."""
+def _left_factors(i, n):
+    """Pass 1's factors at mass i of n for the segment left of it: T's row at i
+    (``t_row``), the left neighbour's factor in the slope (0 at the pin), the slope's
+    factor in units of 1/(2l), the segment's length in units of l, and x_i/l."""
     a0, bm0, bp0 = t_row(i, n)
-    w0 = end_weight if (i == 0 or i == n - 1) else 1.0
-    a1, bm1, bp1 = t_row(i + 1, n) if i + 1 < n else (0.0, 0.0, 0.0)
-    w1 = end_weight if i + 1 == n - 1 else 1.0
     cl, fl, hl = (0.0, 2.0, 1.0) if i == 0 else (1.0, 1.0, 2.0)
-    cr, fr, hr = (0.0, 2.0, 1.0) if i == n - 1 else (1.0, 1.0, 2.0)
-    return (
-        (a0, bm0, bp0, w0, a1, bm1, bp1, w1, cl, fl, hl, cr, fr, 2.0 / hr, 2.0 * i + 1.0),
-        (max(i - 1, 0), min(i + 1, n - 1), min(i + 2, n - 1)),
-    )
+    return a0, bm0, bp0, cl, fl, hl, 2.0 * i + 1.0
+
+
+@njit(cache=True, inline="always")
+def _right_factors(i, n, end_weight):
+    """Pass 1's factors at mass i of n for the segment right of it: 1/W over 1/(2l) at
+    masses i and i + 1, and the segment's 1/h over 1/(2l)."""
+    w0 = end_weight if (i == 0 or i == n - 1) else 1.0
+    w1 = end_weight if i + 1 == n - 1 else 1.0
+    return w0, w1, 2.0 if i == n - 1 else 1.0
 
 
 @njit(cache=True, inline="always")
 def _left_station(f, vm, v0, vp, vdm, vd0, u, du, inv2l, l):
     """Pass 1 at a mass, the segment left of it: its slope s and h ds/dt^2, the running
     u and du/dt, z = (T v)_i and the chord coordinate X = x_i - u (factors ``f`` of
-    ``_station_factors``). Returns (z, s, X, u, du, h ds^2)."""
-    a0, bm0, bp0, cl, fl, hl, xf = f[0], f[1], f[2], f[8], f[9], f[10], f[14]
+    ``_left_factors``). Returns (z, s, X, u, du, h ds^2)."""
+    a0, bm0, bp0, cl, fl, hl, xf = f
     sl = (v0 - cl * vm) * (fl * inv2l)
     sd = (vd0 - cl * vdm) * (fl * inv2l)
     h = hl * l
@@ -464,14 +465,13 @@ def _left_station(f, vm, v0, vp, vdm, vd0, u, du, inv2l, l):
 
 
 @njit(cache=True, inline="always")
-def _right_station(f, vm, v0, vp, vpp, inv2l, ei):
-    """Pass 1 at a mass, the segment right of it: (nu, DM/DX, g) (``pass1``)."""
-    a0, bm0, bp0, w0, a1, bm1, bp1, w1 = f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7]
-    cl, fl, cr, fr, inv_hr = f[8], f[9], f[11], f[12], f[13]
-    m0 = -ei * (inv2l * (a0 * v0 - bm0 * vm - bp0 * vp)) * (w0 * inv2l)
-    m1 = -ei * (inv2l * (a1 * vp - bm1 * v0 - bp1 * vpp)) * (w1 * inv2l)
-    sl = (v0 - cl * vm) * (fl * inv2l)
-    sr = (cr * vp - v0) * (fr * inv2l)
+def _right_station(f, z0, z1, sl, sr, inv2l, ei):
+    """Pass 1 at a mass, the segment right of it: (nu, DM/DX, g) (``pass1``), from z =
+    T v at the mass and the next (0 past the pin) and the slopes left and right of it
+    (factors ``f`` of ``_right_factors``)."""
+    w0, w1, inv_hr = f
+    m0 = -ei * z0 * (w0 * inv2l)
+    m1 = -ei * z1 * (w1 * inv2l)
     # One division for three quotients (they cost more than the rest of the loop): with
     # d = stretch + s_r s_l = stretch (1 + nu s_l), r = 1/(stretch d) gives 1/stretch =
     # d r and g = stretch/d = stretch^2 r (exactly 1 at rest).
@@ -515,11 +515,12 @@ def pass1(v, vd, p, work, acc, state, B):
     s/(1 - s^2/2) and DM/DX (``W_NU``, ``W_MU``; M_i = EI (K v)_i = -EI z_i / W_i, M = 0 at
     the pins), and g_i = 1/(1 + nu s_i) (``W_G``). Then the segments at the pins (rows
     ``R_NU0``, ``R_MU0`` at A, ``R_SN``, ``R_EN`` at B) and delta, ddelta/dt (``R_U``,
-    ``R_DU``). The equations are the station functions (``_left_station``,
-    ``_right_station``): a block runs them in loops over the cases that read rows of
-    their own and have no branch, so that they vectorise; a block of one in one loop over
-    the masses with its sums in registers (in a block's loops they live in rows of
-    ``state``, which the compiler must reload at every mass), the same arithmetic: the
+    ``R_DU``). The equations are the station functions (``_left_station``, and
+    ``_right_station`` a mass late, as it needs the next mass's z and slope): a block runs
+    them in loops over the cases that read rows of their own and have no branch, so that
+    they vectorise; a block of one in one loop over the masses with its sums in registers
+    (in a block's loops they live in rows of ``state``, which the compiler must reload at
+    every mass), the same arithmetic: the
     same numbers.
 
     Parameters
@@ -551,9 +552,11 @@ def pass1(v, vd, p, work, acc, state, B):
         return
     for i in range(n):
         # Neighbours past a pin are read at a clamped index with the factor 0.
-        f, (im, ip, ipp) = _station_factors(i, n, end_weight)
+        f = _left_factors(i, n)
+        im, ip = max(i - 1, 0), min(i + 1, n - 1)
         # Two loops, each with few rows to write: more, and the vectoriser gives up on the
-        # checks that the rows do not overlap.
+        # checks that the rows do not overlap. The second is the mass before's right
+        # segment, which needs this mass's z and slope.
         for c in range(B):
             z, sl, X, u, du, el = _left_station(
                 f, v[im, c], v[i, c], v[ip, c], vd[im, c], vd[i, c], state[0, c], state[1, c],
@@ -566,54 +569,87 @@ def pass1(v, vd, p, work, acc, state, B):
             work[W_X, i, c] = X
             work[W_DU, i, c] = du
             work[W_EL, i, c] = el
-        for c in range(B):
-            work[W_NU, i, c], work[W_MU, i, c], work[W_G, i, c] = _right_station(
-                f, v[im, c], v[i, c], v[ip, c], v[ipp, c], acc[A_INV2L, c], acc[T_EI, c]
-            )
+        if i > 0:
+            g = _right_factors(i - 1, n, end_weight)
+            for c in range(B):
+                work[W_NU, i - 1, c], work[W_MU, i - 1, c], work[W_G, i - 1, c] = _right_station(
+                    g, work[W_Z, i - 1, c], work[W_Z, i, c], work[W_SL, i - 1, c],
+                    work[W_SL, i, c], acc[A_INV2L, c], acc[T_EI, c],
+                )  # fmt: skip
+    g = _right_factors(n - 1, n, end_weight)
+    for c in range(B):
+        work[W_NU, n - 1, c], work[W_MU, n - 1, c], work[W_G, n - 1, c] = _right_station(
+            g, work[W_Z, n - 1, c], 0.0, work[W_SL, n - 1, c], _last_slope(v, acc, c),
+            acc[A_INV2L, c], acc[T_EI, c],
+        )  # fmt: skip
     for c in range(B):
         _pin_segments(v, vd, work, acc, c, state[0, c], state[1, c], end_weight)
 
 
+@njit(cache=True, inline="always")
+def _last_slope(v, acc, c):
+    """The slope of the segment from the last mass to the pin B, case c [1]."""
+    return -v[v.shape[0] - 1, c] * (2.0 * acc[A_INV2L, c])
+
+
 @njit(cache=True, error_model="numpy", inline="always")
 def _pass1_one(v, vd, work, acc, end_weight):
-    """``pass1``'s loops over the masses for a block of one, in one loop over the masses,
-    the inner ones (1 <= i < n - 2, whose factors are all those of the beam's inside)
-    with their factors as constants: the branches that choose them per mass cost as much
-    as the rest of the loop."""
+    """``pass1``'s loops over the masses for a block of one, in one loop over the masses
+    with z and the slope of the mass before in registers, the inner masses'
+    (1 < i < n - 2, whose factors are all those of the beam's inside) with their factors
+    as constants: the branches that choose them per mass cost as much as the rest of the
+    loop."""
     n = v.shape[0]
     inv2l = acc[A_INV2L, 0]
     l = acc[T_L, 0]
     ei = acc[T_EI, 0]
-    u = 0.0
-    du = 0.0
-    inner = max(n - 2, 1)
-    for i in range(min(n, 1)):
-        f, ix = _station_factors(i, n, end_weight)
-        u, du = _mass_one(i, f, ix, v, vd, work, u, du, inv2l, l, ei)
-    for i in range(1, inner):
-        f = (2.0, 1.0, 1.0, 1.0, 2.0, 1.0, 1.0, 1.0, 1.0, 1.0, 2.0, 1.0, 1.0, 1.0, 2.0 * i + 1.0)
-        u, du = _mass_one(i, f, (i - 1, i + 1, i + 2), v, vd, work, u, du, inv2l, l, ei)
+    z, sl, u, du = _left_one(
+        0, _left_factors(0, n), 0, min(1, n - 1), v, vd, work, 0.0, 0.0, inv2l, l
+    )
+    inner = max(n - 2, 2)
+    for i in range(1, min(n, 2)):
+        zi, si, u, du = _left_one(
+            i, _left_factors(i, n), i - 1, min(i + 1, n - 1), v, vd, work, u, du, inv2l, l
+        )
+        _right_one(i - 1, _right_factors(i - 1, n, end_weight), z, zi, sl, si, work, inv2l, ei)
+        z, sl = zi, si
+    for i in range(2, inner):
+        f = (2.0, 1.0, 1.0, 1.0, 1.0, 2.0, 2.0 * i + 1.0)
+        zi, si, u, du = _left_one(i, f, i - 1, i + 1, v, vd, work, u, du, inv2l, l)
+        _right_one(i - 1, (1.0, 1.0, 1.0), z, zi, sl, si, work, inv2l, ei)
+        z, sl = zi, si
     for i in range(inner, n):
-        f, ix = _station_factors(i, n, end_weight)
-        u, du = _mass_one(i, f, ix, v, vd, work, u, du, inv2l, l, ei)
+        zi, si, u, du = _left_one(
+            i, _left_factors(i, n), i - 1, min(i + 1, n - 1), v, vd, work, u, du, inv2l, l
+        )
+        _right_one(i - 1, _right_factors(i - 1, n, end_weight), z, zi, sl, si, work, inv2l, ei)
+        z, sl = zi, si
+    f = _right_factors(n - 1, n, end_weight)
+    _right_one(n - 1, f, z, 0.0, sl, _last_slope(v, acc, 0), work, inv2l, ei)
     _pin_segments(v, vd, work, acc, 0, u, du, end_weight)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _mass_one(i, f, ix, v, vd, work, u, du, inv2l, l, ei):
-    """``_pass1_one`` at mass i (factors ``f``, neighbours ``ix``): returns u, du/dt."""
-    im, ip, ipp = ix
-    vm, v0, vp = v[im, 0], v[i, 0], v[ip, 0]
-    z, sl, X, u, du, el = _left_station(f, vm, v0, vp, vd[im, 0], vd[i, 0], u, du, inv2l, l)
+def _left_one(i, f, im, ip, v, vd, work, u, du, inv2l, l):
+    """``_left_station`` at mass i of a block of one, its rows written: returns z, the
+    slope, u and du/dt."""
+    z, sl, X, u, du, el = _left_station(
+        f, v[im, 0], v[i, 0], v[ip, 0], vd[im, 0], vd[i, 0], u, du, inv2l, l
+    )
     work[W_Z, i, 0] = z
     work[W_SL, i, 0] = sl
     work[W_X, i, 0] = X
     work[W_DU, i, 0] = du
     work[W_EL, i, 0] = el
+    return z, sl, u, du
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _right_one(i, f, z0, z1, sl, sr, work, inv2l, ei):
+    """``_right_station`` at mass i of a block of one, its rows written."""
     work[W_NU, i, 0], work[W_MU, i, 0], work[W_G, i, 0] = _right_station(
-        f, vm, v0, vp, v[ipp, 0], inv2l, ei
+        f, z0, z1, sl, sr, inv2l, ei
     )
-    return u, du
 
 
 # error_model="numpy": a float division raises nothing (an impossible state gives inf or
