@@ -134,7 +134,7 @@ def table_width(linkage):
     Returns
     -------
     int
-        The number of crank-angle terms per row (slider-crank: ``coupler.N_RIGID`` = 7).
+        The number of crank-angle terms per row (slider-crank: ``coupler.N_RIGID`` = 8).
     """
     if linkage == FOUR_BAR or linkage == FOUR_BAR_ELASTIC:
         return four_bar.N_ELASTIC_RIGID

@@ -56,7 +56,7 @@ from ..layout import (
 from .kinematics import coupler_angle
 
 #: Number of crank-angle dependent terms returned by ``rigid_terms``.
-N_RIGID = 7
+N_RIGID = 8
 #: Rows of the per-station scratch ``work`` (N_WORK, n, B) of ``coupler_response``.
 N_WORK = 5
 #: Rows of the per-case scratch ``acc`` (N_ACC, B) of ``coupler_response``; the last
@@ -73,11 +73,12 @@ def rigid_terms(theta2, lam, eps):
 
     For length ratio lam = L2/L3 and offset ratio eps = e/L3 (the slider's line at Y = e,
     ``kinematics``), in units of omega2 = 1 rad/s, L3 = 1 m, M4 = 1 kg:
-    (aA_x, aA_y, omega3^2, alpha3, omega3, F43_X sec theta3, tan theta3), i.e. the
-    crank-pin acceleration in the coupler frame (first terms of 2.69, 2.70), the coupler's
-    rates (2.19, 2.25), and the slider force F43_X = -M4 dds4 (2.77 corrected) divided by
-    cos theta3 as it enters 2.75. A case scales them by L3 omega2^2, omega2^2, omega2^2,
-    omega2, M4 L3 omega2^2 and 1 (``case_rigid``). They depend on theta2 alone, so a
+    (aA_x, aA_y, omega3^2, alpha3, omega3, F43_X sec theta3, tan theta3, cos theta3),
+    i.e. the crank-pin acceleration in the coupler frame (first terms of 2.69, 2.70), the
+    coupler's rates (2.19, 2.25), the slider force F43_X = -M4 dds4 (2.77 corrected)
+    divided by cos theta3 as it enters 2.75, and the coupler's direction. A case scales
+    them by L3 omega2^2, omega2^2, omega2^2, omega2, M4 L3 omega2^2, 1 and 1
+    (``case_rigid``, which reads the first seven). They depend on theta2 alone, so a
     fixed-step integrator tabulates them over one revolution, once for all the cases of
     a block.
 
@@ -104,6 +105,8 @@ def rigid_terms(theta2, lam, eps):
         F43_X / cos theta3 [units of M4 L3 omega2^2] (2.75, 2.77 corrected).
     tan_theta3 : float
         tan theta3 [1].
+    cos_theta3 : float
+        cos theta3 [1] (the foreshortening model's, ``foreshortening._chord_terms``).
     """
     th3, om3, al3 = coupler_angle(theta2, lam, 1.0, eps)
     c2 = math.cos(theta2)
@@ -114,7 +117,7 @@ def rigid_terms(theta2, lam, eps):
     aAx = -lam * (c2 * c3 + s2 * s3)
     aAy = lam * (c2 * s3 - s2 * c3)
     FX = lam * c2 + w33 * c3 + al3 * s3
-    return aAx, aAy, w33, al3, om3, FX / c3, s3 / c3
+    return aAx, aAy, w33, al3, om3, FX / c3, s3 / c3, c3
 
 
 @njit(cache=True)

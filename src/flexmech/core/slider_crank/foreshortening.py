@@ -146,7 +146,7 @@ def _chord_terms(rigid_tables, table_of_case, row, p, acc, B):
     # gathered first, so that the loop that computes reads rows only and vectorises.
     for c in range(B):
         t = table_of_case[c]
-        for k in range(7):
+        for k in range(8):
             acc[k, c] = rigid_tables[t, row, k]
         acc[T_OMEGA2, c] = p[c, P_OMEGA2]
         acc[T_L3, c] = p[c, P_L3]
@@ -159,10 +159,9 @@ def _chord_terms(rigid_tables, table_of_case, row, p, acc, B):
         om3_r = acc[4, c]
         fsec_r = acc[5, c]
         tan3_r = acc[6, c]
-        # The rigid coupler's direction from its tangent (cos theta3 > 0); only its
-        # accuracy matters here, not its bits: every term below that must be the rigid
-        # one at delta = 0 uses it on both sides of a difference, or as c3_r/c3 = 1.
-        c3_r = 1.0 / math.sqrt(1.0 + tan3_r * tan3_r)
+        # The rigid coupler's direction (cos theta3 > 0, from the table: a square root and
+        # a division fewer a case than from its tangent).
+        c3_r = acc[7, c]
         s3_r = tan3_r * c3_r
         om = acc[T_OMEGA2, c]
         w2 = om * om
@@ -173,15 +172,15 @@ def _chord_terms(rigid_tables, table_of_case, row, p, acc, B):
         ddelta = acc[R_DU, c]
         chord = L3 - delta
         q = delta / chord
-        rho = L3 / chord
+        rho = 1.0 + q  # L3/c
         # sin theta3 = -L2 sin theta2 / c = s3_r L3/c; cos theta3 as c3_r plus a difference
         # written without cancellation, so that it is exactly c3_r at delta = 0.
         s3 = s3_r + s3_r * q
         dc = -(q * s3_r) * (s3 + s3_r) / (math.sqrt(1.0 - s3 * s3) + c3_r)
         c3 = c3_r + dc
-        # Divisions cost more than the rest of the loop: the quotients that must be exact
-        # at delta = 0 (q, rho, c3_r/c3) are divided out, the others multiply by 1/c3 and
-        # 1/(c omega2), which round differently but only multiply terms that vanish there.
+        # Divisions cost more than the rest of the loop: the few left give the quotients
+        # that must be exact at delta = 0 as 1 + (a term that vanishes there): rho = L3/c
+        # = 1 + q, c3_r/c3 = 1 - dc/c3, c/L3 = 1 - delta/L3.
         inv_c3 = 1.0 / c3
         inv_cw = 1.0 / (chord * om)
         # The chord frame is the rigid one turned by phi = theta3 - theta3_r.
@@ -192,7 +191,7 @@ def _chord_terms(rigid_tables, table_of_case, row, p, acc, B):
         # Loop closure L2 sin theta2 + c sin theta3 = 0, differentiated once and twice, in
         # units of omega2: omega3 = -(lam rho cos theta2 + d1 sin theta3)/cos theta3 with
         # d1 = (dc/dt)/(c omega2), and lam cos theta2 = -om3_r c3_r.
-        cr = c3_r / c3
+        cr = 1.0 - dc * inv_c3  # c3_r/c3
         d1 = -ddelta * inv_cw
         om3 = om3_r * (rho * cr) - (d1 * s3) * inv_c3
         w33 = om3 * om3
@@ -211,7 +210,7 @@ def _chord_terms(rigid_tables, table_of_case, row, p, acc, B):
         # theta3 + c alpha3 sin theta3 + 2 (dc/dt) omega3 sin theta3 - (d2c/dt2) cos theta3)
         # = M4 (F0 + d2delta/dt2 / cos theta3); F0 as the rigid FX plus its change dF;
         # (dc/dt)/(L3 omega2) = d1 c/L3 = d1/rho.
-        sigma = chord / L3
+        sigma = 1.0 - delta * acc[A_INV_L3, c]  # c/L3
         cd = d1 * sigma
         dF = sigma * (w33 * c3 + al3 * s3) - (w33_r * c3_r + al3_r * s3_r) + 2.0 * cd * om3 * s3
         acc[R_FSEC, c] = (fsec_r * cr + dF * inv_c3) * M4 * a
