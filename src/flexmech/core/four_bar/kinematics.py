@@ -262,21 +262,26 @@ def chord_terms(
     """
     w2 = omega2 * omega2
     chord = L3 - delta
+    # Divisions cost more than the rest: the quotients that must be exact at delta = 0
+    # are written as 1 + (a term that vanishes there), and those that multiply such
+    # terms share a reciprocal (1/L3, 1/g4, 1/sin theta34).
     q = delta / chord
-    rho = L3 / chord
-    sigma = chord / L3
+    rho = 1.0 + q  # L3/c
+    dL = delta * (1.0 / L3)  # delta/L3
+    sigma = 1.0 - dL  # c/L3
+    inv_g4 = 1.0 / g4
     d1 = -ddelta / (chord * omega2)  # (dc/dt)/(c omega2)
     # theta34 on the chord c, without cancellation: exactly the table's at delta = 0.
-    dc34 = q * (c_r - (1.0 + sigma) / (2.0 * g4))
+    dc34 = q * (c_r - (1.0 + sigma) * (0.5 * inv_g4))
     c34 = c_r + dc34
     ds34 = -dc34 * (c34 + c_r) / (math.copysign(math.sqrt(1.0 - c34 * c34), s_r) + s_r)
     s34 = s_r + ds34
     inv_s = 1.0 / s34
-    r_s = s_r / s34
+    r_s = 1.0 - ds34 * inv_s  # s_r/s34
     # The coupler's turn phi: sin phi = Im(z_r conj(z)) / d^2, z = z_r + dz (units of L3).
     zx = 1.0 - g4 * c_r
     zy = g4 * s_r
-    sphi = -(zy * (delta / L3 + g4 * dc34) + zx * (g4 * ds34)) / (zx * zx + zy * zy)
+    sphi = -(zy * (dL + g4 * dc34) + zx * (g4 * ds34)) / (zx * zx + zy * zy)
     omc = sphi * sphi / (1.0 + math.sqrt(1.0 - sphi * sphi))  # 1 - cos phi
     daAx = aAy_r * sphi - aAx_r * omc
     daAy = -(aAx_r * sphi + aAy_r * omc)
@@ -287,7 +292,7 @@ def chord_terms(
     e1 = (daAy * c34 + aAy_r * dc34) + (daAx * s34 + aAx_r * ds34)
     om3 = (om3_r * r_s + e1 * inv_s) * rho + d1 * (c34 * inv_s)
     w33 = om3 * om3
-    dom4 = (-om4_r * ds34 + (daAy + d1 * sigma) / g4) * inv_s
+    dom4 = (-om4_r * ds34 + (daAy + d1 * sigma) * inv_g4) * inv_s
     om4 = om4_r + dom4
     w44 = om4 * om4
     # alpha3 sigma sin34 - al3_r sin34_r, every term a change that vanishes at rest.
