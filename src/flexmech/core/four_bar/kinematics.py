@@ -264,13 +264,14 @@ def chord_terms(
     chord = L3 - delta
     # Divisions cost more than the rest: the quotients that must be exact at delta = 0
     # are written as 1 + (a term that vanishes there), and those that multiply such
-    # terms share a reciprocal (1/L3, 1/g4, 1/sin theta34).
-    q = delta / chord
+    # terms share a reciprocal (1/L3, 1/g4, 1/sin theta34, 1/(c omega2)).
+    inv_cw = 1.0 / (chord * omega2)
+    q = delta * (omega2 * inv_cw)  # delta/c
     rho = 1.0 + q  # L3/c
     dL = delta * (1.0 / L3)  # delta/L3
     sigma = 1.0 - dL  # c/L3
     inv_g4 = 1.0 / g4
-    d1 = -ddelta / (chord * omega2)  # (dc/dt)/(c omega2)
+    d1 = -ddelta * inv_cw  # (dc/dt)/(c omega2)
     # theta34 on the chord c, without cancellation: exactly the table's at delta = 0.
     dc34 = q * (c_r - (1.0 + sigma) * (0.5 * inv_g4))
     c34 = c_r + dc34
@@ -318,7 +319,7 @@ def chord_terms(
         om3 * omega2,
         fsec * M4 * a,
         tan34,
-        tan34 / chord,
+        tan34 * (omega2 * inv_cw),
         k * M4 * (inv_s * inv_s),
     )
 
