@@ -371,28 +371,34 @@ def two_chord_terms(aAx_r, aAy_r, s_r, c_r, g4, delta3, ddelta3, delta4, ddelta4
         d alpha4/d d2delta4 [rad/m]; C and S [1], which turn the rocker's frame
         components (x, y) into the coupler's (C x - S y, S x + C y).
     """
-    s3 = 1.0 - delta3 / L3  # chords and their rates in units of L3, L3 omega2
-    s4 = g4 - delta4 / L3
+    # Divisions cost more than the rest: six reciprocals give every quotient.
+    inv_L3 = 1.0 / L3
+    s3 = 1.0 - delta3 * inv_L3  # chords and their rates in units of L3, L3 omega2
+    s4 = g4 - delta4 * inv_L3
     inv_lw = 1.0 / (L3 * omega2)
     sd3 = -ddelta3 * inv_lw
     sd4 = -ddelta4 * inv_lw
     ox = 1.0 - g4 * c_r
     oy = g4 * s_r
     d = math.sqrt(ox * ox + oy * oy)
-    ux, uy = ox / d, oy / d
-    a = (s3 * s3 - s4 * s4 + d * d) / (2.0 * d)
+    inv_d = 1.0 / d
+    ux, uy = ox * inv_d, oy * inv_d
+    a = (s3 * s3 - s4 * s4 + d * d) * (0.5 * inv_d)
     h = math.copysign(math.sqrt(s3 * s3 - a * a), -s_r)
     bx = a * ux - h * uy
     by = a * uy + h * ux
-    e3x, e3y = bx / s3, by / s3
-    e4x, e4y = (bx - ox) / s4, (by - oy) / s4
+    inv_s3, inv_s4 = 1.0 / s3, 1.0 / s4
+    e3x, e3y = bx * inv_s3, by * inv_s3
+    e4x, e4y = (bx - ox) * inv_s4, (by - oy) * inv_s4
     S = e3x * e4y - e3y * e4x
     C = e3x * e4x + e3y * e4y
     # r1 = dc4/dt e4 - dc3/dt e3 - dA/dt, dA/dt = (aAy_r, -aAx_r).
     r1x = sd4 * e4x - sd3 * e3x - aAy_r
     r1y = sd4 * e4y - sd3 * e3y + aAx_r
-    om3 = (r1x * e4x + r1y * e4y) / (s3 * S)
-    om4 = (r1x * e3x + r1y * e3y) / (s4 * S)
+    inv_S = 1.0 / S
+    f3, f4 = inv_s3 * inv_S, inv_s4 * inv_S  # 1/(s3 S), 1/(s4 S)
+    om3 = (r1x * e4x + r1y * e4y) * f3
+    om4 = (r1x * e3x + r1y * e3y) * f4
     # r2, perp(e) = (-e_y, e_x).
     k3 = 2.0 * sd3 * om3
     k4 = 2.0 * sd4 * om4
@@ -400,15 +406,15 @@ def two_chord_terms(aAx_r, aAy_r, s_r, c_r, g4, delta3, ddelta3, delta4, ddelta4
     w4 = s4 * om4 * om4
     r2x = -aAx_r + k3 * e3y + w3 * e3x - k4 * e4y - w4 * e4x
     r2y = -aAy_r - k3 * e3x + w3 * e3y + k4 * e4x - w4 * e4y
-    al3 = (r2x * e4x + r2y * e4y) / (s3 * S)
-    al4 = (r2x * e3x + r2y * e3y) / (s4 * S)
+    al3 = (r2x * e4x + r2y * e4y) * f3
+    al4 = (r2x * e3x + r2y * e3y) * f4
     # The crank pin's acceleration in the chord frame: aA_r turned by -(theta3 - theta3_r).
     aAx = aAx_r * e3x + aAy_r * e3y
     aAy = aAy_r * e3x - aAx_r * e3y
     w2 = omega2 * omega2
     acc_a = L3 * w2
-    inv_c3 = 1.0 / (s3 * S * L3)
-    inv_c4 = 1.0 / (s4 * S * L3)
+    inv_c3 = f3 * inv_L3
+    inv_c4 = f4 * inv_L3
     return (
         aAx * acc_a,
         aAy * acc_a,
