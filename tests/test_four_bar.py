@@ -132,9 +132,10 @@ def limit_geometry(L4):
 
 def test_the_four_bar_tends_to_the_slider_crank_like_one_over_the_rocker_length():
     # Every one of the seven crank-angle terms is a quantity of the coupler's own frame,
-    # so the four-bar's at theta2 - beta are compared with the slider-crank's at theta2.
+    # so the four-bar's at theta2 - beta are compared with the slider-crank's at theta2
+    # (its first seven; its eighth, cos theta3, the four-bar's table has elsewhere).
     theta = np.linspace(0.0, 2 * math.pi, 73)
-    slider = np.array([slider_crank_terms(t, 0.5, 0.0) for t in theta])
+    slider = np.array([slider_crank_terms(t, 0.5, 0.0)[:7] for t in theta])
     errors = []
     for L4 in (10.0, 20.0, 40.0, 80.0, 160.0):
         geometry, beta = limit_geometry(L4)

@@ -30,14 +30,15 @@ def free_decay(mech, v0, steps, n_steps):
     """RK4 (the package's kernel) from the deflections v0 (n, B) at rest, dv = 0.
 
     The crank-angle terms are those of a crank of zero length: L2/L3 = 0 makes every one
-    of them vanish (crank-pin acceleration, omega3, alpha3, the slider force and
-    tan theta3 are all proportional to L2), so the coupler is the beam at rest,
+    that the thesis kernel reads vanish (crank-pin acceleration, omega3, alpha3, the
+    slider force and tan theta3 are all proportional to L2; the table's eighth column,
+    cos theta3, is 1), so the coupler is the beam at rest,
     ddv = -S v - (alpha + beta S) dv, for any omega2. The step is 2 pi/(omega2 steps).
     """
     n, B = v0.shape
     table = np.empty((1, 2 * steps, eom.table_width(SLIDER_CRANK.code)))
     eom.rigid_table(SLIDER_CRANK.code, 0.0, math.pi / steps, np.zeros(2), table[0])
-    assert not table.any()
+    assert not table[..., :7].any() and np.all(table[..., 7] == 1.0)
     p = np.repeat(case_constants(mech), B, axis=0)
     V, VD = np.zeros((2, n_steps + 1, n, B))
     status, stop = np.zeros((2, B), np.int64)
