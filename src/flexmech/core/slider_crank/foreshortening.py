@@ -485,7 +485,6 @@ def _pin_segments(v, vd, work, acc, c, u, du, end_weight):
     """Pass 1's segments at the pins of case c (rows ``R_NU0``, ``R_MU0``, ``R_SN``,
     ``R_EN``) and delta, ddelta/dt (``R_U``, ``R_DU``), from the running u, du/dt at the
     last mass."""
-    n = v.shape[0]
     inv2l = acc[A_INV2L, c]
     l = acc[T_L, c]
     sl = work[W_SL, 0, c]
@@ -494,8 +493,8 @@ def _pin_segments(v, vd, work, acc, c, u, du, end_weight):
     acc[R_NU0, c] = sl * (l * r)
     m0 = -acc[T_EI, c] * work[W_Z, 0, c] * (end_weight * inv2l)
     acc[R_MU0, c] = m0 * r
-    sn = -v[n - 1, c] * (2.0 * inv2l)
-    sdn = -vd[n - 1, c] * (2.0 * inv2l)
+    sn = _last_slope(v, acc, c)
+    sdn = _last_slope(vd, acc, c)
     acc[R_SN, c] = sn
     acc[R_U, c] = u + 0.5 * l * sn * sn
     acc[R_DU, c] = du + l * sn * sdn
@@ -519,8 +518,7 @@ def pass1(v, vd, p, work, acc, state, B):
     them in loops over the cases that read rows of their own and have no branch, so that
     they vectorise; a block of one in one loop over the masses with its sums in registers
     (in a block's loops they live in rows of ``state``, which the compiler must reload at
-    every mass), the same arithmetic: the
-    same numbers.
+    every mass), the same arithmetic: the same numbers.
 
     Parameters
     ----------
@@ -587,7 +585,8 @@ def pass1(v, vd, p, work, acc, state, B):
 
 @njit(cache=True, inline="always")
 def _last_slope(v, acc, c):
-    """The slope of the segment from the last mass to the pin B, case c [1]."""
+    """The slope of the segment from the last mass to the pin B, case c [1] (of the
+    rates ``vd``: its rate [1/s])."""
     return -v[v.shape[0] - 1, c] * (2.0 * acc[A_INV2L, c])
 
 
