@@ -320,39 +320,30 @@ def _two_chords(rigid_tables, table_of_case, row, pc, acc_c, acc_r, B):
     table's row and each link's delta, ddelta/dt (rows ``R_U``, ``R_DU`` of pass 1): into
     rows ``R_AX`` .. ``R_OM3`` of its ``acc`` (the rocker's origin O4 fixed), ``R_KAPPA``
     = 1 (its march's third lane per unit alpha), and ``K_OWN``, ``K_OTHER``, ``K_TURN``."""
+    # The table's terms and the constants gathered first, into rows that the results
+    # replace: a loop that reads the tables at each case's index stays scalar, and so
+    # would the arithmetic in it.
     for c in range(B):
         t = table_of_case[c]
-        k = two_chord_terms(
-            rigid_tables[t, row, 0],
-            rigid_tables[t, row, 1],
-            rigid_tables[t, row, R_S34],
-            rigid_tables[t, row, R_C34],
-            rigid_tables[t, row, R_G4],
-            acc_c[fs.R_U, c],
-            acc_c[fs.R_DU, c],
-            acc_r[fs.R_U, c],
-            acc_r[fs.R_DU, c],
-            pc[c, P_L3],
-            pc[c, P_OMEGA2],
-        )
-        acc_c[fs.R_AX, c] = k[0]
-        acc_c[fs.R_AY, c] = k[1]
-        acc_c[fs.R_W3SQ, c] = k[2]
-        acc_c[fs.R_AL3, c] = k[3]
-        acc_c[fs.R_OM3, c] = k[4]
-        acc_r[fs.R_AX, c] = 0.0
-        acc_r[fs.R_AY, c] = 0.0
-        acc_r[fs.R_W3SQ, c] = k[5]
-        acc_r[fs.R_AL3, c] = k[6]
-        acc_r[fs.R_OM3, c] = k[7]
-        acc_c[fs.R_KAPPA, c] = 1.0
-        acc_r[fs.R_KAPPA, c] = 1.0
-        acc_c[K_OWN, c] = k[8]
-        acc_c[K_OTHER, c] = k[9]
-        acc_r[K_OTHER, c] = k[10]
-        acc_r[K_OWN, c] = k[11]
-        acc_c[K_TURN, c] = k[12]
-        acc_r[K_TURN, c] = k[13]
+        acc_c[0, c] = rigid_tables[t, row, 0]
+        acc_c[1, c] = rigid_tables[t, row, 1]
+        acc_c[2, c] = rigid_tables[t, row, R_S34]
+        acc_c[3, c] = rigid_tables[t, row, R_C34]
+        acc_c[4, c] = rigid_tables[t, row, R_G4]
+        acc_r[0, c] = pc[c, P_L3]
+        acc_r[1, c] = pc[c, P_OMEGA2]
+    for c in range(B):
+        aAx, aAy, w33, al3, om3, w44, al4, om4, k33, k34, k43, k44, C, S = two_chord_terms(
+            acc_c[0, c], acc_c[1, c], acc_c[2, c], acc_c[3, c], acc_c[4, c], acc_c[fs.R_U, c],
+            acc_c[fs.R_DU, c], acc_r[fs.R_U, c], acc_r[fs.R_DU, c], acc_r[0, c], acc_r[1, c],
+        )  # fmt: skip
+        acc_c[fs.R_AX, c], acc_c[fs.R_AY, c], acc_c[fs.R_W3SQ, c] = aAx, aAy, w33
+        acc_c[fs.R_AL3, c], acc_c[fs.R_OM3, c] = al3, om3
+        acc_r[fs.R_AX, c], acc_r[fs.R_AY, c], acc_r[fs.R_W3SQ, c] = 0.0, 0.0, w44
+        acc_r[fs.R_AL3, c], acc_r[fs.R_OM3, c] = al4, om4
+        acc_c[fs.R_KAPPA, c], acc_r[fs.R_KAPPA, c] = 1.0, 1.0
+        acc_c[K_OWN, c], acc_c[K_OTHER, c], acc_r[K_OTHER, c], acc_r[K_OWN, c] = k33, k34, k43, k44
+        acc_c[K_TURN, c], acc_r[K_TURN, c] = C, S
 
 
 @njit(cache=True, error_model="numpy", inline="always")
