@@ -58,8 +58,11 @@ LINK_WORK = max(coupler.N_WORK, fs.N_WORK)
 LINK_ACC = max(coupler.N_ACC, fs.N_ACC)
 #: Rows of each link's ``acc`` that the foreshortening model's march leaves alone, for the
 #: loop's terms of ``two_chord_terms``: d alpha/d d2delta of the link's own chord and of
-#: the other's [rad/m], and C (coupler) or S (rocker) [1].
-K_OWN, K_OTHER, K_TURN = fs.R_FSEC, fs.R_TAN, fs.R_KF
+#: the other's [rad/m], and C (coupler) or S (rocker) [1]. Two of them are the rows of
+#: ``_pin_solve``'s results, which it computes in place: a loop over the cases that writes
+#: rows it does not read needs a check per pair of rows that they do not overlap, and
+#: with too many the compiler leaves it scalar.
+K_OWN, K_OTHER, K_TURN = fs.R_MARCH + 1, fs.R_TAN, fs.R_MARCH
 #: The most masses (both links) of a single case whose links' solves are inlined
 #: (``_nonlinear_one``).
 INLINE_MASSES = 40
@@ -320,9 +323,10 @@ def _two_chords(rigid_tables, table_of_case, row, pc, acc_c, acc_r, B):
     table's row and each link's delta, ddelta/dt (rows ``R_U``, ``R_DU`` of pass 1): into
     rows ``R_AX`` .. ``R_OM3`` of its ``acc`` (the rocker's origin O4 fixed), ``R_KAPPA``
     = 1 (its march's third lane per unit alpha), and ``K_OWN``, ``K_OTHER``, ``K_TURN``."""
-    # The table's terms and the constants gathered first, into rows that the results
-    # replace: a loop that reads the tables at each case's index stays scalar, and so
-    # would the arithmetic in it.
+    # Every input gathered first into a row that a result replaces (the table's terms,
+    # the constants, both links' delta and rate), so that the loop that computes reads
+    # each row it writes (``K_TURN``); a loop that reads the tables at each case's index
+    # stays scalar, and so would the arithmetic in it.
     for c in range(B):
         t = table_of_case[c]
         acc_c[0, c] = rigid_tables[t, row, 0]
@@ -330,18 +334,21 @@ def _two_chords(rigid_tables, table_of_case, row, pc, acc_c, acc_r, B):
         acc_c[2, c] = rigid_tables[t, row, R_S34]
         acc_c[3, c] = rigid_tables[t, row, R_C34]
         acc_c[4, c] = rigid_tables[t, row, R_G4]
-        acc_r[0, c] = pc[c, P_L3]
-        acc_r[1, c] = pc[c, P_OMEGA2]
+        acc_r[2, c] = pc[c, P_L3]
+        acc_r[3, c] = pc[c, P_OMEGA2]
+        acc_c[K_OTHER, c], acc_c[K_TURN, c] = acc_c[fs.R_U, c], acc_c[fs.R_DU, c]
+        acc_r[K_OTHER, c], acc_r[K_TURN, c] = acc_r[fs.R_U, c], acc_r[fs.R_DU, c]
+        acc_r[fs.R_AX, c], acc_r[fs.R_AY, c] = 0.0, 0.0
+        acc_c[fs.R_KAPPA, c], acc_r[fs.R_KAPPA, c] = 1.0, 1.0
     for c in range(B):
         aAx, aAy, w33, al3, om3, w44, al4, om4, k33, k34, k43, k44, C, S = two_chord_terms(
-            acc_c[0, c], acc_c[1, c], acc_c[2, c], acc_c[3, c], acc_c[4, c], acc_c[fs.R_U, c],
-            acc_c[fs.R_DU, c], acc_r[fs.R_U, c], acc_r[fs.R_DU, c], acc_r[0, c], acc_r[1, c],
+            acc_c[0, c], acc_c[1, c], acc_c[2, c], acc_c[3, c], acc_c[4, c],
+            acc_c[K_OTHER, c], acc_c[K_TURN, c], acc_r[K_OTHER, c], acc_r[K_TURN, c],
+            acc_r[2, c], acc_r[3, c],
         )  # fmt: skip
         acc_c[fs.R_AX, c], acc_c[fs.R_AY, c], acc_c[fs.R_W3SQ, c] = aAx, aAy, w33
         acc_c[fs.R_AL3, c], acc_c[fs.R_OM3, c] = al3, om3
-        acc_r[fs.R_AX, c], acc_r[fs.R_AY, c], acc_r[fs.R_W3SQ, c] = 0.0, 0.0, w44
-        acc_r[fs.R_AL3, c], acc_r[fs.R_OM3, c] = al4, om4
-        acc_c[fs.R_KAPPA, c], acc_r[fs.R_KAPPA, c] = 1.0, 1.0
+        acc_r[fs.R_W3SQ, c], acc_r[fs.R_AL3, c], acc_r[fs.R_OM3, c] = w44, al4, om4
         acc_c[K_OWN, c], acc_c[K_OTHER, c], acc_r[K_OTHER, c], acc_r[K_OWN, c] = k33, k34, k43, k44
         acc_c[K_TURN, c], acc_r[K_TURN, c] = C, S
 
