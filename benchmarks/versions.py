@@ -6,9 +6,10 @@ On a shared 2-core machine the same kernel's time moves by up to 30 % from one p
 the next, so a change is judged here: ``src/flexmech/core`` of each revision is copied
 (``git archive``) into a temporary folder as a package of its own, both are imported into
 this process and timed in turn, best of 9, beside the plain one-case kernel of
-``plain_kernel.py``. Three tables: one case storing its history (as ``run.py``'s "One
-case"), per case in a summary-only block of 64, and one case of the four-bar with both
-links elastic.
+``plain_kernel.py``. Five tables: the slider-crank's one case storing its history (as
+``run.py``'s "One case") and per case in a summary-only block of 64; the four-bar's one
+case with both links elastic, and per case in blocks of 64 with a rigid rocker and with
+both links elastic.
 """
 
 from __future__ import annotations
@@ -27,9 +28,10 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from flexmech.core.layout import FOUR_BAR_ELASTIC, N_SUMMARY, SLIDER_CRANK  # noqa: E402
+from flexmech.core.layout import N_SUMMARY, SLIDER_CRANK  # noqa: E402
 from flexmech.model import FourBar  # noqa: E402
 from flexmech.solve.drivers import case_constants, rigid_tables  # noqa: E402
+from flexmech.solve.linkages import linkage_of  # noqa: E402
 from flexmech.solve.settings import rk4_step_limit  # noqa: E402
 from plain_kernel import plain_rk4, setup  # noqa: E402
 from run import in_turn, table  # noqa: E402
@@ -80,23 +82,28 @@ def block(kernels, model, B=64, steps=1000):
     return rows
 
 
-def elastic_four_bar(kernels, model, steps=20000):
-    """One case, summary only, of the four-bar with both links elastic (n masses each):
-    each revision's ``rk4`` in turn, ns per step."""
+def four_bar(kernels, model, make, B=1, steps=20000, ns=(5, 9, 31, 127)):
+    """Summary only, the four-bar ``make(n)`` in blocks of B cases: each revision's ``rk4``
+    in turn, ns per step per case."""
     rows = []
-    for n in (5, 9, 31, 127):
-        mech = FourBar(n_masses=n, rocker_n_masses=n)
+    for n in ns:
+        mech = make(n_masses=n)
         period = math.ceil(mech.cycle_time / (0.8 * rk4_step_limit(mech)))
         m = mech.n_coordinates
-        p, tables = case_constants(mech), rigid_tables(mech, period)
-        zero, none = np.zeros((m, 1)), np.empty((0, m, 1))
-        status, stop = np.empty(1, np.int64), np.empty(1, np.int64)
-        summary, tab = np.zeros((1, N_SUMMARY)), np.zeros(1, np.int64)
+        p, tables = np.repeat(case_constants(mech), B, axis=0), rigid_tables(mech, period)
+        zero, none = np.zeros((m, B)), np.empty((0, m, B))
+        status, stop = np.empty(B, np.int64), np.empty(B, np.int64)
+        summary, tab = np.zeros((B, N_SUMMARY)), np.zeros(B, np.int64)
         args = (zero, zero, period, steps, 1, none, none, status, stop, summary)
-        runs = [lambda k=k: k.rk4(FOUR_BAR_ELASTIC, p, tables, tab, model, *args) for k in kernels]
-        best = [b / steps * 1e9 for b in in_turn(runs)]
+        code = linkage_of(mech).code
+        runs = [lambda k=k: k.rk4(code, p, tables, tab, model, *args) for k in kernels]
+        best = [b / (steps * B) * 1e9 for b in in_turn(runs)]
         rows.append((n, *(f"{b:.0f}" for b in best), f"{best[1] / best[0]:.2f}"))
     return rows
+
+
+def _both_elastic(n_masses):
+    return FourBar(n_masses=n_masses, rocker_n_masses=n_masses)
 
 
 def main(old: str, new: str, model: int = 1) -> None:
@@ -122,8 +129,15 @@ def main(old: str, new: str, model: int = 1) -> None:
             f"One case, summary only, RK4 ns/step of the four-bar with both links elastic (n "
             f"masses each, model {model}): {old}, {new}",
             ["n per link", old, new, f"{new}/{old}"],
-            elastic_four_bar(kernels, model),
+            four_bar(kernels, model, _both_elastic),
         )
+        for make, what in ((FourBar, "a rigid rocker"), (_both_elastic, "both links elastic")):
+            table(
+                f"Per case in a summary-only block of 64, RK4 ns/step of the four-bar with "
+                f"{what} (model {model}): {old}, {new}",
+                ["n per link", old, new, f"{new}/{old}"],
+                four_bar(kernels, model, make, B=64, steps=1000, ns=(9, 31, 127)),
+            )
 
 
 if __name__ == "__main__":
