@@ -29,7 +29,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from flexmech.core.layout import N_SUMMARY, SLIDER_CRANK  # noqa: E402
-from flexmech.model import FourBar  # noqa: E402
+from flexmech.model import FourBar, Mechanism  # noqa: E402
 from flexmech.solve.drivers import case_constants, rigid_tables  # noqa: E402
 from flexmech.solve.linkages import linkage_of  # noqa: E402
 from flexmech.solve.settings import rk4_step_limit  # noqa: E402
@@ -67,24 +67,9 @@ def one_case(kernels, model, steps=20000):
     return rows
 
 
-def block(kernels, model, B=64, steps=1000):
-    rows = []
-    for n in (9, 31, 127):
-        mech, p, tables, period, _, _ = setup(n)
-        P = np.repeat(p, B, axis=0)
-        none, zero = np.empty((0, n, B)), np.zeros((n, B))
-        status, stop = np.empty(B, np.int64), np.empty(B, np.int64)
-        summary, tab = np.zeros((B, N_SUMMARY)), np.zeros(B, np.int64)
-        args = (zero, zero, period, steps, 1, none, none, status, stop, summary)
-        runs = [lambda k=k: k.rk4(SLIDER_CRANK, P, tables, tab, model, *args) for k in kernels]
-        best = [b / (steps * B) * 1e9 for b in in_turn(runs)]
-        rows.append((n, *(f"{b:.0f}" for b in best), *(f"{b / best[0]:.2f}" for b in best[1:])))
-    return rows
-
-
-def four_bar(kernels, model, make, B=1, steps=20000, ns=(5, 9, 31, 127)):
-    """Summary only, the four-bar ``make(n)`` in blocks of B cases: each revision's ``rk4``
-    in turn, ns per step per case."""
+def summary_cost(kernels, model, make, B=1, steps=20000, ns=(5, 9, 31, 127)):
+    """Summary only, the linkage ``make(n_masses=n)`` in blocks of B cases: each revision's
+    ``rk4`` in turn, ns per step per case."""
     rows = []
     for n in ns:
         mech = make(n_masses=n)
@@ -123,20 +108,20 @@ def main(old: str, new: str, model: int = 1) -> None:
         table(
             f"Per case in a summary-only block of 64, RK4 ns/step: {old}, {new}",
             ["n", old, new, f"{new}/{old}"],
-            block(kernels, model),
+            summary_cost(kernels, model, Mechanism, B=64, steps=1000, ns=(9, 31, 127)),
         )
         table(
             f"One case, summary only, RK4 ns/step of the four-bar with both links elastic (n "
             f"masses each, model {model}): {old}, {new}",
             ["n per link", old, new, f"{new}/{old}"],
-            four_bar(kernels, model, _both_elastic),
+            summary_cost(kernels, model, _both_elastic),
         )
         for make, what in ((FourBar, "a rigid rocker"), (_both_elastic, "both links elastic")):
             table(
                 f"Per case in a summary-only block of 64, RK4 ns/step of the four-bar with "
                 f"{what} (model {model}): {old}, {new}",
                 ["n per link", old, new, f"{new}/{old}"],
-                four_bar(kernels, model, make, B=64, steps=1000, ns=(9, 31, 127)),
+                summary_cost(kernels, model, make, B=64, steps=1000, ns=(9, 31, 127)),
             )
 
 

@@ -95,8 +95,8 @@ def _four_bar_chord_terms(rigid_tables, table_of_case, row, p, acc, B):
         acc[T4_L3, c] = p[c, P_L3]
         acc[T4_M4, c] = p[c, P_M4]
     # The nine terms unpacked and stored one by one: a loop over the returned tuple
-    # indexes it at run time, and the loop over the cases stays scalar (1.3 times the
-    # kernel's time per case in blocks of 64 at n = 9).
+    # indexes it at run time, and the loop over the cases stays scalar (``docs/model.md``,
+    # Section 10, cost).
     for c in range(B):
         aAx, aAy, w33, al3, om3, fsec, tan3, kappa, k_f = four_bar.chord_terms(
             acc[0, c], acc[1, c], acc[2, c], acc[3, c], acc[4, c], acc[5, c], acc[7, c],
