@@ -445,13 +445,21 @@ def _left_station(f, vm, v0, vp, vdm, vd0, u, du, inv2l, l):
     """Pass 1 at a mass, the segment left of it: its slope s and h ds/dt^2, the running
     u and du/dt, z = (T v)_i and the chord coordinate X = x_i - u (factors ``f`` of
     ``_left_factors``). Returns (z, s, X, u, du, h ds^2)."""
-    a0, bm0, bp0, cl, fl, hl, xf = f
+    z, sl, hu, hdu, el = _left_local(f, vm, v0, vp, vdm, vd0, inv2l, l)
+    u, du = u + hu, du + hdu
+    return z, sl, f[6] * l - u, u, du, el
+
+
+@njit(cache=True, inline="always")
+def _left_local(f, vm, v0, vp, vdm, vd0, inv2l, l):
+    """``_left_station`` but the running sums: (z, s, h s^2/2, h s ds/dt, h ds/dt^2), the
+    increments of u and du/dt last but one."""
+    a0, bm0, bp0, cl, fl, hl, _ = f
     sl = (v0 - cl * vm) * (fl * inv2l)
     sd = (vd0 - cl * vdm) * (fl * inv2l)
     h = hl * l
-    u = u + 0.5 * h * sl * sl
-    du = du + h * sl * sd
-    return inv2l * (a0 * v0 - bm0 * vm - bp0 * vp), sl, xf * l - u, u, du, h * sd * sd
+    z = inv2l * (a0 * v0 - bm0 * vm - bp0 * vp)
+    return z, sl, 0.5 * h * sl * sl, h * sl * sd, h * sd * sd
 
 
 @njit(cache=True, inline="always")
@@ -583,62 +591,61 @@ def _last_slope(v, acc, c):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _pass1_one(v, vd, work, acc, end_weight):
-    """``pass1``'s loops over the masses for a block of one, in one loop over the masses
-    with z and the slope of the mass before in registers, the inner masses'
-    (1 < i < n - 2, whose factors are all those of the beam's inside) with their factors
-    as constants: the branches that choose them per mass cost as much as the rest of the
-    loop."""
+    """``pass1``'s loops over the masses for a block of one: the terms of each mass alone
+    first, then the running sums u, du/dt (two additions a mass, the only chain), then the
+    right segments. The inner masses' loops, their factors constants (the branches that
+    choose them per mass cost as much as the rest), have no chain: they vectorise over
+    the masses. The same station functions as a block's: the same numbers."""
     n = v.shape[0]
     inv2l = acc[A_INV2L, 0]
     l = acc[T_L, 0]
     ei = acc[T_EI, 0]
-    z, sl, u, du = _left_one(
-        0, _left_factors(0, n), 0, min(1, n - 1), v, vd, work, 0.0, 0.0, inv2l, l
-    )
-    inner = max(n - 2, 2)
-    for i in range(1, min(n, 2)):
-        zi, si, u, du = _left_one(
-            i, _left_factors(i, n), i - 1, min(i + 1, n - 1), v, vd, work, u, du, inv2l, l
-        )
-        _right_one(i - 1, _right_factors(i - 1, n, end_weight), z, zi, sl, si, work, inv2l, ei)
-        z, sl = zi, si
-    for i in range(2, inner):
+    _left_one(0, _left_factors(0, n), 0, min(1, n - 1), v, vd, work, inv2l, l)
+    for i in range(1, n - 1):
         f = (2.0, 1.0, 1.0, 1.0, 1.0, 2.0, 2.0 * i + 1.0)
-        zi, si, u, du = _left_one(i, f, i - 1, i + 1, v, vd, work, u, du, inv2l, l)
-        _right_one(i - 1, (1.0, 1.0, 1.0), z, zi, sl, si, work, inv2l, ei)
-        z, sl = zi, si
-    for i in range(inner, n):
-        zi, si, u, du = _left_one(
-            i, _left_factors(i, n), i - 1, min(i + 1, n - 1), v, vd, work, u, du, inv2l, l
-        )
-        _right_one(i - 1, _right_factors(i - 1, n, end_weight), z, zi, sl, si, work, inv2l, ei)
-        z, sl = zi, si
-    f = _right_factors(n - 1, n, end_weight)
-    _right_one(n - 1, f, z, 0.0, sl, _last_slope(v, acc, 0), work, inv2l, ei)
+        _left_one(i, f, i - 1, i + 1, v, vd, work, inv2l, l)
+    for i in range(max(n - 1, 1), n):
+        _left_one(i, _left_factors(i, n), i - 1, i, v, vd, work, inv2l, l)
+    u = 0.0
+    du = 0.0
+    for i in range(n):
+        u = u + work[W_X, i, 0]
+        du = du + work[W_DU, i, 0]
+        work[W_X, i, 0] = (2.0 * i + 1.0) * l - u
+        work[W_DU, i, 0] = du
+    for i in range(min(1, n - 1)):
+        _right_one(i, _right_factors(i, n, end_weight), work, inv2l, ei)
+    for i in range(1, n - 2):
+        _right_one(i, (1.0, 1.0, 1.0), work, inv2l, ei)
+    for i in range(max(n - 2, 1), n - 1):
+        _right_one(i, _right_factors(i, n, end_weight), work, inv2l, ei)
+    work[W_NU, n - 1, 0], work[W_MU, n - 1, 0], work[W_G, n - 1, 0] = _right_station(
+        _right_factors(n - 1, n, end_weight), work[W_Z, n - 1, 0], 0.0, work[W_SL, n - 1, 0],
+        _last_slope(v, acc, 0), inv2l, ei,
+    )  # fmt: skip
     _pin_segments(v, vd, work, acc, 0, u, du, end_weight)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _left_one(i, f, im, ip, v, vd, work, u, du, inv2l, l):
-    """``_left_station`` at mass i of a block of one, its rows written: returns z, the
-    slope, u and du/dt."""
-    z, sl, X, u, du, el = _left_station(
-        f, v[im, 0], v[i, 0], v[ip, 0], vd[im, 0], vd[i, 0], u, du, inv2l, l
-    )
+def _left_one(i, f, im, ip, v, vd, work, inv2l, l):
+    """``_left_local`` at mass i of a block of one, into its rows (the increments of u and
+    du/dt into those of X and du/dt, which the sums replace)."""
+    z, sl, hu, hdu, el = _left_local(f, v[im, 0], v[i, 0], v[ip, 0], vd[im, 0], vd[i, 0], inv2l, l)
     work[W_Z, i, 0] = z
     work[W_SL, i, 0] = sl
-    work[W_X, i, 0] = X
-    work[W_DU, i, 0] = du
+    work[W_X, i, 0] = hu
+    work[W_DU, i, 0] = hdu
     work[W_EL, i, 0] = el
-    return z, sl, u, du
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _right_one(i, f, z0, z1, sl, sr, work, inv2l, ei):
-    """``_right_station`` at mass i of a block of one, its rows written."""
+def _right_one(i, f, work, inv2l, ei):
+    """``_right_station`` at mass i < n - 1 of a block of one, from its rows and the next
+    mass's, into its rows."""
     work[W_NU, i, 0], work[W_MU, i, 0], work[W_G, i, 0] = _right_station(
-        f, z0, z1, sl, sr, inv2l, ei
-    )
+        f, work[W_Z, i, 0], work[W_Z, i + 1, 0], work[W_SL, i, 0], work[W_SL, i + 1, 0],
+        inv2l, ei,
+    )  # fmt: skip
 
 
 # error_model="numpy": a float division raises nothing (an impossible state gives inf or
