@@ -515,9 +515,9 @@ def pass1(v, vd, p, work, acc, state, B):
     ``R_DU``). The equations are the station functions (``_left_station``, and
     ``_right_station`` a mass late, as it needs the next mass's z and slope): a block runs
     them in loops over the cases that read rows of their own and have no branch, so that
-    they vectorise; a block of one in one loop over the masses with its sums in registers
-    (in a block's loops they live in rows of ``state``, which the compiler must reload at
-    every mass), the same arithmetic: the same numbers.
+    they vectorise; a block of one in loops over the masses (``_pass1_one``), its sums in
+    registers (in a block's loops they live in rows of ``state``, which the compiler must
+    reload at every mass), the same arithmetic: the same numbers.
 
     Parameters
     ----------
