@@ -446,8 +446,16 @@ def _left_station(f, vm, v0, vp, vdm, vd0, u, du, inv2l, l):
     u and du/dt, z = (T v)_i and the chord coordinate X = x_i - u (factors ``f`` of
     ``_left_factors``). Returns (z, s, X, u, du, h ds^2)."""
     z, sl, hu, hdu, el = _left_local(f, vm, v0, vp, vdm, vd0, inv2l, l)
+    X, u, du = _running(f[6], l, u, du, hu, hdu)
+    return z, sl, X, u, du, el
+
+
+@njit(cache=True, inline="always")
+def _running(xf, l, u, du, hu, hdu):
+    """u and du/dt with a segment's increments added, and the chord coordinate X = x - u
+    of the mass at x = xf l: (X, u, du/dt)."""
     u, du = u + hu, du + hdu
-    return z, sl, f[6] * l - u, u, du, el
+    return xf * l - u, u, du
 
 
 @njit(cache=True, inline="always")
@@ -568,16 +576,10 @@ def pass1(v, vd, p, work, acc, state, B):
         if i > 0:
             g = _right_factors(i - 1, n, end_weight)
             for c in range(B):
-                work[W_NU, i - 1, c], work[W_MU, i - 1, c], work[W_G, i - 1, c] = _right_station(
-                    g, work[W_Z, i - 1, c], work[W_Z, i, c], work[W_SL, i - 1, c],
-                    work[W_SL, i, c], acc[A_INV2L, c], acc[T_EI, c],
-                )  # fmt: skip
+                _right_at(i - 1, g, work, c, acc[A_INV2L, c], acc[T_EI, c])
     g = _right_factors(n - 1, n, end_weight)
     for c in range(B):
-        work[W_NU, n - 1, c], work[W_MU, n - 1, c], work[W_G, n - 1, c] = _right_station(
-            g, work[W_Z, n - 1, c], 0.0, work[W_SL, n - 1, c], _last_slope(v, acc, c),
-            acc[A_INV2L, c], acc[T_EI, c],
-        )  # fmt: skip
+        _last_right(g, v, work, acc, c, acc[A_INV2L, c], acc[T_EI, c])
     for c in range(B):
         _pin_segments(v, vd, work, acc, c, state[0, c], state[1, c], end_weight)
 
@@ -604,25 +606,22 @@ def _pass1_one(v, vd, work, acc, end_weight):
     for i in range(1, n - 1):
         f = (2.0, 1.0, 1.0, 1.0, 1.0, 2.0, 2.0 * i + 1.0)
         _left_one(i, f, i - 1, i + 1, v, vd, work, inv2l, l)
-    for i in range(max(n - 1, 1), n):
-        _left_one(i, _left_factors(i, n), i - 1, i, v, vd, work, inv2l, l)
+    if n > 1:
+        _left_one(n - 1, _left_factors(n - 1, n), n - 2, n - 1, v, vd, work, inv2l, l)
     u = 0.0
     du = 0.0
     for i in range(n):
-        u = u + work[W_X, i, 0]
-        du = du + work[W_DU, i, 0]
-        work[W_X, i, 0] = (2.0 * i + 1.0) * l - u
+        work[W_X, i, 0], u, du = _running(
+            2.0 * i + 1.0, l, u, du, work[W_X, i, 0], work[W_DU, i, 0]
+        )
         work[W_DU, i, 0] = du
-    for i in range(min(1, n - 1)):
-        _right_one(i, _right_factors(i, n, end_weight), work, inv2l, ei)
+    if n > 1:
+        _right_at(0, _right_factors(0, n, end_weight), work, 0, inv2l, ei)
     for i in range(1, n - 2):
-        _right_one(i, (1.0, 1.0, 1.0), work, inv2l, ei)
-    for i in range(max(n - 2, 1), n - 1):
-        _right_one(i, _right_factors(i, n, end_weight), work, inv2l, ei)
-    work[W_NU, n - 1, 0], work[W_MU, n - 1, 0], work[W_G, n - 1, 0] = _right_station(
-        _right_factors(n - 1, n, end_weight), work[W_Z, n - 1, 0], 0.0, work[W_SL, n - 1, 0],
-        _last_slope(v, acc, 0), inv2l, ei,
-    )  # fmt: skip
+        _right_at(i, (1.0, 1.0, 1.0), work, 0, inv2l, ei)
+    if n > 2:
+        _right_at(n - 2, _right_factors(n - 2, n, end_weight), work, 0, inv2l, ei)
+    _last_right(_right_factors(n - 1, n, end_weight), v, work, acc, 0, inv2l, ei)
     _pin_segments(v, vd, work, acc, 0, u, du, end_weight)
 
 
@@ -639,13 +638,22 @@ def _left_one(i, f, im, ip, v, vd, work, inv2l, l):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _right_one(i, f, work, inv2l, ei):
-    """``_right_station`` at mass i < n - 1 of a block of one, from its rows and the next
-    mass's, into its rows."""
-    work[W_NU, i, 0], work[W_MU, i, 0], work[W_G, i, 0] = _right_station(
-        f, work[W_Z, i, 0], work[W_Z, i + 1, 0], work[W_SL, i, 0], work[W_SL, i + 1, 0],
+def _right_at(i, f, work, c, inv2l, ei):
+    """``_right_station`` at mass i < n - 1 of case c, from its rows and the next mass's,
+    into its rows."""
+    work[W_NU, i, c], work[W_MU, i, c], work[W_G, i, c] = _right_station(
+        f, work[W_Z, i, c], work[W_Z, i + 1, c], work[W_SL, i, c], work[W_SL, i + 1, c],
         inv2l, ei,
     )  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _last_right(f, v, work, acc, c, inv2l, ei):
+    """``_right_station`` at the last mass of case c, its segment ending at the pin B."""
+    n = v.shape[0]
+    work[W_NU, n - 1, c], work[W_MU, n - 1, c], work[W_G, n - 1, c] = _right_station(
+        f, work[W_Z, n - 1, c], 0.0, work[W_SL, n - 1, c], _last_slope(v, acc, c), inv2l, ei
+    )
 
 
 # error_model="numpy": a float division raises nothing (an impossible state gives inf or
