@@ -81,7 +81,7 @@ def test_the_chord_terms_are_the_loop_closed_anew_on_the_shorter_chord(
     fb.elastic_rigid_table(theta2, 0.0, FOUR_BAR.geometry(mech.as_dict()), table)
     delta, ddelta = shortening * L3, rate * L3 * w
     t = table[0]
-    row = (*t[:6], t[fb.R_OM4], t[fb.R_S34], t[fb.R_C34], t[fb.R_G4], t[fb.R_K])
+    row = (*t[:7], t[fb.R_OM4], t[fb.R_S34], t[fb.R_C34], t[fb.R_G4], t[fb.R_K])
     got = fb.chord_terms(*row, delta, ddelta, L3, w, M4)
     aAx, aAy, om3, al3, om4, al4, s34, c34 = closed_anew(mech, theta2, delta, ddelta, 0.0)
     # A large trial d2delta/dt2, so that the rounding of the terms at 0 stays out of the

@@ -209,8 +209,9 @@ def elastic_rigid_table(theta0, dtheta, geometry, table):
 
 @njit(cache=True, inline="always")
 def chord_terms(
-    aAx_r, aAy_r, w33_r, al3_r, om3_r, fsec_r, om4_r, s_r, c_r, g4, k, delta, ddelta, L3, omega2, M4
-):
+    aAx_r, aAy_r, w33_r, al3_r, om3_r, fsec_r, tan_r, om4_r, s_r, c_r, g4, k, delta, ddelta, L3,
+    omega2, M4,
+):  # fmt: skip
     """The coupler's crank-angle terms on its chord c = L3 - delta, rigid rocker.
 
     The foreshortening model's loop closure, L2 e^{i theta2} + c e^{i theta3} = L1 +
@@ -243,8 +244,8 @@ def chord_terms(
 
     Parameters
     ----------
-    aAx_r, aAy_r, w33_r, al3_r, om3_r, fsec_r : float
-        The first six terms of the table's row at this crank angle (``rigid_terms``)
+    aAx_r, aAy_r, w33_r, al3_r, om3_r, fsec_r, tan_r : float
+        The seven terms of the table's row at this crank angle (``rigid_terms``)
         [scaled units].
     om4_r, s_r, c_r, g4, k : float
         Its columns ``R_OM4``, ``R_S34``, ``R_C34``, ``R_G4``, ``R_K``.
@@ -263,27 +264,40 @@ def chord_terms(
     w2 = omega2 * omega2
     chord = L3 - delta
     # Divisions cost more than the rest: the quotients that must be exact at delta = 0
-    # are written as 1 + (a term that vanishes there), and those that multiply such
-    # terms share a reciprocal (1/L3, 1/g4, 1/sin theta34, 1/(c omega2)).
-    inv_cw = 1.0 / (chord * omega2)
+    # are written as 1 + (a term that vanishes there), and every reciprocal comes from two
+    # divisions: 1/(c omega2), 1/g4 and 1/L3 from the first, 1/sin theta34, 1/sin
+    # theta34_r and 1/d^2 from the second (their products are of order one).
+    gL = g4 * L3
+    cw = chord * omega2
+    r1 = 1.0 / (cw * gL)
+    inv_cw = gL * r1
+    inv_g4 = (cw * L3) * r1
     q = delta * (omega2 * inv_cw)  # delta/c
     rho = 1.0 + q  # L3/c
-    dL = delta * (1.0 / L3)  # delta/L3
+    dL = delta * ((cw * g4) * r1)  # delta/L3
     sigma = 1.0 - dL  # c/L3
-    inv_g4 = 1.0 / g4
     d1 = -ddelta * inv_cw  # (dc/dt)/(c omega2)
     # theta34 on the chord c, without cancellation: exactly the table's at delta = 0.
     dc34 = q * (c_r - (1.0 + sigma) * (0.5 * inv_g4))
     c34 = c_r + dc34
-    ds34 = -dc34 * (c34 + c_r) / (math.copysign(math.sqrt(1.0 - c34 * c34), s_r) + s_r)
-    s34 = s_r + ds34
-    inv_s = 1.0 / s34
-    r_s = 1.0 - ds34 * inv_s  # s_r/s34
-    # The coupler's turn phi: sin phi = Im(z_r conj(z)) / d^2, z = z_r + dz (units of L3).
+    Ys = math.copysign(math.sqrt(1.0 - c34 * c34), s_r)
+    Es = Ys + s_r
+    # The triangle A B O4 in units of L3: z_r = 1 - g4 e^{-i theta34_r}, |z_r| = d/L3.
     zx = 1.0 - g4 * c_r
     zy = g4 * s_r
-    sphi = -(zy * (dL + g4 * dc34) + zx * (g4 * ds34)) / (zx * zx + zy * zy)
-    omc = sphi * sphi / (1.0 + math.sqrt(1.0 - sphi * sphi))  # 1 - cos phi
+    d2 = zx * zx + zy * zy
+    r2 = 1.0 / ((Ys * Es) * (s_r * d2))
+    ds34 = -dc34 * (c34 + c_r) * ((Ys * s_r) * (d2 * r2))  # Ys - s_r
+    s34 = s_r + ds34
+    inv_s = (Es * s_r) * (d2 * r2)  # 1/Ys
+    r_s = 1.0 - ds34 * inv_s  # s_r/s34
+    inv_d2 = (Ys * Es) * (s_r * r2)
+    # The coupler's turn phi: e^{i phi} = z_r/z, z = z_r + dz, |z| = |z_r|: sin phi =
+    # Im(z_r conj(dz))/d^2 and 1 - cos phi = |dz|^2/(2 d^2), dz = (-(dL + g4 dc34), g4 ds34).
+    dzx = dL + g4 * dc34
+    dzy = g4 * ds34
+    sphi = -(zy * dzx + zx * dzy) * inv_d2
+    omc = (0.5 * (dzx * dzx + dzy * dzy)) * inv_d2
     daAx = aAy_r * sphi - aAx_r * omc
     daAy = -(aAx_r * sphi + aAy_r * omc)
     aAx = aAx_r + daAx
@@ -309,7 +323,8 @@ def chord_terms(
     e4 = daAx - (sigma * w33 - w33_r) + g4 * (w44 * c34 - (om4_r * om4_r) * c_r)
     # F_n / sin34 = -k g4 alpha4 / sin34 = fsec_r r_s^2 - k e4 / sin34^2 [M4 L3 omega2^2].
     fsec = fsec_r * (r_s * r_s) - k * e4 * (inv_s * inv_s)
-    tan34 = -c34 / s34
+    # -cot theta34 = tan_r + (c_r ds34 - dc34 s_r)/(s34 s_r).
+    tan34 = tan_r + (c_r * ds34 - dc34 * s_r) * (inv_s * ((Ys * Es) * (d2 * r2)))
     a = L3 * w2
     return (
         aAx * a,

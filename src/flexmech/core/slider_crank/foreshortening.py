@@ -99,8 +99,8 @@ def _four_bar_chord_terms(rigid_tables, table_of_case, row, p, acc, B):
     # Section 10, cost).
     for c in range(B):
         aAx, aAy, w33, al3, om3, fsec, tan3, kappa, k_f = four_bar.chord_terms(
-            acc[0, c], acc[1, c], acc[2, c], acc[3, c], acc[4, c], acc[5, c], acc[7, c],
-            acc[8, c], acc[T4_C34, c], acc[T4_G4, c], acc[T4_K, c], acc[R_U, c],
+            acc[0, c], acc[1, c], acc[2, c], acc[3, c], acc[4, c], acc[5, c], acc[6, c],
+            acc[7, c], acc[8, c], acc[T4_C34, c], acc[T4_G4, c], acc[T4_K, c], acc[R_U, c],
             acc[R_DU, c], acc[T4_L3, c], acc[T4_OMEGA2, c], acc[T4_M4, c],
         )  # fmt: skip
         acc[R_AX, c], acc[R_AY, c], acc[R_W3SQ, c], acc[R_AL3, c] = aAx, aAy, w33, al3
@@ -162,21 +162,28 @@ def _chord_terms(rigid_tables, table_of_case, row, p, acc, B):
         delta = acc[R_U, c]
         ddelta = acc[R_DU, c]
         chord = L3 - delta
-        q = delta / chord
+        # c cos theta3 from sin theta3 = s3_r L3/c, without a quotient: its square root can
+        # start before the one division, whose reciprocal rcp gives every quotient below.
+        s3L = s3_r * L3
+        Y = math.sqrt((chord - s3L) * (chord + s3L))
+        E = Y + c3_r * chord
+        rcp = 1.0 / ((chord * om) * (Y * E))
+        inv_cw = Y * E * rcp  # 1/(c omega2)
+        q = delta * (om * inv_cw)  # delta/c
         rho = 1.0 + q  # L3/c
-        # sin theta3 = -L2 sin theta2 / c = s3_r L3/c; cos theta3 as c3_r plus a difference
-        # written without cancellation, so that it is exactly c3_r at delta = 0.
         s3 = s3_r + s3_r * q
-        dc = -(q * s3_r) * (s3 + s3_r) / (math.sqrt(1.0 - s3 * s3) + c3_r)
+        # cos theta3 as c3_r plus a difference that vanishes at delta = 0 (so that it is
+        # exactly c3_r there): Y/c - c3_r = -s3_r^2 delta (c + L3)/(c E).
+        dc = -(delta * (s3_r * s3_r)) * (chord + L3) * (om * Y * rcp)
         c3 = c3_r + dc
-        # Divisions cost more than the rest of the loop: the few left give the quotients
-        # that must be exact at delta = 0 as 1 + (a term that vanishes there): rho = L3/c
-        # = 1 + q, c3_r/c3 = 1 - dc/c3, c/L3 = 1 - delta/L3.
-        inv_c3 = 1.0 / c3
-        inv_cw = 1.0 / (chord * om)
-        # The chord frame is the rigid one turned by phi = theta3 - theta3_r.
+        # The quotients that must be exact at delta = 0 as 1 plus a term that vanishes
+        # there: rho = L3/c = 1 + q, c3_r/c3 = 1 - dc/c3, c/L3 = 1 - delta/L3.
+        inv_c3 = chord * (chord * om * E * rcp)  # c/Y
+        # The chord frame is the rigid one turned by phi = theta3 - theta3_r: sin phi =
+        # s3 c3_r - c3 s3_r, 1 - cos phi = -(c3_r dc + s3_r^2 q) (c3_r^2 + s3_r^2 = 1; the
+        # two terms cancel to O(q^2), their rounding O(q), far below the terms it turns).
         sphi = s3_r * (q * c3_r - dc)
-        omc = sphi * sphi / (1.0 + math.sqrt(1.0 - sphi * sphi))  # 1 - cos phi
+        omc = -(c3_r * dc + s3_r * (s3_r * q))
         acc[R_AX, c] = (aAx_r + (aAy_r * sphi - aAx_r * omc)) * a
         acc[R_AY, c] = (aAy_r - (aAx_r * sphi + aAy_r * omc)) * a
         # Loop closure L2 sin theta2 + c sin theta3 = 0, differentiated once and twice, in
@@ -271,9 +278,11 @@ def _loads_at(vi, vdi, X, du, m, aAx, aAy, al3, w3sq, om3_2, kappa):
 @njit(cache=True, inline="always")
 def _march_start(acc, state, B):
     """The march's state at A: S_0 = M_1/DX_0 + nu_0 A_0, A_0 = 1 in its own lane."""
-    for c in range(B):
-        for k in range(12):
+    # Row by row: a row is contiguous, a case's twelve rows are B apart (scalar stores).
+    for k in range(12):
+        for c in range(B):
             state[k, c] = 0.0
+    for c in range(B):
         state[L_S, c] = acc[R_MU0, c]
         state[L_A + 4, c] = 1.0
         state[L_S + 4, c] = acc[R_NU0, c]
@@ -288,13 +297,15 @@ def _march_cases(v, vd, work, acc, state, vdd, lanes, B):
     Parameters as ``_march_lanes``.
     """
     n = v.shape[0]
-    _march_start(acc, state, B)
     for c in range(B):
         m, inv_m, aAx, aAy = acc[L_M, c], acc[A_INV_M, c], acc[R_AX, c], acc[R_AY, c]
         al3, w3sq, om3_2, kappa = acc[R_AL3, c], acc[R_W3SQ, c], acc[L_M + 1, c], acc[R_KAPPA, c]
-        A, S, U, W = state[0, c], state[1, c], state[2, c], state[3, c]
-        A_a, S_a, U_a, W_a = state[4, c], state[5, c], state[6, c], state[7, c]
-        A_d, S_d, U_d, W_d = state[8, c], state[9, c], state[10, c], state[11, c]
+        # The state at A, as ``_march_start`` writes it (without its loops: a block of one
+        # whose width is not a constant, as each link's of ``four_bar.elastic``, would run
+        # them all).
+        A, S, U, W = 0.0, acc[R_MU0, c], 0.0, 0.0
+        A_a, S_a, U_a, W_a = 1.0, acc[R_NU0, c], 0.0, 0.0
+        A_d, S_d, U_d, W_d = 0.0, 0.0, 0.0, 0.0
         for i in range(n):
             s = work[W_SL, i, c]
             nu = work[W_NU, i, c]
@@ -488,24 +499,44 @@ def _right_station(f, z0, z1, sl, sr, inv2l, ei):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _pin_segments(v, vd, work, acc, c, u, du, end_weight):
-    """Pass 1's segments at the pins of case c (rows ``R_NU0``, ``R_MU0``, ``R_SN``,
-    ``R_EN``) and delta, ddelta/dt (``R_U``, ``R_DU``), from the running u, du/dt at the
-    last mass."""
-    inv2l = acc[A_INV2L, c]
+def _pin_a(work, acc, c, end_weight):
+    """Pass 1's segment at the pin A of case c: its nu and DM/DX (rows ``R_NU0``,
+    ``R_MU0``)."""
     l = acc[T_L, c]
     sl = work[W_SL, 0, c]
     # One division: r = 1/(l stretch), not 1/l to the bit at rest, multiplies zeros there.
     r = 1.0 / (l * (1.0 - 0.5 * sl * sl))
     acc[R_NU0, c] = sl * (l * r)
-    m0 = -acc[T_EI, c] * work[W_Z, 0, c] * (end_weight * inv2l)
+    m0 = -acc[T_EI, c] * work[W_Z, 0, c] * (end_weight * acc[A_INV2L, c])
     acc[R_MU0, c] = m0 * r
-    sn = _last_slope(v, acc, c)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _pin_b(v, vd, acc, c):
+    """Pass 1's segment at the pin B of case c: its slope and h ds/dt^2 (rows ``R_SN``,
+    ``R_EN``)."""
     sdn = _last_slope(vd, acc, c)
-    acc[R_SN, c] = sn
+    acc[R_SN, c] = _last_slope(v, acc, c)
+    acc[R_EN, c] = acc[T_L, c] * sdn * sdn
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _chord_sums(vd, acc, c, u, du):
+    """delta and ddelta/dt of case c (rows ``R_U``, ``R_DU``), from the running u, du/dt
+    at the last mass and the segment at B (``_pin_b``)."""
+    l = acc[T_L, c]
+    sn = acc[R_SN, c]
     acc[R_U, c] = u + 0.5 * l * sn * sn
-    acc[R_DU, c] = du + l * sn * sdn
-    acc[R_EN, c] = l * sdn * sdn
+    acc[R_DU, c] = du + l * sn * _last_slope(vd, acc, c)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _pin_segments(v, vd, work, acc, c, u, du, end_weight):
+    """Pass 1's segments at the pins of case c and delta, ddelta/dt (``_pin_a``,
+    ``_pin_b``, ``_chord_sums``), from the running u, du/dt at the last mass."""
+    _pin_a(work, acc, c, end_weight)
+    _pin_b(v, vd, acc, c)
+    _chord_sums(vd, acc, c, u, du)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -580,8 +611,13 @@ def pass1(v, vd, p, work, acc, state, B):
     g = _right_factors(n - 1, n, end_weight)
     for c in range(B):
         _last_right(g, v, work, acc, c, acc[A_INV2L, c], acc[T_EI, c])
+    # Three loops, each writing two rows: with more, the vectoriser gives up (above).
     for c in range(B):
-        _pin_segments(v, vd, work, acc, c, state[0, c], state[1, c], end_weight)
+        _pin_a(work, acc, c, end_weight)
+    for c in range(B):
+        _pin_b(v, vd, acc, c)
+    for c in range(B):
+        _chord_sums(vd, acc, c, state[0, c], state[1, c])
 
 
 @njit(cache=True, inline="always")
