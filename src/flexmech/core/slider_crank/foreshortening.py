@@ -29,7 +29,7 @@ from numba import njit
 from ..beam import t_row
 from ..four_bar import kinematics as four_bar
 from ..layout import FOUR_BAR, P_EI, P_L, P_L3, P_M, P_M4, P_OMEGA2
-from .coupler import A_INV2L, A_INV_L3, A_INV_M
+from .coupler import A_INV2L, A_INV_L3, A_INV_M, _inverses
 
 #: Rows of the per-station scratch ``work`` (N_WORK, n, B). Row 1 holds z = T v, as in
 #: ``coupler_response``, for ``coupler.bending_moments``; row 0 is not used, and rows 2
@@ -574,10 +574,10 @@ def pass1(v, vd, p, work, acc, state, B):
     """
     n = v.shape[0]
     end_weight = 2.0 if n == 1 else 4.0 / 3.0
+    # The thesis kernel's loop of the three reciprocals, then the copies in a loop of their
+    # own: in one loop, its seven rows kept it scalar (a division a case a row).
+    _inverses(p, acc, B)
     for c in range(B):
-        acc[A_INV2L, c] = 0.5 / p[c, P_L]
-        acc[A_INV_M, c] = 1.0 / p[c, P_M]
-        acc[A_INV_L3, c] = 1.0 / p[c, P_L3]
         acc[T_L, c] = p[c, P_L]
         acc[T_EI, c] = p[c, P_EI]
         state[0, c] = 0.0
