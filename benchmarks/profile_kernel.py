@@ -49,7 +49,7 @@ def _foreshortening_calls(reps, code, tables, tab, v, vd, p, vdd, work, acc, for
 
 
 @njit(error_model="numpy")
-def _thesis_calls(reps, code, tables, tab, v, vd, p, model, vdd, work, acc, forces):
+def _thesis_calls(reps, tables, tab, v, vd, p, model, vdd, work, acc, forces):
     for _ in range(reps):
         coupler.coupler_response(tables, tab, 3, v, vd, p, model, vdd, work, acc, forces)
 
@@ -79,7 +79,7 @@ def run(linkage, model, B, n, seconds):
         response = coupler.coupler_response
 
         def calls(reps):
-            _thesis_calls(reps, code, tables, tab, v, vd, p, model, vdd, work, acc, forces)
+            _thesis_calls(reps, tables, tab, v, vd, p, model, vdd, work, acc, forces)
 
     reps = max(1, 200_000 // B)
     calls(1)

@@ -531,15 +531,6 @@ def _chord_sums(vd, acc, c, u, du):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _pin_segments(v, vd, work, acc, c, u, du, end_weight):
-    """Pass 1's segments at the pins of case c and delta, ddelta/dt (``_pin_a``,
-    ``_pin_b``, ``_chord_sums``), from the running u, du/dt at the last mass."""
-    _pin_a(work, acc, c, end_weight)
-    _pin_b(v, vd, acc, c)
-    _chord_sums(vd, acc, c, u, du)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
 def pass1(v, vd, p, work, acc, state, B):
     """Pass 1 of ``response``: the deformed geometry and the moments, from A (also each
     link's, ``four_bar.elastic``).
@@ -658,7 +649,9 @@ def _pass1_one(v, vd, work, acc, end_weight):
     if n > 2:
         _right_at(n - 2, _right_factors(n - 2, n, end_weight), work, 0, inv2l, ei)
     _last_right(_right_factors(n - 1, n, end_weight), v, work, acc, 0, inv2l, ei)
-    _pin_segments(v, vd, work, acc, 0, u, du, end_weight)
+    _pin_a(work, acc, 0, end_weight)
+    _pin_b(v, vd, acc, 0)
+    _chord_sums(vd, acc, 0, u, du)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
