@@ -26,6 +26,7 @@ import math
 
 from numba import njit
 
+from ..arith import fma
 from ..beam import t_row
 from ..four_bar import kinematics as four_bar
 from ..layout import FOUR_BAR, P_EI, P_L, P_L3, P_M, P_M4, P_OMEGA2
@@ -234,14 +235,17 @@ def _lane(A, S, U, W, m, inv_m, s, nu, g, mu, el, Q, R, moment, load):
     (constants at each call) say whether the lane has DM/DX and h ds^2, and Q and R: the
     terms a lane lacks are left out, not added as zeros (which the compiler may not drop,
     as x + 0 is not x for x = -0), the same numbers but for the sign of a zero.
+    The products that vanish at rest (of s, nu, P: zero there) are fused (``arith.fma``):
+    on the chain from one mass's d2v to the next one's (P, A', T) three multiply-add pairs
+    become three operations, and at rest every number is still the thesis kernel's.
     """
-    P = ((U + el) if moment else U) - s * W
-    Ap = ((A + Q) if load else A) + m * P
-    T = ((S - mu) if moment else S) - nu * Ap
+    P = fma(-s, W, (U + el) if moment else U)
+    Ap = fma(m, P, (A + Q) if load else A)
+    T = fma(-nu, Ap, (S - mu) if moment else S)
     W = g * ((T * inv_m - R) if load else T * inv_m)
-    U = P + s * W
-    A = Ap + m * (s * W)
-    return A, ((mu + nu * A) if moment else nu * A), U, W
+    U = fma(s, W, P)
+    A = fma(m * s, W, Ap)
+    return A, (fma(nu, A, mu) if moment else nu * A), U, W
 
 
 @njit(cache=True, inline="always")
@@ -269,9 +273,10 @@ def _loads(i, c, v, vd, work, acc):
 @njit(cache=True, inline="always")
 def _loads_at(vi, vdi, X, du, m, aAx, aAy, al3, w3sq, om3_2, kappa):
     """Q_i and R_i of the value lane, and the d2delta/dt2 lane's, of a mass with
-    deflection vi, rate vdi, chord coordinate X and du/dt, in its case's chord frame."""
-    Q = -m * (((aAx - al3 * vi) - w3sq * X) - om3_2 * vdi)
-    R = ((aAy + al3 * X) - w3sq * vi) - om3_2 * du
+    deflection vi, rate vdi, chord coordinate X and du/dt, in its case's chord frame
+    (the products of vi, vdi and du fused: zero at rest)."""
+    Q = -m * fma(-om3_2, vdi, fma(-al3, vi, aAx) - w3sq * X)
+    R = fma(-om3_2, du, fma(-w3sq, vi, aAy + al3 * X))
     return Q, R, (m * kappa) * vi, kappa * X
 
 
