@@ -379,7 +379,7 @@ def coupler_solve(v, vd, p, nonlinear, vdd, work, acc, forces):
     at every station), the same arithmetic in the same order: the same numbers.
     """
     B = v.shape[1]
-    _inverses(p, acc, B)
+    inverses(p, acc, B)
     if v.shape[0] == 0:
         _rigid_solve(p, acc, forces, B)
         return
@@ -468,13 +468,25 @@ def solve_one(v, vd, p, nonlinear, vdd, work, acc, forces):
     vdd, work, acc, forces : ndarray
         As ``coupler_solve``, for one case.
     """
-    _inverses(p, acc, 1)
+    inverses(p, acc, 1)
     _solve_one(v, vd, p, nonlinear, vdd, work, acc, forces, _end_weight(v.shape[0]))
 
 
 @njit(cache=True, inline="always")
-def _inverses(p, acc, B):
-    """The rows ``A_INV2L``, ``A_INV_M``, ``A_INV_L3`` of ``acc``: 1/(2l), 1/m, 1/L3."""
+def inverses(p, acc, B):
+    """The rows ``A_INV2L``, ``A_INV_M``, ``A_INV_L3`` of ``acc``: 1/(2l), 1/m, 1/L3.
+
+    Also pass 1 of ``foreshortening``'s (one loop of three rows, which vectorises).
+
+    Parameters
+    ----------
+    p : ndarray, shape (B, N_CONSTANTS)
+        Constants of each case (l, m, L3 are read) [SI].
+    acc : ndarray, shape (>= N_ACC, B)
+        Per-case scratch; the three rows are written [1/m, 1/kg, 1/m].
+    B : int
+        Cases in the block.
+    """
     for c in range(B):
         acc[A_INV2L, c] = 0.5 / p[c, P_L]
         acc[A_INV_M, c] = 1.0 / p[c, P_M]

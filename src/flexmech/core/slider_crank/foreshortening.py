@@ -30,7 +30,7 @@ from ..arith import fma
 from ..beam import t_row
 from ..four_bar import kinematics as four_bar
 from ..layout import FOUR_BAR, P_EI, P_L, P_L3, P_M, P_M4, P_OMEGA2
-from .coupler import A_INV2L, A_INV_L3, A_INV_M, _inverses
+from .coupler import A_INV2L, A_INV_L3, A_INV_M, inverses
 
 #: Rows of the per-station scratch ``work`` (N_WORK, n, B). Row 1 holds z = T v, as in
 #: ``coupler_response``, for ``coupler.bending_moments``; row 0 is not used, and rows 2
@@ -572,7 +572,7 @@ def pass1(v, vd, p, work, acc, state, B):
     end_weight = 2.0 if n == 1 else 4.0 / 3.0
     # The thesis kernel's loop of the three reciprocals, then the copies in a loop of their
     # own: in one loop, its seven rows kept it scalar (a division a case a row).
-    _inverses(p, acc, B)
+    inverses(p, acc, B)
     for c in range(B):
         acc[T_L, c] = p[c, P_L]
         acc[T_EI, c] = p[c, P_EI]
