@@ -1,7 +1,9 @@
 """The fused multiply-add of ``core.arith``: one rounding, the same bits in every loop."""
 
+import re
 from fractions import Fraction
 
+import llvmlite.binding as llvm
 import numpy as np
 from numba import njit
 
@@ -33,12 +35,15 @@ def test_zero_product_leaves_the_addend():
 
 
 def test_a_vectorised_loop_gives_each_element_its_scalar_bits():
-    # A loop long enough to vectorise, the same numbers as one call each; the exact
-    # reference from Python's integers (a*b + c of the doubles, then rounded once).
+    # A loop that LLVM vectorises on a CPU with the instruction (packed fused multiply-adds
+    # in its machine code), the same numbers as one call each; the exact reference from
+    # Python's rationals (a*b + c of the doubles, then rounded once).
     rng = np.random.default_rng(7)
     a, b, c = (rng.uniform(-1, 1, 1000) for _ in range(3))
     out = np.empty(1000)
     _loop(a, b, c, out)
+    if llvm.get_host_cpu_features().get("fma"):
+        assert re.search(r"vfmadd\w*pd", _loop.inspect_asm(_loop.signatures[0]))
     assert all(out[i] == _one(a[i], b[i], c[i]) for i in range(1000))
     exact = [
         float(Fraction(x) * Fraction(y) + Fraction(z)) for x, y, z in zip(a[:50], b[:50], c[:50])

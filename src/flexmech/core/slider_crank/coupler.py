@@ -476,7 +476,7 @@ def solve_one(v, vd, p, nonlinear, vdd, work, acc, forces):
 def inverses(p, acc, B):
     """The rows ``A_INV2L``, ``A_INV_M``, ``A_INV_L3`` of ``acc``: 1/(2l), 1/m, 1/L3.
 
-    Also pass 1 of ``foreshortening``'s (one loop of three rows, which vectorises).
+    ``foreshortening``'s pass 1 calls it too (one loop of three rows: it vectorises).
 
     Parameters
     ----------
