@@ -207,7 +207,7 @@ def rayleigh_damping(vd, p, work, acc, vdd):
             damped = True
     if not damped:
         return
-    end_weight = 2.0 if n == 1 else 4.0 / 3.0
+    end_weight = end_weight_of(n)
     for i in range(n):
         for c in range(B):
             work[4, i, c] = vd[i, c]
@@ -383,7 +383,7 @@ def coupler_solve(v, vd, p, nonlinear, vdd, work, acc, forces):
     if v.shape[0] == 0:
         _rigid_solve(p, acc, forces, B)
         return
-    end_weight = _end_weight(v.shape[0])
+    end_weight = end_weight_of(v.shape[0])
     if B == 1:
         # The model's branches taken out of the loops (numba folds the constant).
         if nonlinear:
@@ -469,7 +469,7 @@ def solve_one(v, vd, p, nonlinear, vdd, work, acc, forces):
         As ``coupler_solve``, for one case.
     """
     inverses(p, acc, 1)
-    _solve_one(v, vd, p, nonlinear, vdd, work, acc, forces, _end_weight(v.shape[0]))
+    _solve_one(v, vd, p, nonlinear, vdd, work, acc, forces, end_weight_of(v.shape[0]))
 
 
 @njit(cache=True, inline="always")
@@ -494,8 +494,19 @@ def inverses(p, acc, B):
 
 
 @njit(cache=True, inline="always")
-def _end_weight(n):
-    """1/W_i over 1/(2l) at the end masses: 1/(1.5 l) at each, 1/l for a single mass."""
+def end_weight_of(n):
+    """1/W_i over 1/(2l) at the end masses of n: 1/(1.5 l) at each, 1/l for a single mass.
+
+    Parameters
+    ----------
+    n : int
+        Masses of the link.
+
+    Returns
+    -------
+    float
+        4/3, or 2 for a single mass [1].
+    """
     return 2.0 if n == 1 else 4.0 / 3.0
 
 
@@ -629,7 +640,7 @@ def bending_moments(work, p, acc, out):
         Output: M_i of each case [N m].
     """
     n = out.shape[0]
-    end_weight = 2.0 if n == 1 else 4.0 / 3.0
+    end_weight = end_weight_of(n)
     for i in range(n):
         w_factor = end_weight if (i == 0 or i == n - 1) else 1.0
         for c in range(work.shape[2]):

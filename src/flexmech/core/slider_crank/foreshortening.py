@@ -30,7 +30,7 @@ from ..arith import fma
 from ..beam import t_row
 from ..four_bar import kinematics as four_bar
 from ..layout import FOUR_BAR, P_EI, P_L, P_L3, P_M, P_M4, P_OMEGA2
-from .coupler import A_INV2L, A_INV_L3, A_INV_M, inverses
+from .coupler import A_INV2L, A_INV_L3, A_INV_M, end_weight_of, inverses
 
 #: Rows of the per-station scratch ``work`` (N_WORK, n, B). Row 1 holds z = T v, as in
 #: ``coupler_response``, for ``coupler.bending_moments``; row 0 is not used, and rows 2
@@ -569,7 +569,7 @@ def pass1(v, vd, p, work, acc, state, B):
         Cases in the block (a constant where ``response`` calls with one case).
     """
     n = v.shape[0]
-    end_weight = 2.0 if n == 1 else 4.0 / 3.0
+    end_weight = end_weight_of(n)
     # The thesis kernel's loop of the three reciprocals, then the copies in a loop of their
     # own: in one loop, its seven rows kept it scalar (a division a case a row).
     inverses(p, acc, B)
